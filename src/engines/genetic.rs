@@ -1,0 +1,242 @@
+//! The genetic step of Section V, step 5 (selection, arithmetic crossover,
+//! acceleration mutation), shared by [`Ga`](super::Ga) and
+//! [`Hpsoga`](super::Hpsoga).
+
+use rand::{Rng, RngExt};
+
+use crate::error::{Result, check_probability};
+use crate::operators::{
+    AccelerationMutation, Crossover, Repair, Selection, arithmetic_crossover, blend_crossover,
+};
+use crate::problem::{Bounds, Evaluation};
+use crate::ranking::Ranking;
+
+/// The settings of the genetic step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GeneticStep {
+    pub(crate) selection: Selection,
+    pub(crate) crossover: Crossover,
+    pub(crate) crossover_probability: f64,
+    pub(crate) mutation_probability: f64,
+    pub(crate) mutation: AccelerationMutation,
+    pub(crate) repair: Repair,
+}
+
+impl Default for GeneticStep {
+    /// The paper's Pr = 0.9 and Pm = 0.05 with its Section V mutation, and
+    /// a binary tournament.
+    fn default() -> Self {
+        GeneticStep {
+            selection: Selection::default(),
+            crossover: Crossover::Arithmetic,
+            crossover_probability: 0.9,
+            mutation_probability: 0.05,
+            mutation: AccelerationMutation::section_v(),
+            repair: Repair::Clamp,
+        }
+    }
+}
+
+impl GeneticStep {
+    pub(crate) fn validate(&self) -> Result<()> {
+        self.selection.validate()?;
+        check_probability("crossover_probability", self.crossover_probability)?;
+        if let Crossover::Blend { alpha } = self.crossover {
+            crate::error::check_non_negative("blend alpha", alpha)?;
+        }
+        check_probability("mutation_probability", self.mutation_probability)
+    }
+}
+
+/// Per-slot memory of the genetic step: the mutation's step memory, and
+/// what its acceleration term needs to know after evaluation.
+pub(crate) struct GeneticState {
+    dim: usize,
+    /// Step memory `s` of eq. (27), one row per slot.
+    pub(crate) memory: Vec<f64>,
+    next_memory: Vec<f64>,
+    delta: Vec<f64>,
+    mutated: Vec<bool>,
+    parent_eval: Vec<Evaluation>,
+    pool_evals: Vec<Evaluation>,
+    scalars: Vec<f64>,
+    weights: Vec<f64>,
+    spare: Vec<f64>,
+    uniforms: Vec<f64>,
+}
+
+/// What a generation is bred from.
+pub(crate) struct Parents<'a> {
+    /// The whole population, one row per slot.
+    pub(crate) positions: &'a [f64],
+    /// Its evaluations.
+    pub(crate) evaluations: &'a [Evaluation],
+    /// The slots that may be chosen as parents.
+    pub(crate) pool: &'a [usize],
+    /// The best point so far, the target of the mutation.
+    pub(crate) best: &'a [f64],
+}
+
+impl GeneticState {
+    pub(crate) fn new(slots: usize, dim: usize) -> Self {
+        GeneticState {
+            dim,
+            memory: vec![0.0; slots * dim],
+            next_memory: vec![0.0; slots * dim],
+            delta: vec![0.0; slots * dim],
+            mutated: vec![false; slots],
+            parent_eval: vec![Evaluation::WORST; slots],
+            pool_evals: Vec::with_capacity(slots),
+            scalars: Vec::with_capacity(slots),
+            weights: Vec::with_capacity(slots),
+            spare: vec![0.0; dim],
+            uniforms: Vec::with_capacity(2 * dim),
+        }
+    }
+
+    fn row(dim: usize, i: usize) -> std::ops::Range<usize> {
+        i * dim..(i + 1) * dim
+    }
+
+    /// The rows of `children` for one pair of targets (the spare row stands
+    /// in for a missing second target).
+    fn child_rows<'c>(
+        children: &'c mut [f64],
+        spare: &'c mut [f64],
+        dim: usize,
+        pair: &[usize],
+    ) -> (&'c mut [f64], &'c mut [f64]) {
+        let t0 = pair[0];
+        match pair.get(1) {
+            Some(&t1) => {
+                let (lo, hi) = (t0.min(t1), t0.max(t1));
+                let (head, tail) = children.split_at_mut(hi * dim);
+                let (r_lo, r_hi) = (&mut head[lo * dim..(lo + 1) * dim], &mut tail[..dim]);
+                if t0 < t1 { (r_lo, r_hi) } else { (r_hi, r_lo) }
+            }
+            None => (&mut children[t0 * dim..(t0 + 1) * dim], spare),
+        }
+    }
+
+    /// Breeds one child into each row of `children` named by `targets`.
+    ///
+    /// Children are made in pairs from two parents drawn from the pool:
+    /// with probability Pr by arithmetic crossover (eqs. 25-26), otherwise as
+    /// copies. Each child then mutates with probability Pm (eq. 27). A child
+    /// inherits the step memory of the parent it is closest to (the `P1` of
+    /// its equation) and is compared with that parent's evaluation to decide
+    /// the acceleration term of eq. (28).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn breed<R: Rng + ?Sized>(
+        &mut self,
+        step: &GeneticStep,
+        ranking: Ranking,
+        bounds: &Bounds,
+        parents: &Parents<'_>,
+        targets: &[usize],
+        children: &mut [f64],
+        rng: &mut R,
+    ) {
+        let dim = self.dim;
+        if parents.pool.is_empty() {
+            return;
+        }
+        self.pool_evals.clear();
+        self.pool_evals
+            .extend(parents.pool.iter().map(|&i| parents.evaluations[i]));
+        step.selection.prepare(
+            ranking,
+            &self.pool_evals,
+            &mut self.scalars,
+            &mut self.weights,
+        );
+
+        for pair in targets.chunks(2) {
+            let a =
+                parents.pool[step
+                    .selection
+                    .pick(ranking, &self.pool_evals, &self.weights, rng)];
+            let b =
+                parents.pool[step
+                    .selection
+                    .pick(ranking, &self.pool_evals, &self.weights, rng)];
+            let cross = rng.random::<f64>() < step.crossover_probability;
+            let (pa, pb) = (
+                &parents.positions[Self::row(dim, a)],
+                &parents.positions[Self::row(dim, b)],
+            );
+            // Children go to the target rows; an odd last target takes the
+            // first child only, the second goes to a spare row.
+            let (c0, c1) = Self::child_rows(children, &mut self.spare, dim, pair);
+            match (cross, step.crossover) {
+                (false, _) => {
+                    c0.copy_from_slice(pa);
+                    c1.copy_from_slice(pb);
+                }
+                (true, Crossover::Arithmetic) => {
+                    arithmetic_crossover(pa, pb, rng.random::<f64>(), c0, c1);
+                }
+                (true, Crossover::Blend { alpha }) => {
+                    self.uniforms.clear();
+                    self.uniforms
+                        .extend((0..2 * dim).map(|_| rng.random::<f64>()));
+                    blend_crossover(pa, pb, alpha, &self.uniforms, c0, c1);
+                    step.repair.apply_all(c0, bounds.lower(), bounds.upper());
+                    step.repair.apply_all(c1, bounds.lower(), bounds.upper());
+                }
+            }
+            for (&t, parent) in pair.iter().zip([a, b]) {
+                self.next_memory[Self::row(dim, t)]
+                    .copy_from_slice(&self.memory[Self::row(dim, parent)]);
+                self.parent_eval[t] = parents.evaluations[parent];
+                let mutate = rng.random::<f64>() < step.mutation_probability;
+                self.mutated[t] = mutate;
+                if mutate {
+                    let child = &mut children[Self::row(dim, t)];
+                    step.mutation.mutate(
+                        child,
+                        parents.best,
+                        &self.next_memory[Self::row(dim, t)],
+                        &mut self.delta[Self::row(dim, t)],
+                        rng,
+                    );
+                    step.repair.apply_all(child, bounds.lower(), bounds.upper());
+                }
+            }
+        }
+    }
+
+    /// After the children of `targets` are evaluated: applies the memory
+    /// update of eqs. (27)-(28) and makes the children's memory current.
+    pub(crate) fn commit(
+        &mut self,
+        step: &GeneticStep,
+        ranking: Ranking,
+        targets: &[usize],
+        evaluations: &[Evaluation],
+    ) {
+        let dim = self.dim;
+        for &t in targets {
+            let r = Self::row(dim, t);
+            if self.mutated[t] {
+                let improved = ranking.is_better(&evaluations[t], &self.parent_eval[t]);
+                step.mutation.update_memory(
+                    &mut self.next_memory[r.clone()],
+                    &self.delta[r.clone()],
+                    improved,
+                );
+            }
+            self.memory[r.clone()].copy_from_slice(&self.next_memory[r]);
+        }
+    }
+
+    /// Moves the memory of slot `from` to slot `to` of the next generation
+    /// (for an elite copied unchanged).
+    pub(crate) fn carry(&mut self, from: usize, to: usize) {
+        let dim = self.dim;
+        let src = Self::row(dim, from);
+        let (m, n) = (&self.memory, &mut self.next_memory);
+        n[Self::row(dim, to)].copy_from_slice(&m[src]);
+        self.mutated[to] = false;
+    }
+}

@@ -1,0 +1,205 @@
+//! The particle-swarm move, eqs. (1)-(2) and (23)-(24), shared by
+//! [`Pso`](super::Pso) and [`Hpsoga`](super::Hpsoga).
+
+use rand::{Rng, RngExt};
+
+use crate::error::{Error, Result};
+use crate::operators::Repair;
+use crate::problem::Bounds;
+
+/// How the previous velocity is weighted in the velocity update.
+///
+/// ```
+/// use hpsoga::Inertia;
+/// // Clerc and Kennedy's constriction for c1 = c2 = 2.05.
+/// let chi = Inertia::constriction_factor(4.1).unwrap();
+/// assert!((chi - 0.729_843_788).abs() < 1e-9);
+/// // The paper's c1 = c2 = 2.01 gives the weight of its eq. (23).
+/// let w = Inertia::constriction_factor(4.02).unwrap();
+/// assert!((w - 0.868_2).abs() < 1e-4);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Inertia {
+    /// A constant weight `w` (eq. 1).
+    Constant(f64),
+    /// A weight falling linearly from `start` to `end` over the run (Shi and
+    /// Eberhart 1998, the paper's reference \[38\]), measured by the tighter
+    /// of the iteration and evaluation limits.
+    LinearDecreasing {
+        /// Weight at the start of the run.
+        start: f64,
+        /// Weight at the end of the run.
+        end: f64,
+    },
+    /// Clerc and Kennedy's constriction (2002) on the whole velocity:
+    /// `v <- chi (v + c1 r1 (p - x) + c2 r2 (g - x))` with
+    /// `chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|`, `phi = c1 + c2 > 4`.
+    #[default]
+    Constriction,
+    /// The paper's literal eq. (23): the constriction factor `chi` used as
+    /// the inertia weight only, `v <- chi v + c1 r1 (p - x) + c2 r2 (g - x)`.
+    ConstrictionAsInertia,
+}
+
+impl Inertia {
+    /// Clerc and Kennedy's `chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|`, for
+    /// `phi > 4`; `None` otherwise.
+    pub fn constriction_factor(phi: f64) -> Option<f64> {
+        (phi.is_finite() && phi > 4.0)
+            .then(|| 2.0 / (2.0 - phi - (phi * phi - 4.0 * phi).sqrt()).abs())
+    }
+}
+
+/// The settings of the particle-swarm move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SwarmMove {
+    pub(crate) c1: f64,
+    pub(crate) c2: f64,
+    pub(crate) inertia: Inertia,
+    pub(crate) velocity_clamp: f64,
+    pub(crate) repair: Repair,
+}
+
+impl Default for SwarmMove {
+    /// Clerc and Kennedy's constriction with c1 = c2 = 2.05 (chi = 0.7298),
+    /// equivalent to the widely used w = 0.7298, c1 = c2 = 1.4962.
+    fn default() -> Self {
+        SwarmMove {
+            c1: 2.05,
+            c2: 2.05,
+            inertia: Inertia::Constriction,
+            velocity_clamp: 0.5,
+            repair: Repair::Clamp,
+        }
+    }
+}
+
+/// The two coefficients of one velocity update: `v <- k (w v + ...)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Coefficients {
+    pub(crate) k: f64,
+    pub(crate) w: f64,
+}
+
+impl SwarmMove {
+    pub(crate) fn validate(&self) -> Result<()> {
+        for (name, c) in [("c1", self.c1), ("c2", self.c2)] {
+            if !(c.is_finite() && c >= 0.0) {
+                return Err(Error::setting(name, c, "a finite value >= 0"));
+            }
+        }
+        match self.inertia {
+            Inertia::Constant(w) if !w.is_finite() => {
+                return Err(Error::setting("inertia", w, "a finite weight"));
+            }
+            Inertia::LinearDecreasing { start, end } if !(start.is_finite() && end.is_finite()) => {
+                return Err(Error::setting(
+                    "inertia",
+                    format!("{start} -> {end}"),
+                    "finite start and end weights",
+                ));
+            }
+            Inertia::Constriction | Inertia::ConstrictionAsInertia
+                if Inertia::constriction_factor(self.c1 + self.c2).is_none() =>
+            {
+                return Err(Error::setting(
+                    "c1 + c2",
+                    self.c1 + self.c2,
+                    "phi = c1 + c2 > 4 for a constriction factor",
+                ));
+            }
+            _ => {}
+        }
+        crate::error::check_positive("velocity_clamp", self.velocity_clamp)
+    }
+
+    /// Checks that the run gives the schedule a length to follow.
+    pub(crate) fn check_schedule(&self, has_length: bool) -> Result<()> {
+        if matches!(self.inertia, Inertia::LinearDecreasing { .. }) && !has_length {
+            return Err(Error::setting(
+                "inertia",
+                "LinearDecreasing",
+                "a termination with max_iterations or max_evaluations to schedule over",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The coefficients at a point `fraction` in [0, 1] of the run.
+    pub(crate) fn coefficients(&self, fraction: f64) -> Coefficients {
+        let chi = || Inertia::constriction_factor(self.c1 + self.c2).unwrap_or(1.0);
+        match self.inertia {
+            Inertia::Constant(w) => Coefficients { k: 1.0, w },
+            Inertia::LinearDecreasing { start, end } => Coefficients {
+                k: 1.0,
+                w: start + (end - start) * fraction,
+            },
+            Inertia::Constriction => Coefficients { k: chi(), w: 1.0 },
+            Inertia::ConstrictionAsInertia => Coefficients { k: 1.0, w: chi() },
+        }
+    }
+
+    /// The largest speed along each coordinate.
+    pub(crate) fn max_speeds(&self, bounds: &Bounds) -> Vec<f64> {
+        bounds
+            .lower()
+            .iter()
+            .zip(bounds.upper())
+            .map(|(lo, hi)| self.velocity_clamp * (hi - lo))
+            .collect()
+    }
+
+    /// Draws a starting velocity, uniform within the clamp.
+    pub(crate) fn initial_velocity<R: Rng + ?Sized>(
+        &self,
+        v: &mut [f64],
+        vmax: &[f64],
+        rng: &mut R,
+    ) {
+        for (vi, &m) in v.iter_mut().zip(vmax) {
+            *vi = m * (2.0 * rng.random::<f64>() - 1.0);
+        }
+    }
+
+    /// Moves one particle, eqs. (23)-(24), and repairs it into `bounds`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub(crate) fn step<R: Rng + ?Sized>(
+        &self,
+        coef: Coefficients,
+        x: &mut [f64],
+        v: &mut [f64],
+        personal_best: &[f64],
+        global_best: &[f64],
+        bounds: &Bounds,
+        vmax: &[f64],
+        rng: &mut R,
+    ) {
+        let (c1, c2) = (self.c1, self.c2);
+        let lower = bounds.lower();
+        let upper = bounds.upper();
+        for j in 0..x.len() {
+            // One 64-bit draw gives both r1 and r2 at 32-bit resolution:
+            // plenty for a random weight, and half the generator's work on
+            // the hottest loop of the crate.
+            let bits = rng.next_u64();
+            let r1 = (bits >> 32) as f64 * TWO_POW_M32;
+            let r2 = (bits & 0xffff_ffff) as f64 * TWO_POW_M32;
+            let xj = x[j];
+            let vj = coef.k
+                * (coef.w * v[j]
+                    + c1 * r1 * (personal_best[j] - xj)
+                    + c2 * r2 * (global_best[j] - xj));
+            let vj = vj.clamp(-vmax[j], vmax[j]);
+            let (nx, moved) = self.repair.apply_flagged(xj + vj, lower[j], upper[j]);
+            x[j] = nx;
+            v[j] = match (moved, self.repair) {
+                (false, _) => vj,
+                (true, Repair::Clamp) => 0.0,
+                (true, Repair::Reflect) => -vj,
+            };
+        }
+    }
+}
+
+const TWO_POW_M32: f64 = 1.0 / 4_294_967_296.0;

@@ -1,0 +1,166 @@
+//! The crate's one error type.
+
+/// Everything that can go wrong in this crate, as one enum.
+///
+/// Configuration errors are returned before any evaluation is made; each
+/// variant names the offending value so that a message alone is enough to
+/// fix the call.
+///
+/// ```
+/// use hpsoga::{Bounds, Error};
+///
+/// let err = Bounds::new(vec![0.0, 1.0], vec![1.0, 1.0]).unwrap_err();
+/// assert!(matches!(err, Error::EmptyInterval { index: 1, .. }));
+/// assert!(err.to_string().contains("coordinate 1"));
+/// ```
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A problem or a bounds box with no coordinates.
+    #[error("dimension must be at least 1, got 0")]
+    ZeroDimension,
+
+    /// Lower and upper bound vectors of different lengths.
+    #[error("bounds have {lower} lower values but {upper} upper values")]
+    BoundsLength {
+        /// Number of lower bounds given.
+        lower: usize,
+        /// Number of upper bounds given.
+        upper: usize,
+    },
+
+    /// A coordinate whose lower bound is not strictly below its upper bound.
+    #[error("coordinate {index}: lower bound {lower} is not below upper bound {upper}")]
+    EmptyInterval {
+        /// Index of the coordinate.
+        index: usize,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+
+    /// A coordinate with a NaN or infinite bound.
+    #[error("coordinate {index}: bounds [{lower}, {upper}] are not finite")]
+    NonFiniteBound {
+        /// Index of the coordinate.
+        index: usize,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+
+    /// A setting outside its allowed range.
+    #[error("{name} = {value} is invalid: expected {expected}")]
+    InvalidSetting {
+        /// Name of the setting, as the builder method spells it.
+        name: &'static str,
+        /// The value that was given, formatted.
+        value: String,
+        /// What would have been accepted.
+        expected: &'static str,
+    },
+
+    /// A vector of the wrong length handed to a function that needs a
+    /// specific one.
+    #[error("{what} has length {actual}, expected {expected}")]
+    LengthMismatch {
+        /// What the vector is.
+        what: &'static str,
+        /// The length it has.
+        actual: usize,
+        /// The length it should have.
+        expected: usize,
+    },
+
+    /// A value handed in that is NaN or infinite where a finite one is needed.
+    #[error("{what} at index {index} is not finite ({value})")]
+    NonFiniteInput {
+        /// What the value is.
+        what: &'static str,
+        /// Index of the value within its vector (0 for a scalar).
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+
+    /// A termination rule with no limit at all: the run would never end.
+    #[error(
+        "termination has no limit: set max_iterations, max_evaluations, target or stall_iterations"
+    )]
+    NoTermination,
+
+    /// The right-hand side of an ODE returned a NaN or infinite derivative.
+    #[error("right-hand side returned a non-finite derivative at t = {t}")]
+    NonFiniteDerivative {
+        /// Time of the failing evaluation.
+        t: f64,
+    },
+
+    /// The adaptive step size fell below its minimum.
+    #[error("step size {step} fell below the minimum {min_step} at t = {t}")]
+    StepSizeUnderflow {
+        /// Time at which the step was attempted.
+        t: f64,
+        /// The step size the controller asked for.
+        step: f64,
+        /// The configured minimum step.
+        min_step: f64,
+    },
+
+    /// The integrator took its maximum number of steps before reaching the
+    /// end of the interval.
+    #[error("maximum of {max_steps} steps reached at t = {t}")]
+    MaxStepsReached {
+        /// Time reached.
+        t: f64,
+        /// The configured maximum.
+        max_steps: usize,
+    },
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidSetting`].
+    pub(crate) fn setting(
+        name: &'static str,
+        value: impl std::fmt::Display,
+        expected: &'static str,
+    ) -> Self {
+        Error::InvalidSetting {
+            name,
+            value: value.to_string(),
+            expected,
+        }
+    }
+}
+
+/// Checks that a probability lies in [0, 1].
+pub(crate) fn check_probability(name: &'static str, p: f64) -> Result<()> {
+    if (0.0..=1.0).contains(&p) {
+        Ok(())
+    } else {
+        Err(Error::setting(name, p, "a probability in [0, 1]"))
+    }
+}
+
+/// Checks that a value is finite and not negative.
+pub(crate) fn check_non_negative(name: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::setting(name, v, "a finite value >= 0"))
+    }
+}
+
+/// Checks that a value is finite and strictly positive.
+pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::setting(name, v, "a finite value > 0"))
+    }
+}

@@ -1,0 +1,199 @@
+use rand::{Rng, RngExt};
+
+use crate::error::{Error, Result};
+use crate::problem::Evaluation;
+use crate::ranking::Ranking;
+
+/// How roulette-wheel selection turns objective values (lower is better)
+/// into weights (higher is likelier).
+///
+/// Every transform gives weight zero to a non-finite value, so a NaN or
+/// infinite individual is never picked while a finite one exists, and each
+/// is defined for zero and negative values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FitnessTransform {
+    /// The paper's reciprocal: weight `1 / J` when every finite `J` is
+    /// positive. To stay defined otherwise, values are shifted so that the
+    /// best one, `J_best`, maps to `|J_best|` (or 1 when it is zero):
+    /// `w = 1 / (J - J_best + s)` with `s = |J_best|` (1 if `J_best == 0`).
+    /// For a population of positive values this is exactly `1 / J`.
+    #[default]
+    Reciprocal,
+    /// Linear windowing `w = J_worst - J` over the finite values: the worst
+    /// is never picked; a population of equal values is picked uniformly.
+    WorstMinus,
+    /// Linear ranking: the best of `m` finite values gets weight `m`, the
+    /// next `m - 1`, ..., the worst 1. Insensitive to the scale of `J`.
+    Rank,
+}
+
+/// Writes the roulette weight of each value into `weights`.
+///
+/// ```
+/// use hpsoga::operators::{FitnessTransform, roulette_weights};
+/// let mut w = [0.0; 4];
+/// roulette_weights(&[1.0, 2.0, f64::NAN, 4.0], FitnessTransform::Reciprocal, &mut w);
+/// assert_eq!(w, [1.0, 0.5, 0.0, 0.25]);
+/// roulette_weights(&[-1.0, 0.0, 3.0, f64::INFINITY], FitnessTransform::WorstMinus, &mut w);
+/// assert_eq!(w, [4.0, 3.0, 0.0, 0.0]);
+/// ```
+pub fn roulette_weights(values: &[f64], transform: FitnessTransform, weights: &mut [f64]) {
+    let finite = || values.iter().copied().filter(|v| v.is_finite());
+    let best = finite().fold(f64::INFINITY, f64::min);
+    let worst = finite().fold(f64::NEG_INFINITY, f64::max);
+    match transform {
+        FitnessTransform::Reciprocal => {
+            let scale = if best == 0.0 { 1.0 } else { best.abs() };
+            for (&v, w) in values.iter().zip(weights.iter_mut()) {
+                *w = if v.is_finite() {
+                    // For best > 0 the shift cancels and this is 1 / v.
+                    let shifted = if best > 0.0 { v } else { v - best + scale };
+                    let r = 1.0 / shifted;
+                    if r.is_finite() { r } else { 0.0 }
+                } else {
+                    0.0
+                };
+            }
+        }
+        FitnessTransform::WorstMinus => {
+            let flat = worst <= best;
+            for (&v, w) in values.iter().zip(weights.iter_mut()) {
+                *w = match (v.is_finite(), flat) {
+                    (false, _) => 0.0,
+                    (true, true) => 1.0,
+                    (true, false) => {
+                        let d = worst - v;
+                        if d.is_finite() { d } else { 0.0 }
+                    }
+                };
+            }
+        }
+        FitnessTransform::Rank => {
+            // Weight = number of finite values that are >= v (ties share the
+            // higher weight). Quadratic, but populations are small next to
+            // the cost of evaluating them.
+            for (&v, w) in values.iter().zip(weights.iter_mut()) {
+                *w = if v.is_finite() {
+                    finite().filter(|&u| u >= v).count() as f64
+                } else {
+                    0.0
+                };
+            }
+        }
+    }
+}
+
+/// Picks an index with probability proportional to `weights` (each `>= 0`),
+/// given a uniform draw `u` in `[0, 1)`. An index of zero weight is never
+/// returned, unless every weight is zero, when the pick is uniform.
+///
+/// ```
+/// use hpsoga::operators::roulette_pick;
+/// let w = [0.0, 1.0, 0.0, 3.0];
+/// assert_eq!(roulette_pick(&w, 0.0), 1);
+/// assert_eq!(roulette_pick(&w, 0.2), 1);
+/// assert_eq!(roulette_pick(&w, 0.3), 3);
+/// assert_eq!(roulette_pick(&w, 0.999), 3);
+/// ```
+pub fn roulette_pick(weights: &[f64], u: f64) -> usize {
+    let total: f64 = weights.iter().sum();
+    if !(total > 0.0 && total.is_finite()) {
+        return ((u * weights.len() as f64) as usize).min(weights.len().saturating_sub(1));
+    }
+    let target = u * total;
+    let mut acc = 0.0;
+    let mut last_positive = 0;
+    for (i, &w) in weights.iter().enumerate() {
+        if w > 0.0 {
+            acc += w;
+            last_positive = i;
+            if acc > target {
+                return i;
+            }
+        }
+    }
+    // Rounding left `target` at or above the running sum: the last index
+    // that has weight is the right answer.
+    last_positive
+}
+
+/// How parents are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selection {
+    /// Roulette wheel (the paper's Section V, step 5.1) with the given
+    /// transform from objective values to weights.
+    Roulette(FitnessTransform),
+    /// Tournament: the best of `size` individuals drawn uniformly with
+    /// replacement. Independent of the scale of the objective.
+    Tournament {
+        /// Number of contestants, at least 1.
+        size: usize,
+    },
+}
+
+impl Default for Selection {
+    /// A binary tournament: robust to the scale and sign of the objective.
+    fn default() -> Self {
+        Selection::Tournament { size: 2 }
+    }
+}
+
+impl Selection {
+    /// The paper's roulette wheel with the reciprocal fitness.
+    pub fn paper() -> Self {
+        Selection::Roulette(FitnessTransform::Reciprocal)
+    }
+
+    pub(crate) fn validate(&self) -> Result<()> {
+        match *self {
+            Selection::Tournament { size: 0 } => Err(Error::setting(
+                "tournament size",
+                0,
+                "at least 1 contestant",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Prepares whatever the selection needs for one generation: roulette
+    /// weights from the ranking's scalar values.
+    pub(crate) fn prepare(
+        &self,
+        ranking: Ranking,
+        evaluations: &[Evaluation],
+        scalars: &mut Vec<f64>,
+        weights: &mut Vec<f64>,
+    ) {
+        if let Selection::Roulette(transform) = *self {
+            scalars.resize(evaluations.len(), 0.0);
+            weights.resize(evaluations.len(), 0.0);
+            ranking.scalarize(evaluations, scalars);
+            roulette_weights(scalars, transform, weights);
+        }
+    }
+
+    /// Picks one index into `evaluations` (after [`prepare`](Self::prepare)
+    /// for a roulette wheel).
+    pub(crate) fn pick<R: Rng + ?Sized>(
+        &self,
+        ranking: Ranking,
+        evaluations: &[Evaluation],
+        weights: &[f64],
+        rng: &mut R,
+    ) -> usize {
+        match *self {
+            Selection::Roulette(_) => roulette_pick(weights, rng.random::<f64>()),
+            Selection::Tournament { size } => {
+                let n = evaluations.len();
+                let mut winner = rng.random_range(0..n);
+                for _ in 1..size {
+                    let c = rng.random_range(0..n);
+                    if ranking.is_better(&evaluations[c], &evaluations[winner]) {
+                        winner = c;
+                    }
+                }
+                winner
+            }
+        }
+    }
+}

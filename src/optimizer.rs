@@ -1,0 +1,278 @@
+//! How a problem is minimised: the [`Optimizer`] trait, when a run ends
+//! ([`Termination`]), who watches it ([`Observer`]) and what it returns
+//! ([`Report`]).
+
+use std::time::Duration;
+
+use crate::error::{Error, Result};
+use crate::problem::{Evaluation, Problem};
+
+/// When a run ends. Any combination of limits may be set; the first one met
+/// ends the run and the [`Report`] says which.
+///
+/// ```
+/// use hpsoga::Termination;
+/// let t = Termination::new().max_iterations(370).max_evaluations(100_000);
+/// assert!(t.validate().is_ok());
+/// assert!(Termination::new().validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Termination {
+    max_iterations: Option<usize>,
+    max_evaluations: Option<u64>,
+    target: Option<f64>,
+    stall_iterations: Option<usize>,
+}
+
+impl Termination {
+    /// No limit yet: add at least one before running.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Stop after this many iterations (the initial population does not
+    /// count as one).
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = Some(n);
+        self
+    }
+
+    /// Never evaluate more than this many points. The last batch is cut
+    /// short rather than exceed it.
+    pub fn max_evaluations(mut self, n: u64) -> Self {
+        self.max_evaluations = Some(n);
+        self
+    }
+
+    /// Stop as soon as the best evaluation is feasible with an objective at
+    /// or below `value` (under [`Ranking::Penalty`](crate::Ranking::Penalty):
+    /// as soon as its penalised value is at or below `value`).
+    pub fn target(mut self, value: f64) -> Self {
+        self.target = Some(value);
+        self
+    }
+
+    /// Stop after this many consecutive iterations without a strict
+    /// improvement of the best evaluation.
+    pub fn stall_iterations(mut self, k: usize) -> Self {
+        self.stall_iterations = Some(k);
+        self
+    }
+
+    /// The iteration limit, if any.
+    pub fn iteration_limit(&self) -> Option<usize> {
+        self.max_iterations
+    }
+
+    /// The evaluation limit, if any.
+    pub fn evaluation_limit(&self) -> Option<u64> {
+        self.max_evaluations
+    }
+
+    /// The target value, if any.
+    pub fn target_value(&self) -> Option<f64> {
+        self.target
+    }
+
+    /// The stall limit, if any.
+    pub fn stall_limit(&self) -> Option<usize> {
+        self.stall_iterations
+    }
+
+    /// Checks that at least one limit is set and that each is usable.
+    ///
+    /// # Errors
+    /// [`Error::NoTermination`] when no limit is set;
+    /// [`Error::InvalidSetting`] for a NaN target or a stall limit of zero.
+    pub fn validate(&self) -> Result<()> {
+        if self.max_iterations.is_none()
+            && self.max_evaluations.is_none()
+            && self.target.is_none()
+            && self.stall_iterations.is_none()
+        {
+            return Err(Error::NoTermination);
+        }
+        if let Some(t) = self.target
+            && t.is_nan()
+        {
+            return Err(Error::setting("target", t, "a number, not NaN"));
+        }
+        if self.stall_iterations == Some(0) {
+            return Err(Error::setting("stall_iterations", 0, "at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The evaluation budget was used up.
+    MaxEvaluations,
+    /// The target value was reached.
+    TargetReached,
+    /// The best did not improve for the stall limit.
+    Stalled,
+    /// The observer asked to stop.
+    ObserverStop,
+}
+
+/// What an [`Observer`] sees after each iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress<'a> {
+    /// Iterations completed (0 after the initial population).
+    pub iteration: usize,
+    /// Points evaluated so far.
+    pub evaluations: u64,
+    /// Best evaluation so far.
+    pub best: Evaluation,
+    /// Best point so far.
+    pub best_point: &'a [f64],
+    /// Mean penalised value of the current population's valid evaluations
+    /// (NaN when none is valid).
+    pub mean: f64,
+}
+
+/// An observer's answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// End the run now, with [`StopReason::ObserverStop`].
+    Stop,
+}
+
+/// Watches a run after every iteration and may end it. Progress bars,
+/// logging and live plots are observers; engines print nothing.
+///
+/// Any `FnMut(&Progress) -> Control` closure is an observer.
+///
+/// ```
+/// use hpsoga::{Control, Observer, Progress};
+/// let mut calls = 0;
+/// let mut obs = |p: &Progress| {
+///     calls += 1;
+///     if p.iteration >= 10 { Control::Stop } else { Control::Continue }
+/// };
+/// # let _ = &mut obs as &mut dyn Observer;
+/// ```
+pub trait Observer {
+    /// Called once after the initial population and once after every
+    /// iteration.
+    fn observe(&mut self, progress: &Progress<'_>) -> Control;
+}
+
+impl<F: FnMut(&Progress<'_>) -> Control> Observer for F {
+    fn observe(&mut self, progress: &Progress<'_>) -> Control {
+        self(progress)
+    }
+}
+
+/// An observer that watches nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn observe(&mut self, _: &Progress<'_>) -> Control {
+        Control::Continue
+    }
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// Best point found.
+    pub best_point: Vec<f64>,
+    /// Its evaluation.
+    pub best: Evaluation,
+    /// Points evaluated.
+    pub evaluations: u64,
+    /// Iterations completed (the initial population does not count).
+    pub iterations: usize,
+    /// Best evaluation after the initial population (`history[0]`) and
+    /// after each iteration: `history.len() == iterations + 1`. The
+    /// convergence curve of the paper's Fig. 3.
+    pub history: Vec<Evaluation>,
+    /// Evaluations that failed or returned a NaN, infinite or negative
+    /// value; each was treated as the worst possible point.
+    pub invalid_evaluations: u64,
+    /// Why the run ended.
+    pub stop_reason: StopReason,
+    /// Wall-clock time of the run.
+    pub elapsed: Duration,
+}
+
+impl Report {
+    /// The penalised best value after each iteration (see
+    /// [`history`](Report::history)).
+    pub fn best_values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.history.iter().map(Evaluation::penalized)
+    }
+
+    /// Whether two reports describe the same run: every field but
+    /// `elapsed` equal, floats compared bit for bit.
+    pub fn same_outcome(&self, other: &Report) -> bool {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let ev_bits = |e: &Evaluation| (e.objective.to_bits(), e.violation.to_bits());
+        bits(&self.best_point) == bits(&other.best_point)
+            && ev_bits(&self.best) == ev_bits(&other.best)
+            && self.evaluations == other.evaluations
+            && self.iterations == other.iterations
+            && self
+                .history
+                .iter()
+                .map(ev_bits)
+                .eq(other.history.iter().map(ev_bits))
+            && self.invalid_evaluations == other.invalid_evaluations
+            && self.stop_reason == other.stop_reason
+    }
+}
+
+/// A minimiser: given a problem, a termination rule and a seed, it returns
+/// a [`Report`]. Configuration errors come back as `Err` before any
+/// evaluation.
+///
+/// The same seed gives the same report, bit for bit, whatever the number
+/// of threads (see [`Report::same_outcome`]).
+///
+/// ```
+/// use hpsoga::{Optimizer, Pso, Termination, testfns::Sphere};
+///
+/// let problem = Sphere::new(5)?;
+/// let report = Pso::default().minimize(&problem, &Termination::new().max_iterations(200), 1)?;
+/// assert!(report.best.objective < 1e-6);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait Optimizer {
+    /// A short name for tables and logs ("PSO", "GA", "HPSOGA").
+    fn name(&self) -> &str;
+
+    /// Minimises `problem`, calling `observer` after every iteration.
+    ///
+    /// # Errors
+    /// An invalid termination or engine setting, found before any
+    /// evaluation.
+    fn minimize_observed(
+        &self,
+        problem: &dyn Problem,
+        termination: &Termination,
+        seed: u64,
+        observer: &mut dyn Observer,
+    ) -> Result<Report>;
+
+    /// Minimises `problem` without an observer.
+    ///
+    /// # Errors
+    /// As [`minimize_observed`](Optimizer::minimize_observed).
+    fn minimize(
+        &self,
+        problem: &dyn Problem,
+        termination: &Termination,
+        seed: u64,
+    ) -> Result<Report> {
+        self.minimize_observed(problem, termination, seed, &mut NoObserver)
+    }
+}

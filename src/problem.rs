@@ -1,0 +1,279 @@
+//! What is minimised: the [`Problem`] trait, its [`Bounds`] and the
+//! [`Evaluation`] of one point.
+
+use crate::error::{Error, Result};
+
+/// A box `lower[i] <= x[i] <= upper[i]`, validated on construction.
+///
+/// Every engine keeps every point it evaluates inside this box.
+///
+/// ```
+/// use hpsoga::Bounds;
+///
+/// let b = Bounds::uniform(3, -5.0, 5.0)?;
+/// assert_eq!(b.dimension(), 3);
+/// assert!(b.contains(&[0.0, 5.0, -5.0]));
+/// assert!(!b.contains(&[0.0, 5.1, 0.0]));
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bounds {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl Bounds {
+    /// A box from its lower and upper corners.
+    ///
+    /// # Errors
+    /// [`Error::ZeroDimension`] for empty vectors, [`Error::BoundsLength`]
+    /// when the lengths differ, [`Error::NonFiniteBound`] for a NaN or
+    /// infinite value and [`Error::EmptyInterval`] where a lower bound is not
+    /// strictly below its upper bound.
+    ///
+    /// ```
+    /// use hpsoga::{Bounds, Error};
+    /// assert!(Bounds::new(vec![0.0, -1.0], vec![1.0, 1.0]).is_ok());
+    /// assert_eq!(Bounds::new(vec![], vec![]), Err(Error::ZeroDimension));
+    /// assert!(matches!(
+    ///     Bounds::new(vec![f64::NAN], vec![1.0]),
+    ///     Err(Error::NonFiniteBound { index: 0, .. })
+    /// ));
+    /// ```
+    pub fn new(lower: Vec<f64>, upper: Vec<f64>) -> Result<Self> {
+        if lower.len() != upper.len() {
+            return Err(Error::BoundsLength {
+                lower: lower.len(),
+                upper: upper.len(),
+            });
+        }
+        if lower.is_empty() {
+            return Err(Error::ZeroDimension);
+        }
+        for (index, (&lo, &hi)) in lower.iter().zip(&upper).enumerate() {
+            if !lo.is_finite() || !hi.is_finite() {
+                return Err(Error::NonFiniteBound {
+                    index,
+                    lower: lo,
+                    upper: hi,
+                });
+            }
+            // Also refuses a width that overflows to infinity, which would
+            // make every uniform draw and velocity clamp meaningless.
+            if lo >= hi || !(hi - lo).is_finite() {
+                return Err(Error::EmptyInterval {
+                    index,
+                    lower: lo,
+                    upper: hi,
+                });
+            }
+        }
+        Ok(Bounds { lower, upper })
+    }
+
+    /// The same interval `[lower, upper]` in every one of `dimension`
+    /// coordinates.
+    ///
+    /// # Errors
+    /// As [`Bounds::new`].
+    ///
+    /// ```
+    /// let b = hpsoga::Bounds::uniform(2, 0.0, 1.0)?;
+    /// assert_eq!(b.upper(), &[1.0, 1.0]);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn uniform(dimension: usize, lower: f64, upper: f64) -> Result<Self> {
+        Bounds::new(vec![lower; dimension], vec![upper; dimension])
+    }
+
+    /// Number of coordinates.
+    pub fn dimension(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Lower corner.
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// Upper corner.
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Whether `x` has the right length and lies inside the box (bounds
+    /// included). A NaN coordinate is outside.
+    pub fn contains(&self, x: &[f64]) -> bool {
+        x.len() == self.dimension()
+            && x.iter()
+                .zip(self.lower.iter().zip(&self.upper))
+                .all(|(&v, (&lo, &hi))| lo <= v && v <= hi)
+    }
+}
+
+/// The value of one point: the objective to minimise and the total
+/// constraint violation.
+///
+/// `violation` is zero exactly when every constraint holds; a problem
+/// without constraints always reports zero. How two evaluations compare is
+/// decided by a [`Ranking`](crate::Ranking), not here.
+///
+/// ```
+/// use hpsoga::Evaluation;
+/// let e = Evaluation::new(3.0, 0.5);
+/// assert!(!e.is_feasible());
+/// assert_eq!(e.penalized(), 3.5);
+/// assert!(Evaluation::feasible(1.0).is_feasible());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Objective value (lower is better).
+    pub objective: f64,
+    /// Total constraint violation, `>= 0`, zero when feasible.
+    pub violation: f64,
+}
+
+impl Evaluation {
+    /// The worst possible evaluation: what a failed or non-finite
+    /// evaluation becomes inside an engine.
+    pub const WORST: Evaluation = Evaluation {
+        objective: f64::INFINITY,
+        violation: f64::INFINITY,
+    };
+
+    /// An evaluation with the given objective and violation.
+    pub fn new(objective: f64, violation: f64) -> Self {
+        Evaluation {
+            objective,
+            violation,
+        }
+    }
+
+    /// A feasible evaluation (violation zero).
+    pub fn feasible(objective: f64) -> Self {
+        Evaluation::new(objective, 0.0)
+    }
+
+    /// Whether every constraint holds (`violation == 0`).
+    pub fn is_feasible(&self) -> bool {
+        self.violation == 0.0
+    }
+
+    /// The penalised sum `objective + violation` (the paper's eq. 22 when
+    /// the problem has weighted its violations).
+    pub fn penalized(&self) -> f64 {
+        self.objective + self.violation
+    }
+
+    /// Whether this evaluation can take part in a ranking: a finite
+    /// objective and a finite, non-negative violation.
+    pub fn is_valid(&self) -> bool {
+        self.objective.is_finite() && self.violation.is_finite() && self.violation >= 0.0
+    }
+}
+
+/// Why one evaluation failed: a simulation blew up, a solver did not
+/// converge. The engine counts it and treats the point as infeasible with
+/// infinite violation; the run goes on.
+///
+/// ```
+/// use hpsoga::EvaluationFailure;
+/// let f = EvaluationFailure::new("simulation diverged at t = 3 s");
+/// assert_eq!(f.to_string(), "simulation diverged at t = 3 s");
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{reason}")]
+pub struct EvaluationFailure {
+    reason: String,
+}
+
+impl EvaluationFailure {
+    /// A failure with a human-readable reason.
+    pub fn new(reason: impl Into<String>) -> Self {
+        EvaluationFailure {
+            reason: reason.into(),
+        }
+    }
+
+    /// The reason given.
+    pub fn reason(&self) -> &str {
+        &self.reason
+    }
+}
+
+/// The outcome of evaluating one point.
+pub type EvaluationResult = std::result::Result<Evaluation, EvaluationFailure>;
+
+/// What is minimised.
+///
+/// A problem knows its box bounds and evaluates one point to an
+/// [`Evaluation`]. Engines hand it whole populations through
+/// [`evaluate_batch`](Problem::evaluate_batch), which by default loops over
+/// [`evaluate`](Problem::evaluate); override it to vectorise or to share
+/// work between points. Engines never pass a point outside
+/// [`bounds`](Problem::bounds), and they may call `evaluate_batch` from
+/// several threads at once on disjoint slices, hence the `Sync` bound.
+///
+/// ```
+/// use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
+///
+/// /// Minimise x0 + x1 subject to x0 * x1 >= 1.
+/// struct Hyperbola(Bounds);
+///
+/// impl Problem for Hyperbola {
+///     fn bounds(&self) -> &Bounds {
+///         &self.0
+///     }
+///     fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+///         let violation = (1.0 - x[0] * x[1]).max(0.0);
+///         Ok(Evaluation::new(x[0] + x[1], violation))
+///     }
+/// }
+///
+/// let p = Hyperbola(Bounds::uniform(2, 0.0, 4.0)?);
+/// assert_eq!(p.dimension(), 2);
+/// assert_eq!(p.evaluate(&[1.0, 1.0]), Ok(Evaluation::feasible(2.0)));
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait Problem: Sync {
+    /// The box every decision vector lies in.
+    fn bounds(&self) -> &Bounds;
+
+    /// Evaluates one point. `x.len() == self.dimension()` and `x` lies
+    /// inside [`bounds`](Problem::bounds).
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult;
+
+    /// Number of decision variables. Defaults to the bounds' dimension.
+    fn dimension(&self) -> usize {
+        self.bounds().dimension()
+    }
+
+    /// Evaluates `out.len()` points stored row after row in `points`
+    /// (`points.len() == out.len() * self.dimension()`).
+    ///
+    /// The default loops over [`evaluate`](Problem::evaluate). An override
+    /// must give each point the result `evaluate` would give it, whatever
+    /// the slice it arrives in: engines split populations into slices for
+    /// their threads, and determinism depends on it.
+    fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
+        let dim = self.dimension();
+        for (x, slot) in points.chunks_exact(dim).zip(out.iter_mut()) {
+            *slot = self.evaluate(x);
+        }
+    }
+}
+
+impl<P: Problem + ?Sized> Problem for &P {
+    fn bounds(&self) -> &Bounds {
+        (**self).bounds()
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        (**self).evaluate(x)
+    }
+    fn dimension(&self) -> usize {
+        (**self).dimension()
+    }
+    fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
+        (**self).evaluate_batch(points, out)
+    }
+}

@@ -1,0 +1,120 @@
+//! How two evaluations compare: one rule shared by every engine.
+
+use std::cmp::Ordering;
+
+use crate::problem::Evaluation;
+
+/// The rule that decides which of two [`Evaluation`]s is better.
+///
+/// Every engine honours it everywhere it compares: personal and global
+/// bests, selection, elitism and the reported best.
+///
+/// Invalid evaluations (a NaN or infinite objective, a NaN, infinite or
+/// negative violation) rank below every valid one and tie with each other,
+/// under both rules.
+///
+/// ```
+/// use hpsoga::{Evaluation, Ranking};
+/// use std::cmp::Ordering;
+///
+/// let feasible = Evaluation::feasible(10.0);
+/// let infeasible = Evaluation::new(1.0, 0.5);
+/// // The penalised sum prefers the lower sum, 1.5 < 10 ...
+/// assert_eq!(Ranking::Penalty.compare(&infeasible, &feasible), Ordering::Less);
+/// // ... Deb's rules prefer any feasible point.
+/// assert_eq!(Ranking::Feasibility.compare(&feasible, &infeasible), Ordering::Less);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Ranking {
+    /// Compare `objective + violation` (the paper's eq. 22, where the
+    /// problem has already weighted its violations).
+    #[default]
+    Penalty,
+    /// Deb's feasibility rules (Deb 2000): a feasible point beats an
+    /// infeasible one; two feasible points compare by objective; two
+    /// infeasible ones by violation.
+    Feasibility,
+}
+
+impl Ranking {
+    /// Total order on evaluations: `Less` means `a` is better than `b`.
+    pub fn compare(&self, a: &Evaluation, b: &Evaluation) -> Ordering {
+        match (a.is_valid(), b.is_valid()) {
+            (false, false) => return Ordering::Equal,
+            (true, false) => return Ordering::Less,
+            (false, true) => return Ordering::Greater,
+            (true, true) => {}
+        }
+        match self {
+            Ranking::Penalty => a.penalized().total_cmp(&b.penalized()),
+            Ranking::Feasibility => match (a.is_feasible(), b.is_feasible()) {
+                (true, true) => a.objective.total_cmp(&b.objective),
+                (true, false) => Ordering::Less,
+                (false, true) => Ordering::Greater,
+                (false, false) => a.violation.total_cmp(&b.violation),
+            },
+        }
+    }
+
+    /// Whether `a` is strictly better than `b`.
+    pub fn is_better(&self, a: &Evaluation, b: &Evaluation) -> bool {
+        self.compare(a, b) == Ordering::Less
+    }
+
+    /// Maps each evaluation to one number that orders the population as
+    /// [`compare`](Ranking::compare) does (lower is better), for operators
+    /// that need a scalar, such as roulette-wheel selection.
+    ///
+    /// Under [`Penalty`](Ranking::Penalty) it is the penalised sum. Under
+    /// [`Feasibility`](Ranking::Feasibility) it is Deb's (2000) fitness: the
+    /// objective for a feasible point, and for an infeasible one the worst
+    /// feasible objective of the population plus its violation, shifted so
+    /// that every infeasible point ranks below every feasible one. Invalid
+    /// evaluations map to `+inf`.
+    ///
+    /// ```
+    /// use hpsoga::{Evaluation, Ranking};
+    /// let pop = [Evaluation::feasible(2.0), Evaluation::new(0.0, 1.0), Evaluation::feasible(5.0)];
+    /// let mut out = [0.0; 3];
+    /// Ranking::Feasibility.scalarize(&pop, &mut out);
+    /// assert!(out[0] < out[2] && out[2] < out[1]);
+    /// ```
+    pub fn scalarize(&self, evaluations: &[Evaluation], out: &mut [f64]) {
+        match self {
+            Ranking::Penalty => {
+                for (e, s) in evaluations.iter().zip(out.iter_mut()) {
+                    *s = if e.is_valid() {
+                        e.penalized()
+                    } else {
+                        f64::INFINITY
+                    };
+                }
+            }
+            Ranking::Feasibility => {
+                let worst_feasible = evaluations
+                    .iter()
+                    .filter(|e| e.is_valid() && e.is_feasible())
+                    .map(|e| e.objective)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                // With no feasible point, infeasible ones rank by violation alone.
+                let base = if worst_feasible.is_finite() {
+                    worst_feasible
+                } else {
+                    0.0
+                };
+                for (e, s) in evaluations.iter().zip(out.iter_mut()) {
+                    *s = if !e.is_valid() {
+                        f64::INFINITY
+                    } else if e.is_feasible() {
+                        e.objective
+                    } else {
+                        // The smallest violation still lands strictly above
+                        // `base`, so the order is kept even when it is tiny.
+                        let v = base + e.violation;
+                        if v > base { v } else { base.next_up() }
+                    };
+                }
+            }
+        }
+    }
+}

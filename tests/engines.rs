@@ -1,0 +1,475 @@
+//! Behaviour every engine must have, checked on each of them.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use hpsoga::testfns::{Rastrigin, Sphere};
+use hpsoga::{
+    Bounds, Control, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, Hpsoga, Inertia,
+    Optimizer, Problem, Progress, Pso, Ranking, Report, StopReason, Termination,
+};
+
+/// Every engine, in its default settings and in the paper's where it has
+/// them (at a population a test can afford).
+type Engine = Box<dyn Optimizer + Sync>;
+
+fn engines(ranking: Ranking) -> Vec<Engine> {
+    vec![
+        Box::new(Pso::new().ranking(ranking)),
+        Box::new(Ga::new().ranking(ranking)),
+        Box::new(Hpsoga::new().ranking(ranking)),
+        Box::new(Hpsoga::paper().population(40).ranking(ranking)),
+        Box::new(
+            Pso::new()
+                .inertia(Inertia::ConstrictionAsInertia)
+                .c1(2.01)
+                .c2(2.01)
+                .ranking(ranking),
+        ),
+    ]
+}
+
+/// Wraps a problem, counting evaluations and any point outside the bounds.
+struct Guarded<P> {
+    inner: P,
+    calls: AtomicU64,
+    outside: AtomicU64,
+}
+
+impl<P: Problem> Guarded<P> {
+    fn new(inner: P) -> Self {
+        Guarded {
+            inner,
+            calls: AtomicU64::new(0),
+            outside: AtomicU64::new(0),
+        }
+    }
+}
+
+impl<P: Problem> Problem for Guarded<P> {
+    fn bounds(&self) -> &Bounds {
+        self.inner.bounds()
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        if !self.inner.bounds().contains(x) {
+            self.outside.fetch_add(1, Ordering::Relaxed);
+        }
+        self.inner.evaluate(x)
+    }
+}
+
+/// A sphere whose optimum lies on its bounds' corner, to make the engines
+/// push against the walls.
+struct Corner(Bounds);
+
+impl Problem for Corner {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        Ok(Evaluation::feasible(
+            x.iter().map(|v| (v - 3.0) * (v - 3.0)).sum(),
+        ))
+    }
+}
+
+#[test]
+fn no_point_outside_the_bounds_is_ever_evaluated() {
+    for ranking in [Ranking::Penalty, Ranking::Feasibility] {
+        for engine in engines(ranking) {
+            let p = Guarded::new(Corner(Bounds::uniform(8, -1.0, 1.0).unwrap()));
+            let r = engine
+                .minimize(&p, &Termination::new().max_evaluations(8_000), 5)
+                .unwrap();
+            assert_eq!(p.outside.load(Ordering::Relaxed), 0, "{}", engine.name());
+            assert_eq!(p.calls.load(Ordering::Relaxed), r.evaluations);
+            // The corner (1, ..., 1) is the optimum; the engines reach the wall.
+            assert!(r.best.objective < 8.0 * 4.0 + 1.0, "{}", engine.name());
+        }
+    }
+}
+
+#[test]
+fn max_evaluations_is_never_exceeded_even_by_the_last_batch() {
+    for engine in engines(Ranking::Penalty) {
+        for budget in [1, 39, 41, 1_001] {
+            let p = Guarded::new(Sphere::new(3).unwrap());
+            let r = engine
+                .minimize(&p, &Termination::new().max_evaluations(budget), 1)
+                .unwrap();
+            let calls = p.calls.load(Ordering::Relaxed);
+            assert_eq!(calls, r.evaluations);
+            assert_eq!(calls, budget, "{} with budget {budget}", engine.name());
+            assert_eq!(r.stop_reason, StopReason::MaxEvaluations);
+        }
+    }
+}
+
+#[test]
+fn the_best_never_gets_worse() {
+    for ranking in [Ranking::Penalty, Ranking::Feasibility] {
+        for engine in engines(ranking) {
+            let p = ConstrainedSphere::new(6);
+            let r = engine
+                .minimize(&p, &Termination::new().max_iterations(150), 9)
+                .unwrap();
+            assert_eq!(r.history.len(), r.iterations + 1);
+            for w in r.history.windows(2) {
+                assert!(
+                    ranking.compare(&w[1], &w[0]).is_le(),
+                    "{}: {:?} after {:?}",
+                    engine.name(),
+                    w[1],
+                    w[0]
+                );
+            }
+            if ranking == Ranking::Penalty {
+                let v: Vec<f64> = r.best_values().collect();
+                assert!(v.windows(2).all(|w| w[1] <= w[0]));
+            }
+            assert_eq!(*r.history.last().unwrap(), r.best);
+        }
+    }
+}
+
+fn run_on_threads(engine: &(dyn Optimizer + Sync), threads: usize) -> Report {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        engine
+            .minimize(
+                &Rastrigin::new(12).unwrap(),
+                &Termination::new().max_evaluations(6_123),
+                77,
+            )
+            .unwrap()
+    })
+}
+
+#[test]
+fn same_seed_same_report_on_one_thread_and_on_two() {
+    for engine in engines(Ranking::Feasibility) {
+        let one = run_on_threads(engine.as_ref(), 1);
+        let two = run_on_threads(engine.as_ref(), 2);
+        assert!(one.same_outcome(&two), "{}", engine.name());
+        let again = run_on_threads(engine.as_ref(), 2);
+        assert!(two.same_outcome(&again), "{}", engine.name());
+    }
+}
+
+#[test]
+fn different_seeds_give_different_runs() {
+    let t = Termination::new().max_iterations(5);
+    let a = Pso::new()
+        .minimize(&Sphere::new(4).unwrap(), &t, 1)
+        .unwrap();
+    let b = Pso::new()
+        .minimize(&Sphere::new(4).unwrap(), &t, 2)
+        .unwrap();
+    assert_ne!(a.best_point, b.best_point);
+}
+
+#[test]
+fn sphere_10d_below_1e_6_within_50_000_evaluations() {
+    let engines: Vec<Box<dyn Optimizer>> = vec![
+        Box::new(Pso::new()),
+        Box::new(Ga::new()),
+        Box::new(Hpsoga::new()),
+    ];
+    for engine in engines {
+        for seed in 0..3 {
+            let r = engine
+                .minimize(
+                    &Sphere::new(10).unwrap(),
+                    &Termination::new().max_evaluations(50_000),
+                    seed,
+                )
+                .unwrap();
+            assert!(r.evaluations <= 50_000);
+            assert!(
+                r.best.objective < 1e-6,
+                "{} seed {seed}: {}",
+                engine.name(),
+                r.best.objective
+            );
+        }
+    }
+}
+
+/// Minimise sum x_i^2 subject to sum x_i >= 1 in [-2, 2]^n: the optimum is
+/// on the constraint, at x_i = 1 / n, with value 1 / n.
+struct ConstrainedSphere(Bounds);
+
+impl ConstrainedSphere {
+    fn new(n: usize) -> Self {
+        ConstrainedSphere(Bounds::uniform(n, -2.0, 2.0).unwrap())
+    }
+}
+
+impl Problem for ConstrainedSphere {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        let f = x.iter().map(|v| v * v).sum();
+        let g = 1.0 - x.iter().sum::<f64>();
+        Ok(Evaluation::new(f, g.max(0.0)))
+    }
+}
+
+#[test]
+fn constrained_optimum_on_the_constraint_under_feasibility_rules() {
+    let n = 5;
+    let engines: Vec<Box<dyn Optimizer>> = vec![
+        Box::new(Pso::new().ranking(Ranking::Feasibility)),
+        Box::new(Ga::new().ranking(Ranking::Feasibility)),
+        Box::new(Hpsoga::new().ranking(Ranking::Feasibility)),
+    ];
+    for engine in engines {
+        let r = engine
+            .minimize(
+                &ConstrainedSphere::new(n),
+                &Termination::new().max_evaluations(40_000),
+                3,
+            )
+            .unwrap();
+        assert!(r.best.is_feasible(), "{}: {:?}", engine.name(), r.best);
+        let optimum = 1.0 / n as f64;
+        assert!(
+            (r.best.objective - optimum).abs() < 1e-3,
+            "{}: {} against {optimum}",
+            engine.name(),
+            r.best.objective
+        );
+        for &xi in &r.best_point {
+            assert!((xi - optimum).abs() < 0.03, "{}: {xi}", engine.name());
+        }
+    }
+}
+
+/// NaN above the plane x0 > 0.5, a failure below x0 < -0.5, a sphere in
+/// between.
+struct Treacherous(Bounds);
+
+impl Problem for Treacherous {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        if x[0] > 0.5 {
+            Ok(Evaluation::feasible(f64::NAN))
+        } else if x[0] < -0.5 {
+            Err(EvaluationFailure::new("blew up"))
+        } else if x[1] > 0.9 {
+            Ok(Evaluation::feasible(f64::NEG_INFINITY))
+        } else {
+            Ok(Evaluation::feasible(x.iter().map(|v| v * v).sum()))
+        }
+    }
+}
+
+#[test]
+fn nan_failed_and_infinite_evaluations_are_counted_and_never_best() {
+    for ranking in [Ranking::Penalty, Ranking::Feasibility] {
+        for engine in engines(ranking) {
+            let p = Treacherous(Bounds::uniform(3, -1.0, 1.0).unwrap());
+            let r = engine
+                .minimize(&p, &Termination::new().max_evaluations(4_000), 2)
+                .unwrap();
+            assert!(r.invalid_evaluations > 0, "{}", engine.name());
+            assert!(r.best.is_valid(), "{}: {:?}", engine.name(), r.best);
+            assert!(r.best_point[0].abs() <= 0.5 && r.best_point[1] <= 0.9);
+            assert!(r.history.iter().all(|e| e.is_valid()));
+        }
+    }
+}
+
+#[test]
+fn an_all_failing_problem_ends_normally_with_every_evaluation_counted() {
+    struct Broken(Bounds);
+    impl Problem for Broken {
+        fn bounds(&self) -> &Bounds {
+            &self.0
+        }
+        fn evaluate(&self, _: &[f64]) -> EvaluationResult {
+            Err(EvaluationFailure::new("always"))
+        }
+    }
+    for engine in engines(Ranking::Penalty) {
+        let r = engine
+            .minimize(
+                &Broken(Bounds::uniform(2, 0.0, 1.0).unwrap()),
+                &Termination::new().max_iterations(3),
+                0,
+            )
+            .unwrap();
+        assert_eq!(r.invalid_evaluations, r.evaluations);
+        assert_eq!(r.best, Evaluation::WORST);
+        assert_eq!(r.best_point.len(), 2);
+    }
+}
+
+#[test]
+fn each_termination_rule_ends_the_run_and_is_reported() {
+    let sphere = Sphere::new(4).unwrap();
+    for engine in engines(Ranking::Penalty) {
+        let r = engine
+            .minimize(&sphere, &Termination::new().max_iterations(7), 0)
+            .unwrap();
+        assert_eq!(
+            (r.iterations, r.stop_reason),
+            (7, StopReason::MaxIterations)
+        );
+
+        let r = engine
+            .minimize(
+                &sphere,
+                &Termination::new().target(1e-2).max_iterations(10_000),
+                0,
+            )
+            .unwrap();
+        assert_eq!(
+            r.stop_reason,
+            StopReason::TargetReached,
+            "{}",
+            engine.name()
+        );
+        assert!(r.best.objective <= 1e-2);
+        // The run stopped the first time the target was met.
+        let before = &r.history[..r.history.len() - 1];
+        assert!(before.iter().all(|e| e.objective > 1e-2));
+
+        // A constant function never improves after the first population.
+        struct Flat(Bounds);
+        impl Problem for Flat {
+            fn bounds(&self) -> &Bounds {
+                &self.0
+            }
+            fn evaluate(&self, _: &[f64]) -> EvaluationResult {
+                Ok(Evaluation::feasible(1.0))
+            }
+        }
+        let flat = Flat(Bounds::uniform(2, 0.0, 1.0).unwrap());
+        let r = engine
+            .minimize(
+                &flat,
+                &Termination::new().stall_iterations(4).max_iterations(1_000),
+                0,
+            )
+            .unwrap();
+        assert_eq!((r.iterations, r.stop_reason), (4, StopReason::Stalled));
+
+        let mut seen = Vec::new();
+        let mut observer = |p: &Progress| {
+            seen.push((p.iteration, p.evaluations));
+            if p.iteration == 3 {
+                Control::Stop
+            } else {
+                Control::Continue
+            }
+        };
+        let r = engine
+            .minimize_observed(
+                &sphere,
+                &Termination::new().max_iterations(100),
+                0,
+                &mut observer,
+            )
+            .unwrap();
+        assert_eq!((r.iterations, r.stop_reason), (3, StopReason::ObserverStop));
+        assert_eq!(seen.len(), 4);
+        assert!(
+            seen.windows(2)
+                .all(|w| w[1].0 == w[0].0 + 1 && w[1].1 > w[0].1)
+        );
+    }
+}
+
+#[test]
+fn bad_settings_are_refused_before_any_evaluation() {
+    let p = Guarded::new(Sphere::new(2).unwrap());
+    let t = Termination::new().max_iterations(10);
+    let check = |r: Result<Report, Error>, name: &str| {
+        let e = r.unwrap_err();
+        assert!(e.to_string().contains(name), "{e} should name {name}");
+    };
+    check(Pso::new().population(1).minimize(&p, &t, 0), "population");
+    check(Ga::new().population(0).minimize(&p, &t, 0), "population");
+    check(
+        Hpsoga::new().population(1).minimize(&p, &t, 0),
+        "population",
+    );
+    check(Pso::new().c1(-1.0).minimize(&p, &t, 0), "c1");
+    check(Hpsoga::new().c2(f64::NAN).minimize(&p, &t, 0), "c2");
+    check(
+        Pso::new()
+            .c1(2.0)
+            .c2(2.0)
+            .inertia(Inertia::Constriction)
+            .minimize(&p, &t, 0),
+        "c1 + c2",
+    );
+    check(
+        Hpsoga::new()
+            .c1(1.0)
+            .c2(1.0)
+            .inertia(Inertia::ConstrictionAsInertia)
+            .minimize(&p, &t, 0),
+        "c1 + c2",
+    );
+    check(
+        Hpsoga::new().hybrid_probability(1.5).minimize(&p, &t, 0),
+        "hybrid_probability",
+    );
+    check(
+        Ga::new().crossover_probability(-0.1).minimize(&p, &t, 0),
+        "crossover_probability",
+    );
+    check(
+        Hpsoga::new()
+            .mutation_probability(f64::NAN)
+            .minimize(&p, &t, 0),
+        "mutation_probability",
+    );
+    check(Ga::new().elites(40).minimize(&p, &t, 0), "elites");
+    check(
+        Pso::new().velocity_clamp(0.0).minimize(&p, &t, 0),
+        "velocity_clamp",
+    );
+    check(Pso::new().minimize(&p, &Termination::new(), 0), "no limit");
+    check(
+        Pso::new()
+            .inertia(Inertia::LinearDecreasing {
+                start: 0.9,
+                end: 0.4,
+            })
+            .minimize(&p, &Termination::new().stall_iterations(3), 0),
+        "max_iterations",
+    );
+    check(
+        Ga::new().minimize(&p, &Termination::new().max_evaluations(0), 0),
+        "max_evaluations",
+    );
+    check(
+        Ga::new().minimize(&p, &Termination::new().target(f64::NAN), 0),
+        "target",
+    );
+    assert_eq!(p.calls.load(Ordering::Relaxed), 0);
+
+    assert_eq!(Bounds::uniform(0, 0.0, 1.0), Err(Error::ZeroDimension));
+    assert!(matches!(
+        Bounds::new(vec![0.0, 2.0], vec![1.0, 2.0]),
+        Err(Error::EmptyInterval { index: 1, .. })
+    ));
+    assert!(matches!(
+        Bounds::new(vec![0.0], vec![f64::INFINITY]),
+        Err(Error::NonFiniteBound { index: 0, .. })
+    ));
+    assert!(matches!(
+        Bounds::new(vec![0.0], vec![1.0, 2.0]),
+        Err(Error::BoundsLength { lower: 1, upper: 2 })
+    ));
+    assert_eq!(Sphere::new(0), Err(Error::ZeroDimension));
+}

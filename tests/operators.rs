@@ -1,0 +1,261 @@
+//! Property tests of the operators and the ranking.
+
+use hpsoga::operators::{
+    AccelerationMutation, FitnessTransform, Repair, arithmetic_crossover, blend_crossover,
+    roulette_pick, roulette_weights,
+};
+use hpsoga::{Evaluation, Ranking};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+
+/// A box and two points inside it.
+fn box_and_two_points() -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    (1usize..12).prop_flat_map(|n| {
+        prop::collection::vec((-1e6f64..1e6, 1e-9f64..1e6), n).prop_flat_map(move |lw| {
+            let lo: Vec<f64> = lw.iter().map(|p| p.0).collect();
+            let hi: Vec<f64> = lw.iter().map(|p| p.0 + p.1).collect();
+            let point = |lo: Vec<f64>, hi: Vec<f64>| {
+                prop::collection::vec(0.0f64..=1.0, lo.len()).prop_map(move |u| {
+                    u.iter()
+                        .zip(lo.iter().zip(&hi))
+                        .map(|(t, (l, h))| (l + t * (h - l)).clamp(*l, *h))
+                        .collect::<Vec<f64>>()
+                })
+            };
+            (
+                Just(lo.clone()),
+                Just(hi.clone()),
+                point(lo.clone(), hi.clone()),
+                point(lo, hi),
+            )
+        })
+    })
+}
+
+fn inside(x: &[f64], lo: &[f64], hi: &[f64]) -> bool {
+    x.iter()
+        .zip(lo.iter().zip(hi))
+        .all(|(v, (l, h))| l <= v && v <= h)
+}
+
+fn any_eval() -> impl Strategy<Value = Evaluation> {
+    let value = prop_oneof![
+        8 => -1e6f64..1e6,
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+    ];
+    let violation = prop_oneof![
+        4 => Just(0.0),
+        4 => 0.0f64..1e3,
+        1 => Just(f64::NAN),
+        1 => Just(-1.0),
+    ];
+    (value, violation).prop_map(|(o, v)| Evaluation::new(o, v))
+}
+
+proptest! {
+    #[test]
+    fn arithmetic_children_lie_between_their_parents((lo, hi, a, b) in box_and_two_points(), w in 0.0f64..=1.0) {
+        let (mut c1, mut c2) = (vec![0.0; a.len()], vec![0.0; a.len()]);
+        arithmetic_crossover(&a, &b, w, &mut c1, &mut c2);
+        for j in 0..a.len() {
+            let (l, h) = (a[j].min(b[j]), a[j].max(b[j]));
+            prop_assert!(l <= c1[j] && c1[j] <= h, "c1[{}] = {} outside [{}, {}]", j, c1[j], l, h);
+            prop_assert!(l <= c2[j] && c2[j] <= h);
+        }
+        prop_assert!(inside(&c1, &lo, &hi) && inside(&c2, &lo, &hi));
+    }
+
+    #[test]
+    fn arithmetic_crossover_at_the_ends_copies_the_parents((_lo, _hi, a, b) in box_and_two_points()) {
+        let (mut c1, mut c2) = (vec![0.0; a.len()], vec![0.0; a.len()]);
+        arithmetic_crossover(&a, &b, 1.0, &mut c1, &mut c2);
+        prop_assert_eq!(&c1, &a);
+        prop_assert_eq!(&c2, &b);
+    }
+
+    #[test]
+    fn blend_children_after_repair_are_inside_the_bounds(
+        (lo, hi, a, b) in box_and_two_points(),
+        alpha in 0.0f64..2.0,
+        seed in any::<u64>(),
+        reflect in any::<bool>(),
+    ) {
+        let n = a.len();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let u: Vec<f64> = (0..2 * n).map(|_| rng.random::<f64>()).collect();
+        let (mut c1, mut c2) = (vec![0.0; n], vec![0.0; n]);
+        blend_crossover(&a, &b, alpha, &u, &mut c1, &mut c2);
+        for j in 0..n {
+            let d = (a[j] - b[j]).abs();
+            let (l, h) = (a[j].min(b[j]) - alpha * d, a[j].max(b[j]) + alpha * d);
+            prop_assert!(l - 1e-9 * d.max(1.0) <= c1[j] && c1[j] <= h + 1e-9 * d.max(1.0));
+        }
+        let repair = if reflect { Repair::Reflect } else { Repair::Clamp };
+        repair.apply_all(&mut c1, &lo, &hi);
+        repair.apply_all(&mut c2, &lo, &hi);
+        prop_assert!(inside(&c1, &lo, &hi) && inside(&c2, &lo, &hi));
+    }
+
+    #[test]
+    fn mutation_then_repair_stays_inside_the_bounds(
+        (lo, hi, x, best) in box_and_two_points(),
+        memory_scale in 0.0f64..1e7,
+        rho in 0.0f64..2.0,
+        beta in 0.0f64..2.0,
+        seed in any::<u64>(),
+        reflect in any::<bool>(),
+    ) {
+        let n = x.len();
+        let m = AccelerationMutation::new(rho, beta).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let memory: Vec<f64> = (0..n).map(|_| memory_scale * (2.0 * rng.random::<f64>() - 1.0)).collect();
+        let mut y = x.clone();
+        let mut delta = vec![0.0; n];
+        m.mutate(&mut y, &best, &memory, &mut delta, &mut rng);
+        // Eq. (27) exactly, before repair.
+        for j in 0..n {
+            let expected = x[j] + beta * delta[j] + rho * memory[j];
+            prop_assert!((y[j] - expected).abs() <= 1e-9 * expected.abs().max(1.0));
+            // The random move points from x to the best.
+            prop_assert!(delta[j] * (best[j] - x[j]) >= 0.0);
+        }
+        let repair = if reflect { Repair::Reflect } else { Repair::Clamp };
+        repair.apply_all(&mut y, &lo, &hi);
+        prop_assert!(inside(&y, &lo, &hi));
+    }
+
+    #[test]
+    fn memory_update_follows_eq_28(s in prop::collection::vec(-10.0f64..10.0, 1..8), d in -10.0f64..10.0, improved in any::<bool>()) {
+        let m = AccelerationMutation::section_v();
+        let delta = vec![d; s.len()];
+        let mut mem = s.clone();
+        m.update_memory(&mut mem, &delta, improved);
+        for (new, old) in mem.iter().zip(&s) {
+            let acc = if improved { 1.0 } else { 0.0 };
+            prop_assert!((new - (m.beta() * acc * d + m.rho() * old)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn repair_always_lands_inside(x in prop_oneof![any::<f64>(), -1e12f64..1e12], lo in -1e6f64..1e6, w in 1e-6f64..1e6) {
+        let hi = lo + w;
+        for r in [Repair::Clamp, Repair::Reflect] {
+            let y = r.apply(x, lo, hi);
+            prop_assert!(lo <= y && y <= hi, "{:?}: {} -> {}", r, x, y);
+            if lo <= x && x <= hi {
+                prop_assert_eq!(y, x);
+            }
+        }
+    }
+
+    #[test]
+    fn roulette_never_picks_a_zero_weight(weights in prop::collection::vec(prop_oneof![Just(0.0), 0.0f64..10.0], 1..20), u in 0.0f64..1.0) {
+        let i = roulette_pick(&weights, u);
+        prop_assert!(i < weights.len());
+        if weights.iter().any(|&w| w > 0.0) {
+            prop_assert!(weights[i] > 0.0);
+        }
+    }
+
+    #[test]
+    fn roulette_weights_are_zero_for_non_finite_values_and_order_preserving(
+        values in prop::collection::vec(prop_oneof![4 => -1e3f64..1e3, 1 => Just(f64::NAN), 1 => Just(f64::INFINITY)], 1..20),
+    ) {
+        for t in [FitnessTransform::Reciprocal, FitnessTransform::WorstMinus, FitnessTransform::Rank] {
+            let mut w = vec![0.0; values.len()];
+            roulette_weights(&values, t, &mut w);
+            for (v, wi) in values.iter().zip(&w) {
+                prop_assert!(wi.is_finite() && *wi >= 0.0);
+                if !v.is_finite() {
+                    prop_assert_eq!(*wi, 0.0);
+                }
+            }
+            // A better (lower) finite value never gets a smaller weight.
+            for i in 0..values.len() {
+                for j in 0..values.len() {
+                    if values[i].is_finite() && values[j].is_finite() && values[i] < values[j] {
+                        prop_assert!(w[i] >= w[j], "{:?}: {} -> {}, {} -> {}", t, values[i], w[i], values[j], w[j]);
+                    }
+                }
+            }
+            // While a finite value exists, a pick never lands on a non-finite one.
+            if values.iter().any(|v| v.is_finite()) && w.iter().any(|&x| x > 0.0) {
+                for k in 0..50 {
+                    let i = roulette_pick(&w, k as f64 / 50.0);
+                    prop_assert!(values[i].is_finite());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_valid_evaluation_beats_an_invalid_one_under_both_rules(a in any_eval(), b in any_eval()) {
+        for r in [Ranking::Penalty, Ranking::Feasibility] {
+            if a.is_valid() && !b.is_valid() {
+                prop_assert!(r.is_better(&a, &b));
+            }
+            // compare is antisymmetric.
+            prop_assert_eq!(r.compare(&a, &b), r.compare(&b, &a).reverse());
+        }
+    }
+
+    #[test]
+    fn under_feasibility_rules_a_feasible_point_beats_every_infeasible_one(
+        f in -1e9f64..1e9,
+        o in -1e9f64..1e9,
+        v in 1e-300f64..1e9,
+    ) {
+        let feasible = Evaluation::feasible(f);
+        let infeasible = Evaluation::new(o, v);
+        prop_assert!(Ranking::Feasibility.is_better(&feasible, &infeasible));
+    }
+
+    #[test]
+    fn scalarize_orders_a_population_as_compare_does(pop in prop::collection::vec(any_eval(), 1..20)) {
+        for r in [Ranking::Penalty, Ranking::Feasibility] {
+            let mut s = vec![0.0; pop.len()];
+            r.scalarize(&pop, &mut s);
+            for i in 0..pop.len() {
+                for j in 0..pop.len() {
+                    if r.is_better(&pop[i], &pop[j]) {
+                        prop_assert!(s[i] <= s[j], "{:?}: {:?} -> {}, {:?} -> {}", r, pop[i], s[i], pop[j], s[j]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The roulette wheel's frequencies follow its weights: 200,000 picks from
+/// weights (1, 2, 3, 4, 0) land on each index with probability w / 10. The
+/// standard error of each frequency is at most sqrt(0.25 / 200,000) =
+/// 0.0011, so a tolerance of 0.006 is over five standard errors.
+#[test]
+fn roulette_frequencies_follow_the_weights() {
+    let weights = [1.0, 2.0, 3.0, 4.0, 0.0];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12345);
+    let n = 200_000;
+    let mut counts = [0usize; 5];
+    for _ in 0..n {
+        counts[roulette_pick(&weights, rng.random::<f64>())] += 1;
+    }
+    assert_eq!(counts[4], 0);
+    for (c, w) in counts.iter().zip(weights) {
+        let freq = *c as f64 / n as f64;
+        assert!((freq - w / 10.0).abs() < 0.006, "{counts:?}");
+    }
+}
+
+/// The paper's reciprocal fitness is exactly 1 / J on a positive population.
+#[test]
+fn reciprocal_fitness_is_the_papers_on_positive_values() {
+    let values = [0.5, 2.0, 8.0];
+    let mut w = [0.0; 3];
+    roulette_weights(&values, FitnessTransform::Reciprocal, &mut w);
+    assert_eq!(w, [2.0, 0.5, 0.125]);
+    // And defined, still favouring the best, when values reach zero or below.
+    roulette_weights(&[-4.0, 0.0, 4.0], FitnessTransform::Reciprocal, &mut w);
+    assert_eq!(w, [0.25, 1.0 / 8.0, 1.0 / 12.0]);
+}
