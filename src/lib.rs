@@ -51,7 +51,7 @@ mod problem;
 mod ranking;
 pub mod testfns;
 
-pub use engines::{Ga, Hpsoga, Inertia, Pso, VelocityAfterGa};
+pub use engines::{Ga, Hpsoga, Inertia, Parallelism, Pso, VelocityAfterGa};
 pub use error::{Error, Result};
 pub use optimizer::{
     Control, NoObserver, Observer, Optimizer, Progress, Report, StopReason, Termination,

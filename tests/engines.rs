@@ -5,25 +5,34 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
     Bounds, Control, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, Hpsoga, Inertia,
-    Optimizer, Problem, Progress, Pso, Ranking, Report, StopReason, Termination,
+    Optimizer, Parallelism, Problem, Progress, Pso, Ranking, Report, StopReason, Termination,
 };
 
 /// Every engine, in its default settings and in the paper's where it has
 /// them (at a population a test can afford).
 type Engine = Box<dyn Optimizer + Sync>;
 
+/// (Evaluation is forced onto the thread pool, so that the thread-count
+/// tests exercise it even on problems this cheap.)
 fn engines(ranking: Ranking) -> Vec<Engine> {
+    let threads = Parallelism::Parallel;
     vec![
-        Box::new(Pso::new().ranking(ranking)),
-        Box::new(Ga::new().ranking(ranking)),
-        Box::new(Hpsoga::new().ranking(ranking)),
-        Box::new(Hpsoga::paper().population(40).ranking(ranking)),
+        Box::new(Pso::new().ranking(ranking).parallelism(threads)),
+        Box::new(Ga::new().ranking(ranking).parallelism(threads)),
+        Box::new(Hpsoga::new().ranking(ranking).parallelism(threads)),
+        Box::new(
+            Hpsoga::paper()
+                .population(40)
+                .ranking(ranking)
+                .parallelism(threads),
+        ),
         Box::new(
             Pso::new()
                 .inertia(Inertia::ConstrictionAsInertia)
                 .c1(2.01)
                 .c2(2.01)
-                .ranking(ranking),
+                .ranking(ranking)
+                .parallelism(Parallelism::Auto),
         ),
     ]
 }
@@ -472,4 +481,41 @@ fn bad_settings_are_refused_before_any_evaluation() {
         Err(Error::BoundsLength { lower: 1, upper: 2 })
     ));
     assert_eq!(Sphere::new(0), Err(Error::ZeroDimension));
+}
+
+/// The hybrid is exactly its halves at the ends of its hybrid probability:
+/// with P = 1 it is the particle swarm, with P = 0 the genetic algorithm
+/// without elites, bit for bit, for the same seed and settings.
+#[test]
+fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
+    let p = Rastrigin::new(6).unwrap();
+    let t = Termination::new().max_iterations(60);
+    for ranking in [Ranking::Penalty, Ranking::Feasibility] {
+        let pso = Pso::new().ranking(ranking).minimize(&p, &t, 4).unwrap();
+        let hybrid = Hpsoga::new()
+            .ranking(ranking)
+            .hybrid_probability(1.0)
+            .minimize(&p, &t, 4)
+            .unwrap();
+        assert!(pso.same_outcome(&hybrid));
+
+        let selection = hpsoga::operators::Selection::paper();
+        let ga = Ga::new()
+            .ranking(ranking)
+            .elites(0)
+            .selection(selection)
+            .crossover(hpsoga::operators::Crossover::Arithmetic)
+            .mutation_probability(0.3)
+            .minimize(&p, &t, 4)
+            .unwrap();
+        let hybrid = Hpsoga::new()
+            .ranking(ranking)
+            .hybrid_probability(0.0)
+            .selection(selection)
+            .mutation(hpsoga::operators::AccelerationMutation::section_vi())
+            .mutation_probability(0.3)
+            .minimize(&p, &t, 4)
+            .unwrap();
+        assert!(ga.same_outcome(&hybrid));
+    }
 }

@@ -83,7 +83,7 @@ proptest! {
         reflect in any::<bool>(),
     ) {
         let n = a.len();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
         let u: Vec<f64> = (0..2 * n).map(|_| rng.random::<f64>()).collect();
         let (mut c1, mut c2) = (vec![0.0; n], vec![0.0; n]);
         blend_crossover(&a, &b, alpha, &u, &mut c1, &mut c2);
@@ -109,7 +109,7 @@ proptest! {
     ) {
         let n = x.len();
         let m = AccelerationMutation::new(rho, beta).unwrap();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
         let memory: Vec<f64> = (0..n).map(|_| memory_scale * (2.0 * rng.random::<f64>() - 1.0)).collect();
         let mut y = x.clone();
         let mut delta = vec![0.0; n];
@@ -235,7 +235,7 @@ proptest! {
 #[test]
 fn roulette_frequencies_follow_the_weights() {
     let weights = [1.0, 2.0, 3.0, 4.0, 0.0];
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12345);
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(12345);
     let n = 200_000;
     let mut counts = [0usize; 5];
     for _ in 0..n {

@@ -14,12 +14,19 @@ use crate::optimizer::{Control, Observer, Progress, Report, StopReason, Terminat
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 
+use super::Parallelism;
+
+/// Under [`Parallelism::Auto`], batches that take less than this on one
+/// thread stay on one thread: waking rayon's workers and joining them costs
+/// tens of microseconds a batch on this kind of machine.
+const AUTO_PARALLEL_BATCH_TIME: std::time::Duration = std::time::Duration::from_micros(500);
+
 pub(crate) struct Driver<'a> {
     problem: &'a dyn Problem,
     ranking: Ranking,
     termination: Termination,
     observer: &'a mut dyn Observer,
-    parallel: bool,
+    use_threads: Option<bool>,
     dim: usize,
     evaluations: u64,
     invalid: u64,
@@ -39,7 +46,7 @@ impl<'a> Driver<'a> {
         ranking: Ranking,
         termination: &Termination,
         observer: &'a mut dyn Observer,
-        parallel: bool,
+        parallelism: Parallelism,
     ) -> Result<Self> {
         termination.validate()?;
         if termination.evaluation_limit() == Some(0) {
@@ -65,7 +72,11 @@ impl<'a> Driver<'a> {
             ranking,
             termination: *termination,
             observer,
-            parallel,
+            use_threads: match parallelism {
+                Parallelism::Serial => Some(false),
+                Parallelism::Parallel => Some(true),
+                Parallelism::Auto => None,
+            },
             dim,
             evaluations: 0,
             invalid: 0,
@@ -121,7 +132,18 @@ impl<'a> Driver<'a> {
         let points = &points[..n * self.dim];
         self.results.clear();
         self.results.resize(n, Ok(Evaluation::WORST));
-        evaluate_rows(self.problem, points, &mut self.results, self.parallel);
+        match self.use_threads {
+            Some(threads) => evaluate_rows(self.problem, points, &mut self.results, threads),
+            None => {
+                // Auto: time the first batch on this thread, then spread
+                // later batches over threads only if one batch costs well
+                // above what spreading it does. Either way each point gets
+                // the same result, so the choice cannot change the run.
+                let start = Instant::now();
+                evaluate_rows(self.problem, points, &mut self.results, false);
+                self.use_threads = Some(start.elapsed() >= AUTO_PARALLEL_BATCH_TIME);
+            }
+        }
         self.evaluations += n as u64;
 
         for (i, (result, slot)) in self.results.iter().zip(out.iter_mut()).enumerate() {

@@ -6,7 +6,7 @@ use crate::ranking::Ranking;
 
 use super::driver::Driver;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::{check_population, rng_from_seed, uniform_points};
+use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// A real-coded genetic algorithm, the paper's Section V, step 5.
 ///
@@ -17,7 +17,7 @@ use super::{check_population, rng_from_seed, uniform_points};
 /// mutation (eqs. 27-28) towards the best individual with probability Pm
 /// per child.
 ///
-/// Defaults: 40 individuals, 1 elite, binary tournament, BLX-0.5 crossover
+/// Defaults: 40 individuals, 2 elites, binary tournament, BLX-0.6 crossover
 /// with Pr = 0.9, Pm = 0.2 with [`AccelerationMutation::section_vi`],
 /// [`Repair::Clamp`], [`Ranking::Penalty`]. The paper's own operators
 /// ([`Ga::paper`]: roulette, arithmetic crossover, Pm = 0.05) only ever
@@ -39,22 +39,22 @@ pub struct Ga {
     elites: usize,
     genetic: GeneticStep,
     ranking: Ranking,
-    parallel: bool,
+    parallelism: Parallelism,
 }
 
 impl Default for Ga {
     fn default() -> Self {
         Ga {
             population: 40,
-            elites: 1,
+            elites: 2,
             genetic: GeneticStep {
-                crossover: Crossover::Blend { alpha: 0.5 },
+                crossover: Crossover::Blend { alpha: 0.6 },
                 mutation_probability: 0.2,
                 mutation: AccelerationMutation::section_vi(),
                 ..GeneticStep::default()
             },
             ranking: Ranking::default(),
-            parallel: cfg!(feature = "parallel"),
+            parallelism: Parallelism::default(),
         }
     }
 }
@@ -133,10 +133,10 @@ impl Ga {
         self
     }
 
-    /// Evaluate each generation in parallel (only with the `parallel`
-    /// feature; results are identical either way).
-    pub fn parallel(mut self, parallel: bool) -> Self {
-        self.parallel = parallel;
+    /// Where populations are evaluated (results are identical either
+    /// way).
+    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
         self
     }
 
@@ -170,7 +170,13 @@ impl Optimizer for Ga {
         observer: &mut dyn Observer,
     ) -> Result<Report> {
         self.validate()?;
-        let mut driver = Driver::new(problem, self.ranking, termination, observer, self.parallel)?;
+        let mut driver = Driver::new(
+            problem,
+            self.ranking,
+            termination,
+            observer,
+            self.parallelism,
+        )?;
         let bounds = problem.bounds().clone();
         let (m, dim, e) = (self.population, bounds.dimension(), self.elites);
         let mut rng = rng_from_seed(seed);

@@ -9,7 +9,7 @@ use crate::ranking::Ranking;
 use super::driver::Driver;
 use super::genetic::{GeneticState, GeneticStep, Parents};
 use super::swarm::{Inertia, SwarmMove};
-use super::{check_population, rng_from_seed, uniform_points};
+use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// What velocity a particle carries after the genetic step has replaced
 /// its position. The paper does not say; see `docs/paper-notes.md`.
@@ -29,6 +29,34 @@ pub enum VelocityAfterGa {
     /// dimensions (`docs/paper-notes.md`).
     #[default]
     Displacement,
+}
+
+impl VelocityAfterGa {
+    /// Sets the velocity `v` of a particle that the genetic step moved from
+    /// `old` to `new`, with `vmax` the speed limit per coordinate.
+    ///
+    /// ```
+    /// use hpsoga::VelocityAfterGa;
+    /// let (old, new, vmax) = ([0.0, 0.0], [3.0, -0.5], [1.0, 1.0]);
+    /// let mut v = [0.2, 0.4];
+    /// VelocityAfterGa::Keep.apply(&mut v, &old, &new, &vmax);
+    /// assert_eq!(v, [0.2, 0.4]);
+    /// VelocityAfterGa::Displacement.apply(&mut v, &old, &new, &vmax);
+    /// assert_eq!(v, [1.0, -0.5]);
+    /// VelocityAfterGa::Zero.apply(&mut v, &old, &new, &vmax);
+    /// assert_eq!(v, [0.0, 0.0]);
+    /// ```
+    pub fn apply(self, v: &mut [f64], old: &[f64], new: &[f64], vmax: &[f64]) {
+        match self {
+            VelocityAfterGa::Keep => {}
+            VelocityAfterGa::Zero => v.fill(0.0),
+            VelocityAfterGa::Displacement => {
+                for (((vj, &n), &o), &m) in v.iter_mut().zip(new).zip(old).zip(vmax) {
+                    *vj = (n - o).clamp(-m, m);
+                }
+            }
+        }
+    }
 }
 
 /// The paper's hybrid of particle swarm and genetic algorithm (HPSOGA),
@@ -64,7 +92,7 @@ pub struct Hpsoga {
     genetic: GeneticStep,
     velocity_after_ga: VelocityAfterGa,
     ranking: Ranking,
-    parallel: bool,
+    parallelism: Parallelism,
 }
 
 impl Default for Hpsoga {
@@ -76,7 +104,7 @@ impl Default for Hpsoga {
             genetic: GeneticStep::default(),
             velocity_after_ga: VelocityAfterGa::default(),
             ranking: Ranking::default(),
-            parallel: cfg!(feature = "parallel"),
+            parallelism: Parallelism::default(),
         }
     }
 }
@@ -194,10 +222,10 @@ impl Hpsoga {
         self
     }
 
-    /// Evaluate each population in parallel (only with the `parallel`
-    /// feature; results are identical either way).
-    pub fn parallel(mut self, parallel: bool) -> Self {
-        self.parallel = parallel;
+    /// Where populations are evaluated (results are identical either
+    /// way).
+    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
         self
     }
 
@@ -227,7 +255,13 @@ impl Optimizer for Hpsoga {
         observer: &mut dyn Observer,
     ) -> Result<Report> {
         self.validate()?;
-        let mut driver = Driver::new(problem, self.ranking, termination, observer, self.parallel)?;
+        let mut driver = Driver::new(
+            problem,
+            self.ranking,
+            termination,
+            observer,
+            self.parallelism,
+        )?;
         self.swarm
             .check_schedule(driver.fraction_done().is_some())?;
         let bounds = problem.bounds().clone();
@@ -239,8 +273,12 @@ impl Optimizer for Hpsoga {
         let mut x = vec![0.0; m * dim];
         let mut v = vec![0.0; m * dim];
         uniform_points(&bounds, &mut x, &mut rng);
-        for vi in v.chunks_exact_mut(dim) {
-            self.swarm.initial_velocity(vi, &vmax, &mut rng);
+        // With P = 0 no particle ever takes a swarm move: no velocity is
+        // drawn, and the run is exactly the genetic algorithm's (tested).
+        if self.hybrid_probability > 0.0 {
+            for vi in v.chunks_exact_mut(dim) {
+                self.swarm.initial_velocity(vi, &vmax, &mut rng);
+            }
         }
         // Step 2: evaluate, take the best as the global best.
         let mut evals = vec![Evaluation::WORST; m];
@@ -259,8 +297,15 @@ impl Optimizer for Hpsoga {
             // Step 3: split by the hybrid probability.
             swarm_side.clear();
             genetic_side.clear();
+            // With P = 0 or 1 the split is certain and draws nothing, so
+            // that the hybrid is then exactly its one half (tested).
             for i in 0..m {
-                if rng.random::<f64>() < self.hybrid_probability {
+                let swarm = match self.hybrid_probability {
+                    p if p >= 1.0 => true,
+                    p if p <= 0.0 => false,
+                    p => rng.random::<f64>() < p,
+                };
+                if swarm {
                     swarm_side.push(i);
                 } else {
                     genetic_side.push(i);
@@ -306,19 +351,12 @@ impl Optimizer for Hpsoga {
             }
             for &i in &genetic_side {
                 let r = i * dim..(i + 1) * dim;
-                match self.velocity_after_ga {
-                    VelocityAfterGa::Keep => {}
-                    VelocityAfterGa::Zero => v[r.clone()].fill(0.0),
-                    VelocityAfterGa::Displacement => {
-                        for ((vj, (&new, &old)), &vm) in v[r.clone()]
-                            .iter_mut()
-                            .zip(children[r.clone()].iter().zip(&x[r.clone()]))
-                            .zip(&vmax)
-                        {
-                            *vj = (new - old).clamp(-vm, vm);
-                        }
-                    }
-                }
+                self.velocity_after_ga.apply(
+                    &mut v[r.clone()],
+                    &x[r.clone()],
+                    &children[r.clone()],
+                    &vmax,
+                );
                 x[r.clone()].copy_from_slice(&children[r]);
             }
 

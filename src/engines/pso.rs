@@ -6,7 +6,7 @@ use crate::ranking::Ranking;
 
 use super::driver::Driver;
 use super::swarm::{Inertia, SwarmMove};
-use super::{check_population, rng_from_seed, uniform_points};
+use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// Global-best particle swarm optimisation, the paper's eqs. (1)-(2) and
 /// (23)-(24).
@@ -37,7 +37,7 @@ pub struct Pso {
     population: usize,
     swarm: SwarmMove,
     ranking: Ranking,
-    parallel: bool,
+    parallelism: Parallelism,
 }
 
 impl Default for Pso {
@@ -46,7 +46,7 @@ impl Default for Pso {
             population: 40,
             swarm: SwarmMove::default(),
             ranking: Ranking::default(),
-            parallel: cfg!(feature = "parallel"),
+            parallelism: Parallelism::default(),
         }
     }
 }
@@ -99,10 +99,10 @@ impl Pso {
         self
     }
 
-    /// Evaluate each swarm in parallel (only with the `parallel` feature;
-    /// results are identical either way).
-    pub fn parallel(mut self, parallel: bool) -> Self {
-        self.parallel = parallel;
+    /// Where populations are evaluated (results are identical either
+    /// way).
+    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
         self
     }
 
@@ -130,7 +130,13 @@ impl Optimizer for Pso {
         observer: &mut dyn Observer,
     ) -> Result<Report> {
         self.validate()?;
-        let mut driver = Driver::new(problem, self.ranking, termination, observer, self.parallel)?;
+        let mut driver = Driver::new(
+            problem,
+            self.ranking,
+            termination,
+            observer,
+            self.parallelism,
+        )?;
         self.swarm
             .check_schedule(driver.fraction_done().is_some())?;
         let bounds = problem.bounds().clone();

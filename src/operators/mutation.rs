@@ -27,7 +27,7 @@ use crate::error::{Result, check_non_negative};
 /// use rand::SeedableRng;
 ///
 /// let m = AccelerationMutation::section_v();
-/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+/// let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(0);
 /// let mut x = [0.0, 0.0];
 /// let mut d = [0.0; 2];
 /// m.mutate(&mut x, &[1.0, -1.0], &[0.0, 0.0], &mut d, &mut rng);

@@ -1,0 +1,129 @@
+//! Every engine on every test function: a markdown table of the best value
+//! over several seeds.
+//!
+//! ```sh
+//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10]
+//! ```
+//!
+//! Population 40 throughout, so the default budget is 5,000 iterations.
+//! Evaluation stays on one thread (`Parallelism::Serial`): the objectives
+//! cost nanoseconds, and `evals/s` then measures the engine itself. Only the
+//! table goes to stdout.
+
+use std::process::ExitCode;
+
+use hpsoga::testfns::{Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, Sphere};
+use hpsoga::{Ga, Hpsoga, Optimizer, Parallelism, Pso, Termination};
+
+struct Args {
+    dim: usize,
+    evals: u64,
+    seeds: u64,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut args = Args {
+        dim: 30,
+        evals: 200_000,
+        seeds: 10,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = |name: &str| {
+            it.next()
+                .ok_or_else(|| format!("{name} needs a value"))
+                .and_then(|v| {
+                    v.parse::<u64>()
+                        .map_err(|e| format!("{name} {v}: {e}"))
+                        .and_then(|n| {
+                            if n == 0 {
+                                Err(format!("{name} must be at least 1"))
+                            } else {
+                                Ok(n)
+                            }
+                        })
+                })
+        };
+        match flag.as_str() {
+            "--dim" => args.dim = value("--dim")? as usize,
+            "--evals" => args.evals = value("--evals")?,
+            "--seeds" => args.seeds = value("--seeds")?,
+            "-h" | "--help" => {
+                return Err("usage: benchmark_functions [--dim N] [--evals N] [--seeds N]".into());
+            }
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    Ok(args)
+}
+
+fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+    }
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(msg) => {
+            eprintln!("{msg}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), hpsoga::Error> {
+    let d = args.dim;
+    let functions: Vec<Box<dyn Benchmark>> = vec![
+        Box::new(Sphere::new(d)?),
+        Box::new(Rosenbrock::new(d)?),
+        Box::new(Rastrigin::new(d)?),
+        Box::new(Ackley::new(d)?),
+        Box::new(Griewank::new(d)?),
+        Box::new(Schwefel::new(d)?),
+    ];
+    let serial = Parallelism::Serial;
+    let engines: Vec<Box<dyn Optimizer>> = vec![
+        Box::new(Pso::new().population(40).parallelism(serial)),
+        Box::new(Ga::new().population(40).parallelism(serial)),
+        Box::new(Hpsoga::new().population(40).parallelism(serial)),
+    ];
+    let termination = Termination::new().max_evaluations(args.evals);
+
+    println!("function | engine | median | min | max | evals/s");
+    println!("---|---|---|---|---|---");
+    for f in &functions {
+        for engine in &engines {
+            let mut best = Vec::new();
+            let (mut evals, mut secs) = (0u64, 0.0f64);
+            for seed in 0..args.seeds {
+                let r = engine.minimize(f.as_ref(), &termination, seed)?;
+                best.push(r.best.objective - f.minimum());
+                evals += r.evaluations;
+                secs += r.elapsed.as_secs_f64();
+            }
+            best.sort_by(f64::total_cmp);
+            println!(
+                "{} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e}",
+                f.name(),
+                engine.name(),
+                median(&best),
+                best[0],
+                best[best.len() - 1],
+                evals as f64 / secs
+            );
+        }
+    }
+    Ok(())
+}
