@@ -6,13 +6,18 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hpsoga::testfns::Sphere;
-use hpsoga::{Ga, Hpsoga, Optimizer, Parallelism, Pso, Termination};
+use hpsoga::{Ga, Hpsoga, Optimizer, Parallelism, Problem, Pso, Termination};
 
 const EVALUATIONS: u64 = 40_000;
 
 fn engines(c: &mut Criterion) {
     let problem = Sphere::new(30).unwrap();
     let termination = Termination::new().max_evaluations(EVALUATIONS);
+    // The objective alone, to subtract from the engines' time per evaluation.
+    let point = vec![0.5; 30];
+    c.bench_function("sphere30_objective_alone", |b| {
+        b.iter(|| problem.evaluate(black_box(&point)))
+    });
     let mut group = c.benchmark_group("sphere30");
     group.throughput(Throughput::Elements(EVALUATIONS));
     group.sample_size(20);

@@ -13,6 +13,8 @@
 //!   evaluations (the paper's penalised sum, or Deb's feasibility rules)
 //!   everywhere they compare, personal and global bests included.
 //! - [`testfns`]: the usual test functions, each a `Problem`.
+//! - [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4)
+//!   integrators for any system of ODEs, usable on their own.
 //! - [`operators`]: the selection, crossover, mutation and repair operators
 //!   the engines are built from.
 //!
@@ -45,6 +47,7 @@
 
 mod engines;
 mod error;
+pub mod integrate;
 pub mod operators;
 mod optimizer;
 mod problem;
