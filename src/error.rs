@@ -85,6 +85,21 @@ pub enum Error {
         value: f64,
     },
 
+    /// A value outside the bounds it must lie in.
+    #[error("{what} at index {index} is {value}, outside [{lower}, {upper}]")]
+    OutOfBounds {
+        /// What the value is.
+        what: &'static str,
+        /// Index of the value within its vector.
+        index: usize,
+        /// The value.
+        value: f64,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+
     /// A termination rule with no limit at all: the run would never end.
     #[error(
         "termination has no limit: set max_iterations, max_evaluations, target or stall_iterations"

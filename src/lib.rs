@@ -13,6 +13,8 @@
 //!   evaluations (the paper's penalised sum, or Deb's feasibility rules)
 //!   everywhere they compare, personal and global bests included.
 //! - [`testfns`]: the usual test functions, each a `Problem`.
+//! - [`formation`]: the paper's multi-UAV formation-reconfiguration
+//!   problem, for its point-mass aircraft or any vehicle model of yours.
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4)
 //!   integrators for any system of ODEs, usable on their own.
 //! - [`operators`]: the selection, crossover, mutation and repair operators
@@ -47,6 +49,7 @@
 
 mod engines;
 mod error;
+pub mod formation;
 pub mod integrate;
 pub mod operators;
 mod optimizer;

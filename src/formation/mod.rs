@@ -1,0 +1,43 @@
+//! The multi-vehicle formation-reconfiguration problem of the paper's
+//! Sections III, IV and VI, for any vehicle model.
+//!
+//! - [`Vehicle`]: a vehicle model; [`PointMassAircraft`] is the paper's,
+//!   eqs. (29)-(34).
+//! - [`DecisionLayout`] and [`ControlSchedule`]: the control
+//!   parameterisation (CPTD) of eqs. (14)-(21), piecewise-constant controls
+//!   over `n_p` intervals of one free length, and the flat decision vector.
+//! - [`Scenario`]: vehicles, initial states, the target formation and the
+//!   distance constraints; [`Scenario::duan2013`] is the paper's Table 1.
+//! - [`FormationProblem`]: a [`Problem`](crate::Problem) whose evaluation
+//!   simulates the fleet and weighs its violations (eq. 22), with
+//!   [`assess`](FormationProblem::assess) and
+//!   [`simulate`](FormationProblem::simulate) for reports and plots.
+//! - [`Objective`]: minimum time (eq. 17), minimum effort, or both.
+//!
+//! ```
+//! use hpsoga::{Hpsoga, Optimizer, Termination};
+//! use hpsoga::formation::{FormationProblem, Scenario};
+//!
+//! let problem = FormationProblem::new(Scenario::duan2013())?;
+//! let report = Hpsoga::new()
+//!     .population(20)
+//!     .minimize(&problem, &Termination::new().max_iterations(3), 1)?;
+//! let assessment = problem.assess(&report.best_point)?;
+//! assert!(assessment.terminal_time_s >= 10.0 && assessment.terminal_time_s <= 600.0);
+//! # Ok::<(), hpsoga::Error>(())
+//! ```
+
+mod cptd;
+mod objective;
+mod problem;
+mod scenario;
+mod vehicle;
+
+pub use cptd::{ControlSchedule, DecisionLayout};
+pub use objective::{MinimumEffort, MinimumTime, Objective, ObjectiveInputs, TimeAndEffort};
+pub use problem::{
+    ABORT_VIOLATION, AircraftFormation, Assessment, FormationProblem, PathMeasure, Penalties,
+    Trajectory, Violations,
+};
+pub use scenario::{Alignment, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder};
+pub use vehicle::{AircraftParams, PointMassAircraft, Vehicle};

@@ -1,0 +1,700 @@
+//! The formation-reconfiguration problem as a [`Problem`]: simulate a
+//! decision vector, and weigh its terminal error and its path constraints
+//! into the penalised objective of eq. (22).
+
+use nalgebra::{SVector, Vector3};
+
+use crate::error::{Error, Result, check_non_negative, check_positive};
+use crate::integrate::Rk4;
+use crate::problem::{Bounds, Evaluation, EvaluationFailure, EvaluationResult, Problem};
+
+use super::cptd::DecisionLayout;
+use super::objective::{MinimumTime, Objective, ObjectiveInputs};
+use super::scenario::{MAX_VEHICLES, Scenario};
+use super::vehicle::{PointMassAircraft, Vehicle};
+
+const MAX_PAIRS: usize = MAX_VEHICLES * (MAX_VEHICLES - 1) / 2;
+
+/// The violation of a decision whose simulation stopped early (the model
+/// went singular or non-finite): large and finite, and larger the earlier
+/// it stopped, so that the engines still see which of two such decisions
+/// got further.
+pub const ABORT_VIOLATION: f64 = 1e9;
+
+/// How a path constraint's violation is measured over time.
+///
+/// Either is zero exactly when the constraint holds at every sub-step node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PathMeasure {
+    /// For each pair (or vehicle), its deepest violation over the run, in
+    /// metres (or the envelope's own measure); summed over pairs (the sum
+    /// of eq. 22). The default: its scale does not depend on how long the
+    /// violation lasts, so it does not couple to the terminal time that the
+    /// objective shortens, and a brief deep intrusion counts as much as a
+    /// long one (a collision is a collision).
+    #[default]
+    Worst,
+    /// The time integral of the violation, summed over pairs (m s): rewards
+    /// shortening a violation as well as reducing it.
+    Integral,
+}
+
+/// The coefficients that weigh each violation into the total (eq. 22).
+///
+/// The defaults are in SI units: per square metre of terminal error beyond
+/// the tolerance (sigma*), per metre of intrusion below D_safe (sigma_ij) or
+/// excess over D_comm (sigma*_ij), per unit of the vehicle's envelope
+/// measure, and per unit of alignment error relative to its tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Penalties {
+    /// sigma*, on the terminal error g1 of eq. (19), per m^2 (1e-3).
+    pub terminal: f64,
+    /// sigma_ij, on intrusions below D_safe, per m (1).
+    pub safety: f64,
+    /// sigma*_ij, on excess over D_comm, per m (1).
+    pub communication: f64,
+    /// On the envelope violation (1e4).
+    pub envelope: f64,
+    /// On the terminal alignment error, relative to its tolerance (1e3).
+    pub alignment: f64,
+}
+
+impl Default for Penalties {
+    fn default() -> Self {
+        Penalties {
+            terminal: 1e-3,
+            safety: 1.0,
+            communication: 1.0,
+            envelope: 1e4,
+            alignment: 1e3,
+        }
+    }
+}
+
+impl Penalties {
+    fn validate(&self) -> Result<()> {
+        check_positive("terminal penalty", self.terminal)?;
+        check_positive("safety penalty", self.safety)?;
+        check_positive("communication penalty", self.communication)?;
+        check_positive("envelope penalty", self.envelope)?;
+        check_positive("alignment penalty", self.alignment)
+    }
+}
+
+/// The raw violations of one decision, before weighting.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Violations {
+    /// Terminal error g1 beyond the tolerance, `max(0, g1 - N tol^2)`, m^2.
+    pub terminal: f64,
+    /// Safety-distance violation by the [`PathMeasure`], m (or m s).
+    pub safety: f64,
+    /// Communication-distance violation by the [`PathMeasure`], m (or m s).
+    pub communication: f64,
+    /// Envelope violation by the [`PathMeasure`], summed over vehicles.
+    pub envelope: f64,
+    /// Terminal alignment errors beyond their tolerances, each relative to
+    /// its tolerance, summed.
+    pub alignment: f64,
+    /// Where the simulation stopped, if the model went singular.
+    pub aborted_at: Option<f64>,
+}
+
+impl Violations {
+    /// Whether every constraint holds.
+    pub fn is_clear(&self) -> bool {
+        self.terminal == 0.0
+            && self.safety == 0.0
+            && self.communication == 0.0
+            && self.envelope == 0.0
+            && self.alignment == 0.0
+            && self.aborted_at.is_none()
+    }
+}
+
+/// Everything worth knowing about one decision, separately (a run's
+/// report must never give only the penalised sum).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assessment {
+    /// Terminal time T, s.
+    pub terminal_time_s: f64,
+    /// RMS slot error `sqrt(g1 / N)`, m (the centre's zero term counted).
+    pub rms_slot_error_m: f64,
+    /// Smallest distance between any two vehicles at any node, m.
+    pub min_pair_distance_m: f64,
+    /// Largest distance between any two vehicles at any node, m.
+    pub max_pair_distance_m: f64,
+    /// Smallest speed of any vehicle at any node, m/s.
+    pub min_speed_mps: f64,
+    /// Largest speed, m/s.
+    pub max_speed_mps: f64,
+    /// Largest flight-path angle magnitude, rad.
+    pub max_abs_flight_path_rad: f64,
+    /// Control effort (see
+    /// [`ObjectiveInputs::control_effort`](super::ObjectiveInputs)), s.
+    pub control_effort: f64,
+    /// The raw violations.
+    pub violations: Violations,
+    /// The evaluation the engines see: objective and weighted violation.
+    pub evaluation: Evaluation,
+    /// Whether the decision solves the scenario: RMS slot error at most the
+    /// scenario's tolerance, no path constraint violated at any node, the
+    /// alignment (if asked for) within its tolerances.
+    pub is_solution: bool,
+}
+
+/// A simulated reconfiguration at every sub-step node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory<const S: usize, const C: usize> {
+    vehicles: usize,
+    /// Node times, s (the first is 0).
+    pub times: Vec<f64>,
+    states: Vec<SVector<f64, S>>,
+    controls: Vec<SVector<f64, C>>,
+    /// Where the simulation stopped, if the model went singular.
+    pub aborted_at: Option<f64>,
+}
+
+impl<const S: usize, const C: usize> Trajectory<S, C> {
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there is no node (never, for a simulated trajectory).
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Number of vehicles.
+    pub fn vehicles(&self) -> usize {
+        self.vehicles
+    }
+
+    /// The state of a vehicle at a node.
+    pub fn state(&self, node: usize, vehicle: usize) -> &SVector<f64, S> {
+        &self.states[node * self.vehicles + vehicle]
+    }
+
+    /// The control a vehicle applies from a node on (at the last node, the
+    /// control of the last interval).
+    pub fn control(&self, node: usize, vehicle: usize) -> &SVector<f64, C> {
+        &self.controls[node * self.vehicles + vehicle]
+    }
+}
+
+/// What one simulation measures.
+#[derive(Debug, Clone, Copy, Default)]
+struct Outcome {
+    terminal_time: f64,
+    effort: f64,
+    g1: f64,
+    safety: f64,
+    communication: f64,
+    envelope: f64,
+    alignment: f64,
+    min_d2: f64,
+    max_d2: f64,
+    min_speed: f64,
+    max_speed: f64,
+    max_abs_gamma: f64,
+    aborted_at: Option<f64>,
+}
+
+/// The formation-reconfiguration problem of the paper, for any
+/// [`Vehicle`]: a [`Problem`] over the decision vector of eq. (21).
+///
+/// One evaluation simulates every vehicle with RK4 at the scenario's
+/// sub-steps, checks every pair distance and every vehicle's envelope at
+/// every sub-step node, and returns the [`Objective`] (minimum time,
+/// eq. 17, by default) and the violation
+///
+/// ```text
+/// sigma* max(0, g1 - N tol^2) + sigma_ij (safety) + sigma*_ij (communication)
+///     + envelope + alignment
+/// ```
+///
+/// so that `objective + violation` is eq. (22) (with tolerance 0, the
+/// paper's reading, exactly). With the terminal tolerance equal to the
+/// scenario's solution tolerance (the default) the violation is zero
+/// exactly when the decision is a solution, so Deb's feasibility rules mean
+/// "a solution beats a non-solution". One evaluation allocates nothing.
+///
+/// ```
+/// use hpsoga::Problem;
+/// use hpsoga::formation::{FormationProblem, Scenario};
+///
+/// let problem = FormationProblem::new(Scenario::duan2013())?;
+/// assert_eq!(problem.dimension(), 151);
+/// let x: Vec<f64> = problem
+///     .bounds()
+///     .lower()
+///     .iter()
+///     .zip(problem.bounds().upper())
+///     .map(|(lo, hi)| 0.5 * (lo + hi))
+///     .collect();
+/// let a = problem.assess(&x)?;
+/// assert_eq!(a.terminal_time_s, 10.0 * 30.5);
+/// assert!(!a.is_solution);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub struct FormationProblem<V, const S: usize, const C: usize> {
+    scenario: Scenario<V, S, C>,
+    layout: DecisionLayout,
+    bounds: Bounds,
+    objective: Box<dyn Objective>,
+    penalties: Penalties,
+    path_measure: PathMeasure,
+    terminal_tolerance: f64,
+    control_scale: [f64; C],
+}
+
+/// The reference problem's type: point-mass aircraft.
+pub type AircraftFormation = FormationProblem<PointMassAircraft, 6, 3>;
+
+impl<V, const S: usize, const C: usize> std::fmt::Debug for FormationProblem<V, S, C> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FormationProblem")
+            .field("vehicles", &self.scenario.vehicles.len())
+            .field("decision_length", &self.layout.len())
+            .field("objective", &self.objective.name())
+            .field("penalties", &self.penalties)
+            .field("path_measure", &self.path_measure)
+            .field("terminal_tolerance", &self.terminal_tolerance)
+            .finish()
+    }
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
+    /// The problem of a scenario, minimising time, with the default
+    /// penalties and the scenario's solution tolerance as terminal
+    /// tolerance.
+    ///
+    /// # Errors
+    /// [`Error::EmptyInterval`] or [`Error::NonFiniteBound`] when a vehicle
+    /// reports control bounds that are empty or not finite (all vehicles'
+    /// bounds must agree: the decision box is one box).
+    pub fn new(scenario: Scenario<V, S, C>) -> Result<Self> {
+        let layout = DecisionLayout::new(scenario.vehicles.len(), scenario.intervals, C)?;
+        let (lo, hi) = scenario.vehicles[0].control_bounds();
+        for (i, v) in scenario.vehicles.iter().enumerate().skip(1) {
+            if v.control_bounds() != (lo, hi) {
+                return Err(Error::setting(
+                    "control bounds",
+                    format!("vehicle {i}"),
+                    "the same control bounds for every vehicle",
+                ));
+            }
+        }
+        let bounds = layout.bounds(&lo, &hi, scenario.interval_length)?;
+        let mut control_scale = [1.0; C];
+        for (k, s) in control_scale.iter_mut().enumerate() {
+            *s = lo[k].abs().max(hi[k].abs());
+        }
+        let terminal_tolerance = scenario.solution_tolerance;
+        Ok(FormationProblem {
+            scenario,
+            layout,
+            bounds,
+            objective: Box::new(MinimumTime),
+            penalties: Penalties::default(),
+            path_measure: PathMeasure::default(),
+            terminal_tolerance,
+            control_scale,
+        })
+    }
+
+    /// Minimise this objective instead of time.
+    pub fn with_objective(mut self, objective: impl Objective + 'static) -> Self {
+        self.objective = Box::new(objective);
+        self
+    }
+
+    /// Weigh the violations with these coefficients.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for a coefficient that is not finite and
+    /// positive.
+    pub fn with_penalties(mut self, penalties: Penalties) -> Result<Self> {
+        penalties.validate()?;
+        self.penalties = penalties;
+        Ok(self)
+    }
+
+    /// Measure path violations this way.
+    pub fn with_path_measure(mut self, measure: PathMeasure) -> Self {
+        self.path_measure = measure;
+        self
+    }
+
+    /// The RMS slot error, m, up to which the terminal constraint counts as
+    /// met. 0 is the paper's reading (any error is penalised); the default is
+    /// the scenario's solution tolerance.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for a negative or non-finite tolerance.
+    pub fn with_terminal_tolerance(mut self, metres: f64) -> Result<Self> {
+        check_non_negative("terminal tolerance", metres)?;
+        self.terminal_tolerance = metres;
+        Ok(self)
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario<V, S, C> {
+        &self.scenario
+    }
+
+    /// The layout of the decision vector.
+    pub fn layout(&self) -> DecisionLayout {
+        self.layout
+    }
+
+    /// The penalty coefficients.
+    pub fn penalties(&self) -> &Penalties {
+        &self.penalties
+    }
+
+    /// The objective.
+    pub fn objective(&self) -> &dyn Objective {
+        self.objective.as_ref()
+    }
+
+    /// Checks a decision vector: its length, finite values, within bounds.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::NonFiniteInput`] or
+    /// [`Error::OutOfBounds`], each naming the entry.
+    pub fn check_decision(&self, x: &[f64]) -> Result<()> {
+        if x.len() != self.layout.len() {
+            return Err(Error::LengthMismatch {
+                what: "decision vector",
+                actual: x.len(),
+                expected: self.layout.len(),
+            });
+        }
+        for (index, (&value, (&lower, &upper))) in x
+            .iter()
+            .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
+            .enumerate()
+        {
+            if !value.is_finite() {
+                return Err(Error::NonFiniteInput {
+                    what: "decision vector",
+                    index,
+                    value,
+                });
+            }
+            if value < lower || value > upper {
+                return Err(Error::OutOfBounds {
+                    what: "decision vector",
+                    index,
+                    value,
+                    lower,
+                    upper,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything about one decision: terminal time, RMS slot error, the
+    /// distance, speed and flight-path extremes, each violation, and
+    /// whether it is a solution.
+    ///
+    /// # Errors
+    /// As [`check_decision`](Self::check_decision).
+    pub fn assess(&self, x: &[f64]) -> Result<Assessment> {
+        self.check_decision(x)?;
+        let o = self.simulate_with::<true, _>(x, |_, _, _| {});
+        Ok(self.assessment(&o))
+    }
+
+    /// The trajectory of one decision at every sub-step node: times, states
+    /// and controls, for plots and export.
+    ///
+    /// # Errors
+    /// As [`check_decision`](Self::check_decision).
+    pub fn simulate(&self, x: &[f64]) -> Result<Trajectory<S, C>> {
+        self.check_decision(x)?;
+        let n = self.scenario.vehicles.len();
+        let nodes = self.scenario.intervals * self.scenario.substeps + 1;
+        let mut traj = Trajectory {
+            vehicles: n,
+            times: Vec::with_capacity(nodes),
+            states: Vec::with_capacity(nodes * n),
+            controls: Vec::with_capacity(nodes * n),
+            aborted_at: None,
+        };
+        let o = self.simulate_with::<false, _>(x, |t, states, controls| {
+            traj.times.push(t);
+            traj.states.extend_from_slice(states);
+            traj.controls.extend_from_slice(controls);
+        });
+        traj.aborted_at = o.aborted_at;
+        Ok(traj)
+    }
+
+    fn assessment(&self, o: &Outcome) -> Assessment {
+        let n = self.scenario.vehicles.len() as f64;
+        let violations = self.violations(o);
+        Assessment {
+            terminal_time_s: o.terminal_time,
+            rms_slot_error_m: (o.g1 / n).sqrt(),
+            min_pair_distance_m: o.min_d2.sqrt(),
+            max_pair_distance_m: o.max_d2.sqrt(),
+            min_speed_mps: o.min_speed,
+            max_speed_mps: o.max_speed,
+            max_abs_flight_path_rad: o.max_abs_gamma,
+            control_effort: o.effort,
+            violations,
+            evaluation: self.evaluation(o),
+            is_solution: o.g1 <= n * self.scenario.solution_tolerance.powi(2)
+                && violations.safety == 0.0
+                && violations.communication == 0.0
+                && violations.envelope == 0.0
+                && violations.alignment == 0.0
+                && violations.aborted_at.is_none(),
+        }
+    }
+
+    fn violations(&self, o: &Outcome) -> Violations {
+        let n = self.scenario.vehicles.len() as f64;
+        Violations {
+            terminal: (o.g1 - n * self.terminal_tolerance.powi(2)).max(0.0),
+            safety: o.safety,
+            communication: o.communication,
+            envelope: o.envelope,
+            alignment: o.alignment,
+            aborted_at: o.aborted_at,
+        }
+    }
+
+    fn evaluation(&self, o: &Outcome) -> Evaluation {
+        let v = self.violations(o);
+        let p = &self.penalties;
+        let mut violation = p.terminal * v.terminal
+            + p.safety * v.safety
+            + p.communication * v.communication
+            + p.envelope * v.envelope
+            + p.alignment * v.alignment;
+        if let Some(t) = v.aborted_at {
+            let remaining = 1.0 - (t / o.terminal_time).clamp(0.0, 1.0);
+            violation += ABORT_VIOLATION * (1.0 + remaining);
+        }
+        if !violation.is_finite() {
+            // A simulation that diverged without being caught: still finite.
+            violation = 4.0 * ABORT_VIOLATION;
+        }
+        let objective = self.objective.value(&ObjectiveInputs {
+            terminal_time: o.terminal_time,
+            control_effort: o.effort,
+            decision: &[],
+        });
+        Evaluation::new(objective, violation)
+    }
+
+    /// The simulation every public entry shares. `sink` sees each node's
+    /// time, states and controls; `DETAIL` adds the speed and flight-path
+    /// extremes, which cost a square root and an arcsine per vehicle and
+    /// node and which the engines do not need.
+    fn simulate_with<const DETAIL: bool, F>(&self, x: &[f64], mut sink: F) -> Outcome
+    where
+        F: FnMut(f64, &[SVector<f64, S>], &[SVector<f64, C>]),
+    {
+        let sc = &self.scenario;
+        let n = sc.vehicles.len();
+        let pairs = n * (n - 1) / 2;
+        let dt = x[self.layout.interval_length_index()];
+        let substeps = sc.substeps;
+        let h = dt / substeps as f64;
+        let terminal_time = sc.intervals as f64 * dt;
+        let d_safe = sc.safety_distance;
+        let d_comm = sc.communication_distance;
+        let (safe2, comm2) = (d_safe * d_safe, d_comm * d_comm);
+        let integral = self.path_measure == PathMeasure::Integral;
+
+        let mut states = [SVector::<f64, S>::zeros(); MAX_VEHICLES];
+        let mut controls = [SVector::<f64, C>::zeros(); MAX_VEHICLES];
+        let mut positions = [Vector3::<f64>::zeros(); MAX_VEHICLES];
+        let mut envelope = [0.0f64; MAX_VEHICLES];
+        // Per pair, the smallest and largest squared distance seen: the
+        // worst of each constraint without storing the trajectory.
+        let mut pair_min = [f64::INFINITY; MAX_PAIRS];
+        let mut pair_max = [0.0f64; MAX_PAIRS];
+        states[..n].copy_from_slice(&sc.initial);
+
+        let mut o = Outcome {
+            terminal_time,
+            min_d2: f64::INFINITY,
+            max_d2: 0.0,
+            min_speed: f64::INFINITY,
+            max_speed: 0.0,
+            ..Outcome::default()
+        };
+        let mut effort = 0.0;
+
+        let load_controls = |interval: usize, controls: &mut [SVector<f64, C>]| {
+            for (i, u) in controls.iter_mut().enumerate().take(n) {
+                let start = self.layout.index(i, interval, 0);
+                *u = SVector::from_column_slice(&x[start..start + C]);
+            }
+        };
+
+        // Checks one node: envelope, pair distances, extremes.
+        let mut check = |t_weight: f64,
+                         states: &[SVector<f64, S>],
+                         controls: &[SVector<f64, C>],
+                         o: &mut Outcome| {
+            for i in 0..n {
+                let vehicle = &sc.vehicles[i];
+                positions[i] = vehicle.position(&states[i]);
+                let e = vehicle.envelope_violation(&states[i]);
+                if integral {
+                    envelope[i] += e * t_weight;
+                } else if e > envelope[i] {
+                    envelope[i] = e;
+                }
+                if DETAIL {
+                    let vel = vehicle.velocity(&states[i], &controls[i]);
+                    let speed = vel.norm();
+                    o.min_speed = o.min_speed.min(speed);
+                    o.max_speed = o.max_speed.max(speed);
+                    if speed > 0.0 {
+                        let gamma = (-vel.z / speed).clamp(-1.0, 1.0).asin().abs();
+                        o.max_abs_gamma = o.max_abs_gamma.max(gamma);
+                    }
+                }
+            }
+            let mut p = 0;
+            for i in 0..n {
+                for j in i + 1..n {
+                    let d2 = (positions[i] - positions[j]).norm_squared();
+                    pair_min[p] = pair_min[p].min(d2);
+                    pair_max[p] = pair_max[p].max(d2);
+                    if integral && t_weight > 0.0 {
+                        if d2 < safe2 {
+                            o.safety += (d_safe - d2.sqrt()) * t_weight;
+                        }
+                        if d2 > comm2 {
+                            o.communication += (d2.sqrt() - d_comm) * t_weight;
+                        }
+                    }
+                    p += 1;
+                }
+            }
+        };
+
+        load_controls(0, &mut controls);
+        check(0.0, &states[..n], &controls[..n], &mut o);
+        sink(0.0, &states[..n], &controls[..n]);
+
+        'run: for interval in 0..sc.intervals {
+            load_controls(interval, &mut controls);
+            for u in &controls[..n] {
+                for (k, &scale) in self.control_scale.iter().enumerate() {
+                    let r = u[k] / scale;
+                    effort += r * r * dt;
+                }
+            }
+            for sub in 0..substeps {
+                for i in 0..n {
+                    let vehicle = &sc.vehicles[i];
+                    let u = controls[i];
+                    let rhs = |_t: f64, s: &SVector<f64, S>| vehicle.derivative(s, &u);
+                    states[i] = Rk4::step(&rhs, 0.0, &states[i], h);
+                    if !vehicle.is_integrable(&states[i]) {
+                        o.aborted_at = Some((interval * substeps + sub) as f64 * h);
+                        break 'run;
+                    }
+                }
+                let t = (interval * substeps + sub + 1) as f64 * h;
+                check(h, &states[..n], &controls[..n], &mut o);
+                sink(t, &states[..n], &controls[..n]);
+            }
+        }
+
+        for p in 0..pairs {
+            o.min_d2 = o.min_d2.min(pair_min[p]);
+            o.max_d2 = o.max_d2.max(pair_max[p]);
+            if !integral {
+                let (dmin, dmax) = (pair_min[p].sqrt(), pair_max[p].sqrt());
+                o.safety += (d_safe - dmin).max(0.0);
+                o.communication += (dmax - d_comm).max(0.0);
+            }
+        }
+        o.envelope = envelope[..n].iter().sum();
+        o.effort = effort;
+
+        // Terminal error, eq. (19).
+        let centre = positions[sc.centre];
+        o.g1 = (0..n)
+            .map(|i| ((positions[i] - centre) - sc.slots[i]).norm_squared())
+            .sum();
+        if o.aborted_at.is_some() {
+            // The positions are of the moment it stopped: the terminal error
+            // is what it was then, a fair measure of how far off it was.
+            return o;
+        }
+        o.alignment = self.alignment_error(&states[..n], &controls[..n]);
+        o
+    }
+
+    /// The alignment errors at `t = T`, each beyond its tolerance and
+    /// relative to it, summed.
+    fn alignment_error(&self, states: &[SVector<f64, S>], controls: &[SVector<f64, C>]) -> f64 {
+        let sc = &self.scenario;
+        let a = &sc.alignment;
+        if a.is_off() {
+            return 0.0;
+        }
+        let angles = |i: usize| {
+            let v = sc.vehicles[i].velocity(&states[i], &controls[i]);
+            let speed = v.norm();
+            let heading = v.y.atan2(v.x);
+            let gamma = if speed > 0.0 {
+                (-v.z / speed).clamp(-1.0, 1.0).asin()
+            } else {
+                0.0
+            };
+            (speed, heading, gamma)
+        };
+        let beyond = |err: f64, tol: f64| (err.abs() - tol).max(0.0) / tol;
+        let wrap = |a: f64| {
+            let t = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
+            t - std::f64::consts::PI
+        };
+        let (vc, hc, gc) = angles(sc.centre);
+        let mut total = 0.0;
+        if let Some(r) = a.relative {
+            for i in (0..states.len()).filter(|&i| i != sc.centre) {
+                let (v, h, g) = angles(i);
+                total += beyond(v - vc, r.speed)
+                    + beyond(wrap(h - hc), r.heading)
+                    + beyond(g - gc, r.flight_path);
+            }
+        }
+        if let Some(tol) = a.level {
+            total += beyond(gc, tol);
+        }
+        if let Some(tol) = a.along_axis {
+            let axis = sc.axis.y.atan2(sc.axis.x);
+            total += beyond(wrap(hc - axis), tol);
+        }
+        total
+    }
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProblem<V, S, C> {
+    fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        if x.len() != self.layout.len() {
+            return Err(EvaluationFailure::new(
+                "decision vector of the wrong length",
+            ));
+        }
+        let o = self.simulate_with::<false, _>(x, |_, _, _| {});
+        Ok(self.evaluation(&o))
+    }
+}

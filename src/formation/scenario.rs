@@ -1,0 +1,485 @@
+//! A reconfiguration scenario: who flies, from where, into which
+//! formation, under which distance constraints. [`Scenario::duan2013`] is
+//! the paper's Table 1, made fully specified.
+
+use nalgebra::{SVector, Vector3};
+
+use crate::error::{Error, Result, check_positive};
+
+use super::vehicle::{PointMassAircraft, Vehicle};
+
+/// Most vehicles a scenario may hold: one evaluation keeps every state on
+/// the stack, so that it allocates nothing.
+pub const MAX_VEHICLES: usize = 64;
+
+/// Tolerances of the terminal alignment of the velocity vectors, an option
+/// that the paper does not have (see `docs/scenario-duan2013.md`).
+///
+/// Eq. (19) constrains positions only: a minimum-time solution crosses the V
+/// at `t = T` and scatters. Each part set here adds a terminal constraint.
+/// Relative alignment alone is a trap (the cheapest way to align headings is
+/// to climb steeply); ask for all three to mean "fly on in formation".
+///
+/// ```
+/// use hpsoga::formation::Alignment;
+/// let a = Alignment::fly_on();
+/// assert!(a.relative.is_some() && a.level.is_some() && a.along_axis.is_some());
+/// assert!(Alignment::default().is_off());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Alignment {
+    /// Every vehicle's speed, heading and flight-path angle equal to the
+    /// centre's at `t = T`, within these tolerances.
+    pub relative: Option<RelativeAlignment>,
+    /// The centre's flight-path angle zero within this tolerance, rad.
+    pub level: Option<f64>,
+    /// The centre's heading along the axis of the formation (the direction
+    /// in which the V points) within this tolerance, rad.
+    pub along_axis: Option<f64>,
+}
+
+/// Tolerances of [`Alignment::relative`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeAlignment {
+    /// Speed difference, m/s.
+    pub speed: f64,
+    /// Heading difference (modulo 2 pi), rad.
+    pub heading: f64,
+    /// Flight-path angle difference, rad.
+    pub flight_path: f64,
+}
+
+impl Alignment {
+    /// All three parts, with tolerances 2 m/s and 2 degrees.
+    pub fn fly_on() -> Self {
+        let deg2 = 2f64.to_radians();
+        Alignment {
+            relative: Some(RelativeAlignment {
+                speed: 2.0,
+                heading: deg2,
+                flight_path: deg2,
+            }),
+            level: Some(deg2),
+            along_axis: Some(deg2),
+        }
+    }
+
+    /// Whether no part is asked for (the reference scenario, and the paper).
+    pub fn is_off(&self) -> bool {
+        self.relative.is_none() && self.level.is_none() && self.along_axis.is_none()
+    }
+
+    fn validate(&self) -> Result<()> {
+        if let Some(r) = self.relative {
+            check_positive("alignment speed tolerance", r.speed)?;
+            check_positive("alignment heading tolerance", r.heading)?;
+            check_positive("alignment flight-path tolerance", r.flight_path)?;
+        }
+        if let Some(t) = self.level {
+            check_positive("level tolerance", t)?;
+        }
+        if let Some(t) = self.along_axis {
+            check_positive("axis tolerance", t)?;
+        }
+        Ok(())
+    }
+}
+
+/// A formation-reconfiguration scenario for vehicles with `S` states and
+/// `C` controls. Built and validated by [`ScenarioBuilder`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario<V, const S: usize, const C: usize> {
+    pub(crate) vehicles: Vec<V>,
+    pub(crate) initial: Vec<SVector<f64, S>>,
+    pub(crate) centre: usize,
+    pub(crate) slots: Vec<Vector3<f64>>,
+    pub(crate) safety_distance: f64,
+    pub(crate) communication_distance: f64,
+    pub(crate) intervals: usize,
+    pub(crate) substeps: usize,
+    pub(crate) interval_length: (f64, f64),
+    pub(crate) alignment: Alignment,
+    pub(crate) axis: Vector3<f64>,
+    pub(crate) solution_tolerance: f64,
+}
+
+impl Scenario<PointMassAircraft, 6, 3> {
+    /// The paper's Table 1, with every value it left out fixed as in
+    /// `docs/scenario-duan2013.md`: five identical point-mass aircraft at
+    /// 200 m/s, level, heading along +x, from x = (-12, -10, 5, 20, 20) km,
+    /// y = (10, 30, 50, 30, 10) km, z = (2, 4, 6, 8, 10) km into a V around
+    /// UAV 3 with slots x = (-20, -10, 0, -10, -20) km, y = (20, 10, 0, -10,
+    /// -20) km at one altitude; D_safe = 5 km, D_comm = 45 km; 10 intervals of
+    /// 1 to 60 s, 20 RK4 sub-steps each; a solution has an RMS slot error of
+    /// at most 100 m.
+    ///
+    /// ```
+    /// use hpsoga::formation::Scenario;
+    /// let s = Scenario::duan2013();
+    /// assert_eq!(s.vehicle_count(), 5);
+    /// assert_eq!(s.centre(), 2);
+    /// assert_eq!(s.decision_length(), 151);
+    /// ```
+    pub fn duan2013() -> Self {
+        let km = 1000.0;
+        let x0 = [-12.0, -10.0, 5.0, 20.0, 20.0];
+        let y0 = [10.0, 30.0, 50.0, 30.0, 10.0];
+        let z0 = [2.0, 4.0, 6.0, 8.0, 10.0];
+        let sx = [-20.0, -10.0, 0.0, -10.0, -20.0];
+        let sy = [20.0, 10.0, 0.0, -10.0, -20.0];
+        let aircraft = PointMassAircraft::default();
+        let mut b = Scenario::builder();
+        for i in 0..5 {
+            b = b.vehicle(
+                aircraft,
+                SVector::from([200.0, 0.0, 0.0, x0[i] * km, y0[i] * km, z0[i] * km]),
+                Vector3::new(sx[i] * km, sy[i] * km, 0.0),
+            );
+        }
+        b.centre(2)
+            .build()
+            .unwrap_or_else(|e| unreachable!("the reference scenario is valid: {e}"))
+    }
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
+    /// A builder with the reference scenario's distances, intervals and
+    /// tolerance, and no vehicles.
+    pub fn builder() -> ScenarioBuilder<V, S, C> {
+        ScenarioBuilder::default()
+    }
+
+    /// Number of vehicles N.
+    pub fn vehicle_count(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// The vehicle models.
+    pub fn vehicles(&self) -> &[V] {
+        &self.vehicles
+    }
+
+    /// Initial states.
+    pub fn initial_states(&self) -> &[SVector<f64, S>] {
+        &self.initial
+    }
+
+    /// Index of the centre vehicle m.
+    pub fn centre(&self) -> usize {
+        self.centre
+    }
+
+    /// Each vehicle's slot relative to the centre, m.
+    pub fn slots(&self) -> &[Vector3<f64>] {
+        &self.slots
+    }
+
+    /// Safety distance D_safe, m.
+    pub fn safety_distance(&self) -> f64 {
+        self.safety_distance
+    }
+
+    /// Communication distance D_comm, m.
+    pub fn communication_distance(&self) -> f64 {
+        self.communication_distance
+    }
+
+    /// Number of control intervals n_p.
+    pub fn intervals(&self) -> usize {
+        self.intervals
+    }
+
+    /// RK4 sub-steps per interval.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// Range of the interval length dt_p, s.
+    pub fn interval_length_range(&self) -> (f64, f64) {
+        self.interval_length
+    }
+
+    /// The terminal alignment asked for.
+    pub fn alignment(&self) -> &Alignment {
+        &self.alignment
+    }
+
+    /// Unit vector along which the formation points (horizontal): from the
+    /// mean of the other slots to the centre, unless set.
+    pub fn axis(&self) -> Vector3<f64> {
+        self.axis
+    }
+
+    /// Largest RMS slot error of a solution, m.
+    pub fn solution_tolerance(&self) -> f64 {
+        self.solution_tolerance
+    }
+
+    /// Length of the decision vector of eq. (21).
+    pub fn decision_length(&self) -> usize {
+        self.vehicles.len() * self.intervals * C + 1
+    }
+}
+
+/// Builds a [`Scenario`], checking every value.
+///
+/// ```
+/// use hpsoga::formation::{PointMassAircraft, Scenario};
+/// use nalgebra::{SVector, Vector3};
+///
+/// let a = PointMassAircraft::default();
+/// let at = |x: f64, y: f64| SVector::from([200.0, 0.0, 0.0, x, y, 3000.0]);
+/// let pair = Scenario::builder()
+///     .vehicle(a, at(0.0, 0.0), Vector3::zeros())
+///     .vehicle(a, at(0.0, 20e3), Vector3::new(-10e3, 10e3, 0.0))
+///     .centre(0)
+///     .build()?;
+/// assert_eq!(pair.vehicle_count(), 2);
+///
+/// let err = Scenario::builder()
+///     .vehicle(a, at(0.0, 0.0), Vector3::zeros())
+///     .vehicle(a, at(0.0, 20e3), Vector3::new(-1e3, 0.0, 0.0))
+///     .centre(0)
+///     .build()
+///     .unwrap_err();
+/// assert!(err.to_string().contains("slots 0 and 1"));
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
+    vehicles: Vec<V>,
+    initial: Vec<SVector<f64, S>>,
+    slots: Vec<Vector3<f64>>,
+    centre: usize,
+    safety_distance: f64,
+    communication_distance: f64,
+    intervals: usize,
+    substeps: usize,
+    interval_length: (f64, f64),
+    alignment: Alignment,
+    axis: Option<Vector3<f64>>,
+    solution_tolerance: f64,
+}
+
+impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
+    fn default() -> Self {
+        ScenarioBuilder {
+            vehicles: Vec::new(),
+            initial: Vec::new(),
+            slots: Vec::new(),
+            centre: 0,
+            safety_distance: 5000.0,
+            communication_distance: 45000.0,
+            intervals: 10,
+            substeps: 20,
+            interval_length: (1.0, 60.0),
+            alignment: Alignment::default(),
+            axis: None,
+            solution_tolerance: 100.0,
+        }
+    }
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> {
+    /// Adds a vehicle with its initial state and its slot relative to the
+    /// centre (m; the centre's own slot is zero).
+    pub fn vehicle(mut self, model: V, initial: SVector<f64, S>, slot: Vector3<f64>) -> Self {
+        self.vehicles.push(model);
+        self.initial.push(initial);
+        self.slots.push(slot);
+        self
+    }
+
+    /// Index of the centre vehicle (default 0).
+    pub fn centre(mut self, index: usize) -> Self {
+        self.centre = index;
+        self
+    }
+
+    /// D_safe, m (default 5 km).
+    pub fn safety_distance(mut self, d: f64) -> Self {
+        self.safety_distance = d;
+        self
+    }
+
+    /// D_comm, m (default 45 km).
+    pub fn communication_distance(mut self, d: f64) -> Self {
+        self.communication_distance = d;
+        self
+    }
+
+    /// Number of control intervals n_p (default 10).
+    pub fn intervals(mut self, n: usize) -> Self {
+        self.intervals = n;
+        self
+    }
+
+    /// RK4 sub-steps per interval (default 20).
+    pub fn substeps(mut self, n: usize) -> Self {
+        self.substeps = n;
+        self
+    }
+
+    /// Range of the interval length dt_p, s (default 1 to 60).
+    pub fn interval_length(mut self, lower: f64, upper: f64) -> Self {
+        self.interval_length = (lower, upper);
+        self
+    }
+
+    /// Terminal alignment (default off).
+    pub fn alignment(mut self, alignment: Alignment) -> Self {
+        self.alignment = alignment;
+        self
+    }
+
+    /// The horizontal direction the formation points along, for
+    /// [`Alignment::along_axis`] (default: from the mean of the other
+    /// slots towards the centre).
+    pub fn axis(mut self, axis: Vector3<f64>) -> Self {
+        self.axis = Some(axis);
+        self
+    }
+
+    /// Largest RMS slot error of a solution, m (default 100).
+    pub fn solution_tolerance(mut self, metres: f64) -> Self {
+        self.solution_tolerance = metres;
+        self
+    }
+
+    /// Checks everything and builds the scenario.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the bad value: fewer than 2 or more
+    /// than [`MAX_VEHICLES`] vehicles, a centre out of range or with a
+    /// non-zero slot, D_safe not below D_comm, a non-finite initial state or
+    /// one outside the envelope, a target formation whose slots break
+    /// D_safe or D_comm, zero intervals or sub-steps, or a bad interval
+    /// length range, tolerance or axis.
+    pub fn build(self) -> Result<Scenario<V, S, C>> {
+        let n = self.vehicles.len();
+        if n < 2 {
+            return Err(Error::setting("vehicles", n, "at least 2 vehicles"));
+        }
+        if n > MAX_VEHICLES {
+            return Err(Error::setting("vehicles", n, "at most MAX_VEHICLES (64)"));
+        }
+        if self.centre >= n {
+            return Err(Error::setting(
+                "centre",
+                self.centre,
+                "the index of one of the vehicles",
+            ));
+        }
+        if self.slots[self.centre] != Vector3::zeros() {
+            return Err(Error::setting(
+                "centre slot",
+                format!("{:?}", self.slots[self.centre].as_slice()),
+                "zero: slots are relative to the centre",
+            ));
+        }
+        check_positive("safety_distance", self.safety_distance)?;
+        check_positive("communication_distance", self.communication_distance)?;
+        if self.safety_distance >= self.communication_distance {
+            return Err(Error::setting(
+                "safety_distance",
+                self.safety_distance,
+                "below communication_distance",
+            ));
+        }
+        if self.intervals == 0 {
+            return Err(Error::setting("intervals", 0, "at least 1 interval"));
+        }
+        if self.substeps == 0 {
+            return Err(Error::setting("substeps", 0, "at least 1 sub-step"));
+        }
+        let (lo, hi) = self.interval_length;
+        if !(lo.is_finite() && hi.is_finite() && 0.0 < lo && lo < hi) {
+            return Err(Error::setting(
+                "interval_length",
+                format!("{lo}..{hi}"),
+                "a finite range with 0 < lower < upper",
+            ));
+        }
+        check_positive("solution_tolerance", self.solution_tolerance)?;
+        self.alignment.validate()?;
+        for (i, (model, x)) in self.vehicles.iter().zip(&self.initial).enumerate() {
+            if let Some((k, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(Error::setting(
+                    "initial state",
+                    format!("vehicle {i}, component {k} = {v}"),
+                    "finite values",
+                ));
+            }
+            let outside = model.envelope_violation(x);
+            if outside > 0.0 || !model.is_integrable(x) {
+                return Err(Error::setting(
+                    "initial state",
+                    format!("vehicle {i}: {:?}", x.as_slice()),
+                    "a state inside the vehicle's envelope",
+                ));
+            }
+        }
+        for (i, s) in self.slots.iter().enumerate() {
+            if !s.iter().all(|v| v.is_finite()) {
+                return Err(Error::setting(
+                    "slot",
+                    format!("vehicle {i}: {:?}", s.as_slice()),
+                    "finite values",
+                ));
+            }
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = (self.slots[i] - self.slots[j]).norm();
+                if d < self.safety_distance || d > self.communication_distance {
+                    return Err(Error::setting(
+                        "slots",
+                        format!("slots {i} and {j} are {d} m apart"),
+                        "a target formation that keeps D_safe <= distance <= D_comm",
+                    ));
+                }
+            }
+        }
+        let axis = match self.axis {
+            Some(a) => a,
+            None => {
+                let others = self
+                    .slots
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| *i != self.centre)
+                    .fold(Vector3::zeros(), |acc, (_, s)| acc + s)
+                    / (n - 1) as f64;
+                -others
+            }
+        };
+        let horizontal = Vector3::new(axis.x, axis.y, 0.0);
+        let norm = horizontal.norm();
+        if !(norm.is_finite() && norm > 0.0) && self.alignment.along_axis.is_some() {
+            return Err(Error::setting(
+                "axis",
+                format!("{:?}", axis.as_slice()),
+                "a direction with a horizontal part (set one with .axis())",
+            ));
+        }
+        let axis = if norm.is_finite() && norm > 0.0 {
+            horizontal / norm
+        } else {
+            Vector3::x()
+        };
+        Ok(Scenario {
+            vehicles: self.vehicles,
+            initial: self.initial,
+            centre: self.centre,
+            slots: self.slots,
+            safety_distance: self.safety_distance,
+            communication_distance: self.communication_distance,
+            intervals: self.intervals,
+            substeps: self.substeps,
+            interval_length: self.interval_length,
+            alignment: self.alignment,
+            axis,
+            solution_tolerance: self.solution_tolerance,
+        })
+    }
+}

@@ -1,0 +1,82 @@
+//! One evaluation of the formation problem allocates nothing: a counting
+//! global allocator sees no allocation during it.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hpsoga::Problem;
+use hpsoga::formation::{Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let r = f();
+    (r, ALLOCATIONS.load(Ordering::SeqCst) - before)
+}
+
+#[test]
+fn one_evaluation_allocates_nothing() {
+    let reference = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let integral = FormationProblem::new(Scenario::duan2013())
+        .unwrap()
+        .with_path_measure(PathMeasure::Integral);
+    let a = PointMassAircraft::default();
+    let sc = Scenario::duan2013();
+    let mut b = Scenario::builder().alignment(Alignment::fly_on()).centre(2);
+    for i in 0..5 {
+        b = b.vehicle(a, sc.initial_states()[i], sc.slots()[i]);
+    }
+    let aligned = FormationProblem::new(b.build().unwrap()).unwrap();
+
+    for problem in [&reference, &integral, &aligned] {
+        let bounds = problem.bounds();
+        let mid: Vec<f64> = bounds
+            .lower()
+            .iter()
+            .zip(bounds.upper())
+            .map(|(l, h)| 0.5 * (l + h))
+            .collect();
+        let mut level = mid.clone();
+        let layout = problem.layout();
+        for v in 0..5 {
+            for k in 0..10 {
+                level[layout.index(v, k, 0)] = a.level_flight_drag(200.0);
+                level[layout.index(v, k, 1)] = 1.0;
+                level[layout.index(v, k, 2)] = 0.1;
+            }
+        }
+        for x in [
+            &mid,
+            &level,
+            &bounds.lower().to_vec(),
+            &bounds.upper().to_vec(),
+        ] {
+            let (e, n) = count(|| problem.evaluate(x));
+            assert!(e.is_ok());
+            assert_eq!(n, 0, "an evaluation allocated {n} times");
+        }
+    }
+    // The counter does count: assessing a trajectory allocates.
+    let (_, n) = count(|| reference.simulate(reference.bounds().lower()).unwrap());
+    assert!(n > 0);
+}
