@@ -17,6 +17,8 @@
 //!   problem, for its point-mass aircraft or any vehicle model of yours.
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4)
 //!   integrators for any system of ODEs, usable on their own.
+//! - [`stats`]: medians and the Mann-Whitney U test, for comparing runs
+//!   over many seeds.
 //! - [`operators`]: the selection, crossover, mutation and repair operators
 //!   the engines are built from.
 //!
@@ -55,6 +57,7 @@ pub mod operators;
 mod optimizer;
 mod problem;
 mod ranking;
+pub mod stats;
 pub mod testfns;
 
 pub use engines::{Ga, Hpsoga, Inertia, Parallelism, Pso, VelocityAfterGa};

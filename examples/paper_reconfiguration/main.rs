@@ -1,0 +1,350 @@
+//! The paper's experiment (Section VI): HPSOGA against PSO (and a GA) on the
+//! reference scenario, with the figures the paper shows, and statistics
+//! over many seeds that it does not give.
+//!
+//! ```sh
+//! cargo run --release --example paper_reconfiguration                # one seed, figures in results/
+//! cargo run --release --example paper_reconfiguration -- --seeds 20  # statistics over 20 seeds
+//! cargo run --release --example paper_reconfiguration -- --help
+//! ```
+//!
+//! Progress goes to stderr, the tables to stdout, files under `--out`.
+
+mod figures;
+mod output;
+mod presets;
+mod scenario_file;
+mod statistics;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::Instant;
+
+use clap::{Parser, ValueEnum};
+use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
+use hpsoga::{Control, Optimizer, Parallelism, Progress, Ranking, Termination};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+
+use output::Run;
+use presets::Preset;
+use statistics::SeedResult;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum RankingArg {
+    /// The paper's penalised sum, eq. (22).
+    Penalty,
+    /// Deb's feasibility rules.
+    Feasibility,
+}
+
+#[derive(Debug, Parser)]
+#[command(
+    about = "Reproduce Duan et al. (2013): HPSOGA against PSO on the formation reconfiguration of Table 1"
+)]
+struct Args {
+    /// Seed of the single run (or the first of --seeds).
+    #[arg(long, default_value_t = 2013)]
+    seed: u64,
+    /// Run this many seeds of each algorithm and print statistics.
+    #[arg(long)]
+    seeds: Option<u64>,
+    /// Folder for the results.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// How evaluations compare.
+    #[arg(long, value_enum, default_value_t = RankingArg::Penalty)]
+    ranking: RankingArg,
+    /// Settings: the paper's, or those tuned to solve the scenario.
+    #[arg(long, default_value = "paper", value_parser = ["paper", "tuned"])]
+    preset: String,
+    /// A scenario from a TOML file (docs/scenario-format.md) instead of the
+    /// reference one.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Override the preset's iteration count.
+    #[arg(long)]
+    iterations: Option<usize>,
+    /// Override the preset's population.
+    #[arg(long)]
+    population: Option<usize>,
+}
+
+const ALGORITHMS: [&str; 3] = ["HPSOGA", "PSO", "GA"];
+
+fn engine(
+    name: &str,
+    preset: &Preset,
+    ranking: Ranking,
+    parallelism: Parallelism,
+) -> Box<dyn Optimizer + Sync> {
+    match name {
+        "HPSOGA" => Box::new(preset.hpsoga(ranking, parallelism)),
+        "PSO" => Box::new(preset.pso(ranking, parallelism)),
+        _ => Box::new(preset.ga(ranking, parallelism)),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(msg)) => {
+            eprintln!("paper_reconfiguration: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(msg)) => {
+            eprintln!("paper_reconfiguration: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+enum Failure {
+    /// Bad input from the user: exit status 2.
+    Input(String),
+    /// Anything else.
+    Run(String),
+}
+
+fn io(e: impl std::fmt::Display) -> Failure {
+    Failure::Run(e.to_string())
+}
+
+fn load_scenario(args: &Args) -> Result<(String, Scenario<PointMassAircraft, 6, 3>), Failure> {
+    match &args.scenario {
+        None => Ok(("duan2013".to_string(), Scenario::duan2013())),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::Input(format!("cannot read {}: {e}", path.display())))?;
+            scenario_file::parse(&text)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), Failure> {
+    let mut preset =
+        Preset::by_name(&args.preset).ok_or_else(|| Failure::Input("unknown preset".into()))?;
+    if let Some(n) = args.iterations {
+        preset.iterations = n;
+    }
+    if let Some(m) = args.population {
+        preset.population = m;
+    }
+    let ranking = match args.ranking {
+        RankingArg::Penalty => Ranking::Penalty,
+        RankingArg::Feasibility => Ranking::Feasibility,
+    };
+    let (scenario_name, scenario) = load_scenario(args)?;
+    let problem = FormationProblem::new(scenario)
+        .and_then(|p| p.with_penalties(preset.penalties))
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    std::fs::create_dir_all(&args.out).map_err(io)?;
+    let settings = preset.to_json(ranking);
+    match args.seeds {
+        Some(0) => Err(Failure::Input("--seeds must be at least 1".into())),
+        Some(k) => seeds(
+            args,
+            &preset,
+            ranking,
+            &problem,
+            k,
+            &scenario_name,
+            &settings,
+        ),
+        None => single(args, &preset, ranking, &problem, &scenario_name, &settings),
+    }
+}
+
+fn termination(preset: &Preset) -> Termination {
+    Termination::new().max_evaluations(preset.budget())
+}
+
+fn single(
+    args: &Args,
+    preset: &Preset,
+    ranking: Ranking,
+    problem: &AircraftFormation,
+    scenario_name: &str,
+    settings: &serde_json::Value,
+) -> Result<(), Failure> {
+    let start = Instant::now();
+    let mut runs = Vec::new();
+    for name in ALGORITHMS {
+        let engine = engine(name, preset, ranking, Parallelism::Auto);
+        let bar = ProgressBar::new(preset.iterations as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}")
+                .map_err(io)?
+                .progress_chars("=> "),
+        );
+        bar.set_prefix(name);
+        let t0 = Instant::now();
+        let mut observer = |p: &Progress| {
+            bar.set_position(p.iteration as u64);
+            bar.set_message(format!(
+                "best {:.4e}  {:.0} evals/s",
+                p.best.penalized(),
+                p.evaluations as f64 / t0.elapsed().as_secs_f64().max(1e-9)
+            ));
+            Control::Continue
+        };
+        let report = engine
+            .minimize_observed(problem, &termination(preset), args.seed, &mut observer)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        bar.finish();
+        let assessment = problem.assess(&report.best_point).map_err(io)?;
+        runs.push(Run {
+            algorithm: name.to_string(),
+            report,
+            assessment,
+        });
+    }
+    print!("{}", output::table(&runs));
+
+    let curves: Vec<(String, Vec<f64>)> = runs
+        .iter()
+        .map(|r| (r.algorithm.clone(), r.report.best_values().collect()))
+        .collect();
+    let sc = problem.scenario();
+    for r in &runs {
+        let dir = args.out.join(r.algorithm.to_lowercase());
+        std::fs::create_dir_all(&dir).map_err(io)?;
+        output::write_solution(&dir, scenario_name, args.seed, settings, r).map_err(io)?;
+        let traj = problem.simulate(&r.report.best_point).map_err(io)?;
+        output::write_trajectory(&dir, &traj).map_err(io)?;
+        figures::convergence(&dir.join("convergence.svg"), &curves).map_err(io)?;
+        figures::solution_figures(
+            &dir,
+            &r.algorithm,
+            &traj,
+            sc.safety_distance(),
+            sc.communication_distance(),
+        )
+        .map_err(io)?;
+    }
+    figures::convergence(&args.out.join("convergence.svg"), &curves).map_err(io)?;
+    eprintln!(
+        "wrote {} in {:.1} s",
+        args.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn seeds(
+    args: &Args,
+    preset: &Preset,
+    ranking: Ranking,
+    problem: &AircraftFormation,
+    k: u64,
+    scenario_name: &str,
+    settings: &serde_json::Value,
+) -> Result<(), Failure> {
+    let start = Instant::now();
+    let jobs: Vec<(&str, u64)> = ALGORITHMS
+        .iter()
+        .flat_map(|&a| (0..k).map(move |i| (a, args.seed + i)))
+        .collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "runs [{bar:30}] {pos}/{len}  {elapsed} elapsed, {eta} to go  {msg}",
+        )
+        .map_err(io)?
+        .progress_chars("=> "),
+    );
+    let done = Mutex::new(0usize);
+    // Runs, not evaluations, go in parallel: each run is serial inside, so
+    // the threads never wait on each other, and each result is the one its
+    // seed gives on any machine.
+    let results: Vec<Result<(&str, SeedResult), String>> = jobs
+        .par_iter()
+        .map(|&(name, seed)| {
+            let engine = engine(name, preset, ranking, Parallelism::Serial);
+            let report = engine
+                .minimize(problem, &termination(preset), seed)
+                .map_err(|e| e.to_string())?;
+            let assessment = problem
+                .assess(&report.best_point)
+                .map_err(|e| e.to_string())?;
+            let mut n = done.lock().unwrap_or_else(|e| e.into_inner());
+            *n += 1;
+            bar.set_position(*n as u64);
+            bar.set_message(format!(
+                "{name} seed {seed}: {}",
+                if assessment.is_solution {
+                    "solution"
+                } else {
+                    "no solution"
+                }
+            ));
+            Ok((
+                name,
+                SeedResult {
+                    seed,
+                    assessment,
+                    wall_s: report.elapsed.as_secs_f64(),
+                },
+            ))
+        })
+        .collect();
+    bar.finish();
+    let results: Vec<(&str, SeedResult)> = results
+        .into_iter()
+        .collect::<Result<_, _>>()
+        .map_err(Failure::Input)?;
+    let of = |name: &str| -> Vec<SeedResult> {
+        results
+            .iter()
+            .filter(|r| r.0 == name)
+            .map(|r| r.1)
+            .collect()
+    };
+
+    let summaries: Vec<_> = ALGORITHMS
+        .iter()
+        .map(|&a| statistics::summarise(a, &of(a)))
+        .collect();
+    print!("{}", statistics::table(&summaries));
+    let (sentence, test) = statistics::compare("HPSOGA", &of("HPSOGA"), "PSO", &of("PSO"));
+    println!("\n{sentence}");
+
+    let value = json!({
+        "scenario": scenario_name,
+        "settings": settings,
+        "first_seed": args.seed,
+        "seeds": k,
+        "algorithms": ALGORITHMS.iter().zip(&summaries).map(|(&a, s)| statistics::to_json(s, &of(a))).collect::<Vec<_>>(),
+        "mann_whitney_hpsoga_vs_pso": test,
+        "wall_time_s": start.elapsed().as_secs_f64(),
+    });
+    let path: &Path = &args.out;
+    std::fs::write(
+        path.join("statistics.json"),
+        serde_json::to_string_pretty(&value).map_err(io)? + "\n",
+    )
+    .map_err(io)?;
+    let samples: Vec<(String, Vec<f64>)> = ALGORITHMS
+        .iter()
+        .map(|&a| {
+            (
+                a.to_string(),
+                of(a)
+                    .iter()
+                    .map(|r| r.assessment.evaluation.penalized())
+                    .collect(),
+            )
+        })
+        .collect();
+    figures::boxplot(&path.join("objectives_boxplot.svg"), &samples).map_err(io)?;
+    eprintln!(
+        "wrote {} in {:.1} s",
+        path.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

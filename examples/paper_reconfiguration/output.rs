@@ -1,0 +1,106 @@
+//! What a run leaves behind: the table on stdout, `solution.json` and
+//! `trajectory.csv`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use hpsoga::Report;
+use hpsoga::formation::{Assessment, Trajectory};
+use serde_json::{Value, json};
+
+/// The keys the `assess` example prints, in this order.
+pub fn assessment_json(a: &Assessment) -> Value {
+    json!({
+        "terminal_time_s": a.terminal_time_s,
+        "rms_slot_error_m": a.rms_slot_error_m,
+        "min_pair_distance_m": a.min_pair_distance_m,
+        "max_pair_distance_m": a.max_pair_distance_m,
+        "min_speed_mps": a.min_speed_mps,
+        "max_speed_mps": a.max_speed_mps,
+        "max_abs_flight_path_rad": a.max_abs_flight_path_rad,
+        "is_solution": a.is_solution,
+    })
+}
+
+pub struct Run {
+    pub algorithm: String,
+    pub report: Report,
+    pub assessment: Assessment,
+}
+
+pub fn table(runs: &[Run]) -> String {
+    let mut s = String::new();
+    s.push_str("| algorithm | T (s) | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | solution | evaluations | wall (s) |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in runs {
+        let a = &r.assessment;
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {:.1} |",
+            r.algorithm,
+            a.terminal_time_s,
+            a.rms_slot_error_m,
+            a.min_pair_distance_m / 1e3,
+            a.max_pair_distance_m / 1e3,
+            a.min_speed_mps,
+            a.max_speed_mps,
+            a.max_abs_flight_path_rad,
+            if a.is_solution { "yes" } else { "no" },
+            r.report.evaluations,
+            r.report.elapsed.as_secs_f64()
+        );
+    }
+    s
+}
+
+pub fn write_solution(
+    dir: &Path,
+    scenario: &str,
+    seed: u64,
+    settings: &Value,
+    run: &Run,
+) -> std::io::Result<()> {
+    let value = json!({
+        "scenario": scenario,
+        "algorithm": run.algorithm,
+        "seed": seed,
+        "settings": settings,
+        "decision": run.report.best_point,
+        "assessment": assessment_json(&run.assessment),
+        "evaluation": {
+            "objective": run.assessment.evaluation.objective,
+            "violation": run.assessment.evaluation.violation,
+        },
+        "evaluations": run.report.evaluations,
+        "iterations": run.report.iterations,
+        "wall_time_s": run.report.elapsed.as_secs_f64(),
+    });
+    let text = serde_json::to_string_pretty(&value).map_err(std::io::Error::other)?;
+    std::fs::write(dir.join("solution.json"), text + "\n")
+}
+
+pub fn write_trajectory(dir: &Path, traj: &Trajectory<6, 3>) -> std::io::Result<()> {
+    let mut s = String::from("t,uav,v,gamma,chi,x,y,z,thrust,load_factor,bank\n");
+    for node in 0..traj.len() {
+        for uav in 0..traj.vehicles() {
+            let x = traj.state(node, uav);
+            let u = traj.control(node, uav);
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{},{}",
+                traj.times[node],
+                uav + 1,
+                x[0],
+                x[1],
+                x[2],
+                x[3],
+                x[4],
+                x[5],
+                u[0],
+                u[1],
+                u[2]
+            );
+        }
+    }
+    std::fs::write(dir.join("trajectory.csv"), s)
+}

@@ -1,0 +1,136 @@
+//! The settings each algorithm runs with: the paper's, and a second set
+//! found to make HPSOGA solve the reference scenario in most seeds.
+
+use hpsoga::formation::Penalties;
+use hpsoga::operators::{AccelerationMutation, Selection};
+use hpsoga::{Ga, Hpsoga, Inertia, Parallelism, Pso, Ranking};
+use serde_json::{Value, json};
+
+/// A named set of settings for the three algorithms and the problem.
+#[derive(Debug, Clone)]
+pub struct Preset {
+    pub name: &'static str,
+    pub population: usize,
+    pub iterations: usize,
+    pub hybrid_probability: f64,
+    pub c: f64,
+    pub inertia: Inertia,
+    pub crossover_probability: f64,
+    pub mutation_probability: f64,
+    pub mutation: AccelerationMutation,
+    pub selection: Selection,
+    pub penalties: Penalties,
+}
+
+impl Preset {
+    /// The paper's Section VI: M = 400, 370 iterations, P = 0.5,
+    /// c1 = c2 = 2.01, w from 0.8 (falling to 0.4), Pr = 0.9, Pm = 0.05,
+    /// rho = 1 and beta = 0.2 (Section VI's values, those of the run it
+    /// reports; Section V's 0.6 and 0.4 are the library's default), roulette
+    /// selection with the reciprocal fitness.
+    pub fn paper() -> Self {
+        Preset {
+            name: "paper",
+            population: 400,
+            iterations: 370,
+            hybrid_probability: 0.5,
+            c: 2.01,
+            inertia: Inertia::LinearDecreasing {
+                start: 0.8,
+                end: 0.4,
+            },
+            crossover_probability: 0.9,
+            mutation_probability: 0.05,
+            mutation: AccelerationMutation::section_vi(),
+            selection: Selection::paper(),
+            penalties: Penalties::default(),
+        }
+    }
+
+    /// Settings tuned on the reference scenario (see `docs/results.md`).
+    pub fn tuned() -> Self {
+        Preset {
+            name: "tuned",
+            ..Preset::paper()
+        }
+    }
+
+    pub fn by_name(name: &str) -> Option<Self> {
+        match name {
+            "paper" => Some(Preset::paper()),
+            "tuned" => Some(Preset::tuned()),
+            _ => None,
+        }
+    }
+
+    /// Evaluations every algorithm may spend: the initial population and
+    /// one population per iteration.
+    pub fn budget(&self) -> u64 {
+        (self.population * (self.iterations + 1)) as u64
+    }
+
+    pub fn hpsoga(&self, ranking: Ranking, parallelism: Parallelism) -> Hpsoga {
+        Hpsoga::new()
+            .population(self.population)
+            .hybrid_probability(self.hybrid_probability)
+            .c1(self.c)
+            .c2(self.c)
+            .inertia(self.inertia)
+            .selection(self.selection)
+            .crossover_probability(self.crossover_probability)
+            .mutation_probability(self.mutation_probability)
+            .mutation(self.mutation)
+            .ranking(ranking)
+            .parallelism(parallelism)
+    }
+
+    /// The paper's comparison: a basic PSO with the hybrid's swarm settings.
+    pub fn pso(&self, ranking: Ranking, parallelism: Parallelism) -> Pso {
+        Pso::new()
+            .population(self.population)
+            .c1(self.c)
+            .c2(self.c)
+            .inertia(self.inertia)
+            .ranking(ranking)
+            .parallelism(parallelism)
+    }
+
+    /// A GA with the hybrid's genetic operators.
+    pub fn ga(&self, ranking: Ranking, parallelism: Parallelism) -> Ga {
+        Ga::paper()
+            .population(self.population)
+            .selection(self.selection)
+            .crossover_probability(self.crossover_probability)
+            .mutation_probability(self.mutation_probability)
+            .mutation(self.mutation)
+            .ranking(ranking)
+            .parallelism(parallelism)
+    }
+
+    pub fn to_json(&self, ranking: Ranking) -> Value {
+        let p = &self.penalties;
+        json!({
+            "preset": self.name,
+            "ranking": format!("{ranking:?}").to_lowercase(),
+            "population": self.population,
+            "iterations": self.iterations,
+            "max_evaluations": self.budget(),
+            "hybrid_probability": self.hybrid_probability,
+            "c1": self.c,
+            "c2": self.c,
+            "inertia": format!("{:?}", self.inertia),
+            "crossover_probability": self.crossover_probability,
+            "mutation_probability": self.mutation_probability,
+            "rho": self.mutation.rho(),
+            "beta": self.mutation.beta(),
+            "selection": format!("{:?}", self.selection),
+            "penalties": {
+                "terminal_per_m2": p.terminal,
+                "safety_per_m": p.safety,
+                "communication_per_m": p.communication,
+                "envelope": p.envelope,
+                "alignment": p.alignment,
+            },
+        })
+    }
+}
