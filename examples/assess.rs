@@ -14,7 +14,11 @@
 use std::process::ExitCode;
 
 use hpsoga::formation::{FormationProblem, Scenario};
-use serde_json::{Value, json};
+use serde_json::Value;
+
+#[path = "shared/assessment_json.rs"]
+mod assessment_json;
+use assessment_json::assessment_json;
 
 fn refuse(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("assess: {msg}");
@@ -67,16 +71,7 @@ fn main() -> ExitCode {
         Ok(a) => a,
         Err(e) => return refuse(e),
     };
-    let out = json!({
-        "terminal_time_s": a.terminal_time_s,
-        "rms_slot_error_m": a.rms_slot_error_m,
-        "min_pair_distance_m": a.min_pair_distance_m,
-        "max_pair_distance_m": a.max_pair_distance_m,
-        "min_speed_mps": a.min_speed_mps,
-        "max_speed_mps": a.max_speed_mps,
-        "max_abs_flight_path_rad": a.max_abs_flight_path_rad,
-        "is_solution": a.is_solution,
-    });
+    let out = assessment_json(&a);
     println!("{out}");
     ExitCode::SUCCESS
 }

@@ -36,8 +36,14 @@ fn bad_files_are_refused_naming_the_field_and_line() {
         ("centre = 0\n", "centre"),
         ("centre = 9\n", "centre"),
         ("[aircraft]\nmass_kg = -1\n", "mass"),
-        ("[[uav]]\nposition_km = [0, 0, 1]\nslot_km = [0, 0, 0]\n", "vehicles"),
-        ("[[uav]]\nposition_km = [0, 0]\nslot_km = [0, 0, 0]\n", "line 2"),
+        (
+            "[[uav]]\nposition_km = [0, 0, 1]\nslot_km = [0, 0, 0]\n",
+            "vehicles",
+        ),
+        (
+            "[[uav]]\nposition_km = [0, 0]\nslot_km = [0, 0, 0]\n",
+            "line 2",
+        ),
         ("[alignment]\nlevel_rad = -0.1\n", "level tolerance"),
     ];
     for (text, needle) in cases {

@@ -7,6 +7,7 @@ use std::path::Path;
 use hpsoga::formation::Trajectory;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
@@ -27,6 +28,14 @@ fn colour(i: usize) -> RGBColor {
         RGBColor(23, 190, 207),
     ];
     C[i % C.len()]
+}
+
+/// The end marker "*", centred on its point.
+fn star_style(c: RGBColor) -> TextStyle<'static> {
+    ("sans-serif", 28)
+        .into_font()
+        .color(&c)
+        .pos(Pos::new(HPos::Center, VPos::Center))
 }
 
 /// Range of the values with a margin, never empty.
@@ -103,11 +112,7 @@ fn line_chart(
                 5,
                 c.stroke_width(2),
             )))?;
-            chart.draw_series(std::iter::once(Text::new(
-                "*",
-                (x1, tf(y1)),
-                ("sans-serif", 28).into_font().color(&c),
-            )))?;
+            chart.draw_series(std::iter::once(Text::new("*", (x1, tf(y1)), star_style(c))))?;
         }
     }
     for (i, &(y, label)) in hlines.iter().enumerate() {
@@ -319,7 +324,7 @@ fn trajectory_3d(path: &Path, name: &str, traj: &Trajectory<6, 3>) -> Result<()>
         chart.draw_series(std::iter::once(Text::new(
             "*",
             p(traj.len() - 1),
-            ("sans-serif", 28).into_font().color(&c),
+            star_style(c),
         )))?;
     }
     chart

@@ -141,6 +141,7 @@ fn run(args: &Args) -> Result<(), Failure> {
     let (scenario_name, scenario) = load_scenario(args)?;
     let problem = FormationProblem::new(scenario)
         .and_then(|p| p.with_penalties(preset.penalties))
+        .and_then(|p| p.with_terminal_tolerance(preset.terminal_tolerance))
         .map_err(|e| Failure::Input(e.to_string()))?;
     std::fs::create_dir_all(&args.out).map_err(io)?;
     let settings = preset.to_json(ranking);

@@ -8,19 +8,9 @@ use hpsoga::Report;
 use hpsoga::formation::{Assessment, Trajectory};
 use serde_json::{Value, json};
 
-/// The keys the `assess` example prints, in this order.
-pub fn assessment_json(a: &Assessment) -> Value {
-    json!({
-        "terminal_time_s": a.terminal_time_s,
-        "rms_slot_error_m": a.rms_slot_error_m,
-        "min_pair_distance_m": a.min_pair_distance_m,
-        "max_pair_distance_m": a.max_pair_distance_m,
-        "min_speed_mps": a.min_speed_mps,
-        "max_speed_mps": a.max_speed_mps,
-        "max_abs_flight_path_rad": a.max_abs_flight_path_rad,
-        "is_solution": a.is_solution,
-    })
-}
+#[path = "../shared/assessment_json.rs"]
+mod assessment_json;
+use assessment_json::assessment_json;
 
 pub struct Run {
     pub algorithm: String,

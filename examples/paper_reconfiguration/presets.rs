@@ -20,6 +20,9 @@ pub struct Preset {
     pub mutation: AccelerationMutation,
     pub selection: Selection,
     pub penalties: Penalties,
+    /// RMS slot error up to which the terminal constraint counts as met
+    /// during the search, m (a solution needs at most 100).
+    pub terminal_tolerance: f64,
 }
 
 impl Preset {
@@ -44,14 +47,37 @@ impl Preset {
             mutation: AccelerationMutation::section_vi(),
             selection: Selection::paper(),
             penalties: Penalties::default(),
+            terminal_tolerance: 100.0,
         }
     }
 
-    /// Settings tuned on the reference scenario (see `docs/results.md`).
+    /// Settings found to make HPSOGA solve the reference scenario in most
+    /// seeds (`docs/results.md` tells how): the same budget of 148,400
+    /// evaluations spent by 100 particles over 1,483 iterations, Clerc and
+    /// Kennedy's constriction (c1 = c2 = 2.05), a binary tournament and
+    /// Section V's mutation (rho = 0.6, beta = 0.4), an envelope penalty ten
+    /// times the default, and a terminal tolerance of 50 m during the
+    /// search, so that the search aims inside the 100 m that a solution
+    /// needs instead of at its edge. Either ranking works with them (19 and
+    /// 18 solutions in 20 seeds under the penalised sum and the feasibility
+    /// rules).
     pub fn tuned() -> Self {
         Preset {
             name: "tuned",
-            ..Preset::paper()
+            population: 100,
+            iterations: 1483,
+            hybrid_probability: 0.5,
+            c: 2.05,
+            inertia: Inertia::Constriction,
+            crossover_probability: 0.9,
+            mutation_probability: 0.05,
+            mutation: AccelerationMutation::section_v(),
+            selection: Selection::Tournament { size: 2 },
+            penalties: Penalties {
+                envelope: 1e5,
+                ..Penalties::default()
+            },
+            terminal_tolerance: 50.0,
         }
     }
 
@@ -124,6 +150,7 @@ impl Preset {
             "rho": self.mutation.rho(),
             "beta": self.mutation.beta(),
             "selection": format!("{:?}", self.selection),
+            "terminal_tolerance_m": self.terminal_tolerance,
             "penalties": {
                 "terminal_per_m2": p.terminal,
                 "safety_per_m": p.safety,
