@@ -8,7 +8,7 @@ use crate::ranking::Ranking;
 
 use super::driver::Driver;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::swarm::{Inertia, SwarmMove};
+use super::swarm::{Inertia, SwarmMove, keep_personal_bests};
 use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// What velocity a particle carries after the genetic step has replaced
@@ -276,9 +276,7 @@ impl Optimizer for Hpsoga {
         // With P = 0 no particle ever takes a swarm move: no velocity is
         // drawn, and the run is exactly the genetic algorithm's (tested).
         if self.hybrid_probability > 0.0 {
-            for vi in v.chunks_exact_mut(dim) {
-                self.swarm.initial_velocity(vi, &vmax, &mut rng);
-            }
+            self.swarm.initial_velocities(&mut v, &vmax, &mut rng);
         }
         // Step 2: evaluate, take the best as the global best.
         let mut evals = vec![Evaluation::WORST; m];
@@ -364,12 +362,7 @@ impl Optimizer for Hpsoga {
             state.commit(&self.genetic, self.ranking, &genetic_side, &evals);
             // Personal bests survive the genetic step: a child is a new
             // position of its particle, kept as its best only if better.
-            for (i, e) in evals.iter().enumerate() {
-                if self.ranking.is_better(e, &pbest_eval[i]) {
-                    pbest_eval[i] = *e;
-                    pbest[i * dim..(i + 1) * dim].copy_from_slice(&x[i * dim..(i + 1) * dim]);
-                }
-            }
+            keep_personal_bests(self.ranking, &x, &evals, &mut pbest, &mut pbest_eval);
             // Step 6 is the driver's best point; step 7 the termination.
             if let Some(reason) = driver.end_iteration(&evals) {
                 return Ok(driver.finish(reason));

@@ -5,7 +5,7 @@ use crate::problem::{Evaluation, Problem};
 use crate::ranking::Ranking;
 
 use super::driver::Driver;
-use super::swarm::{Inertia, SwarmMove};
+use super::swarm::{Inertia, SwarmMove, keep_personal_bests};
 use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// Global-best particle swarm optimisation, the paper's eqs. (1)-(2) and
@@ -147,9 +147,7 @@ impl Optimizer for Pso {
         let mut x = vec![0.0; m * dim];
         let mut v = vec![0.0; m * dim];
         uniform_points(&bounds, &mut x, &mut rng);
-        for vi in v.chunks_exact_mut(dim) {
-            self.swarm.initial_velocity(vi, &vmax, &mut rng);
-        }
+        self.swarm.initial_velocities(&mut v, &vmax, &mut rng);
         let mut evals = vec![Evaluation::WORST; m];
         driver.evaluate(&x, &mut evals);
         let mut pbest = x.clone();
@@ -174,12 +172,7 @@ impl Optimizer for Pso {
                     .step(coef, xi, vi, pi, gbest, &bounds, &vmax, &mut rng);
             }
             driver.evaluate(&x, &mut evals);
-            for (i, e) in evals.iter().enumerate() {
-                if self.ranking.is_better(e, &pbest_eval[i]) {
-                    pbest_eval[i] = *e;
-                    pbest[i * dim..(i + 1) * dim].copy_from_slice(&x[i * dim..(i + 1) * dim]);
-                }
-            }
+            keep_personal_bests(self.ranking, &x, &evals, &mut pbest, &mut pbest_eval);
             if let Some(reason) = driver.end_iteration(&evals) {
                 return Ok(driver.finish(reason));
             }

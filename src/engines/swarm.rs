@@ -5,7 +5,8 @@ use rand::{Rng, RngExt};
 
 use crate::error::{Error, Result};
 use crate::operators::Repair;
-use crate::problem::Bounds;
+use crate::problem::{Bounds, Evaluation};
+use crate::ranking::Ranking;
 
 /// How the previous velocity is weighted in the velocity update.
 ///
@@ -149,15 +150,18 @@ impl SwarmMove {
             .collect()
     }
 
-    /// Draws a starting velocity, uniform within the clamp.
-    pub(crate) fn initial_velocity<R: Rng + ?Sized>(
+    /// Draws every particle's starting velocity (rows of `vmax.len()`),
+    /// uniform within the clamp.
+    pub(crate) fn initial_velocities<R: Rng + ?Sized>(
         &self,
         v: &mut [f64],
         vmax: &[f64],
         rng: &mut R,
     ) {
-        for (vi, &m) in v.iter_mut().zip(vmax) {
-            *vi = m * (2.0 * rng.random::<f64>() - 1.0);
+        for row in v.chunks_exact_mut(vmax.len()) {
+            for (vi, &m) in row.iter_mut().zip(vmax) {
+                *vi = m * (2.0 * rng.random::<f64>() - 1.0);
+            }
         }
     }
 
@@ -198,6 +202,24 @@ impl SwarmMove {
                 (true, Repair::Clamp) => 0.0,
                 (true, Repair::Reflect) => -vj,
             };
+        }
+    }
+}
+
+/// Keeps each particle's personal best: a new position replaces it only if
+/// strictly better under the ranking.
+pub(crate) fn keep_personal_bests(
+    ranking: Ranking,
+    x: &[f64],
+    evals: &[Evaluation],
+    pbest: &mut [f64],
+    pbest_eval: &mut [Evaluation],
+) {
+    let dim = x.len() / evals.len().max(1);
+    for (i, e) in evals.iter().enumerate() {
+        if ranking.is_better(e, &pbest_eval[i]) {
+            pbest_eval[i] = *e;
+            pbest[i * dim..(i + 1) * dim].copy_from_slice(&x[i * dim..(i + 1) * dim]);
         }
     }
 }
