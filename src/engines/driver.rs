@@ -155,11 +155,8 @@ impl<'a> Driver<'a> {
                 }
             };
             *slot = e;
-            let first = self.best_point.is_empty();
-            if first || self.ranking.is_better(&e, &self.best) {
-                if !first {
-                    self.improved = true;
-                }
+            if self.best_point.is_empty() || self.ranking.is_better(&e, &self.best) {
+                self.improved = true;
                 self.best = e;
                 self.best_point.clear();
                 self.best_point
@@ -175,10 +172,9 @@ impl<'a> Driver<'a> {
     /// Closes an iteration (iteration 0 is the initial population): records
     /// the best, calls the observer and says whether the run ends.
     pub(crate) fn end_iteration(&mut self, population: &[Evaluation]) -> Option<StopReason> {
-        if self.history.is_empty() {
-            // Improvements inside the initial population are not "progress".
-            self.improved = false;
-        } else {
+        // Improvements inside the initial population are not "progress":
+        // only iterations after it count towards the stall limit.
+        if !self.history.is_empty() {
             self.iterations += 1;
             if self.improved {
                 self.since_improvement = 0;

@@ -71,14 +71,16 @@ impl Rk4 {
         T: RealField + Copy,
         S: OdeSystem<T, N> + ?Sized,
     {
-        let half: T = c(0.5);
-        let sixth: T = c(1.0 / 6.0);
-        let two: T = c(2.0);
-        let k1 = system.derivative(t, x);
-        let k2 = system.derivative(t + half * h, &(x + k1 * (half * h)));
-        let k3 = system.derivative(t + half * h, &(x + k2 * (half * h)));
-        let k4 = system.derivative(t + h, &(x + k3 * h));
-        x + (k1 + (k2 + k3) * two + k4) * (h * sixth)
+        let step = rk4_step(
+            |t, x| Ok::<_, std::convert::Infallible>(system.derivative(t, x)),
+            t,
+            x,
+            h,
+        );
+        match step {
+            Ok(x) => x,
+            Err(never) => match never {},
+        }
     }
 
     /// The state at `t1`, starting from `x0` at `t0`.
@@ -137,19 +139,12 @@ impl Rk4 {
         check_inputs(t0, x0, t1)?;
         let n: T = c(self.steps as f64);
         let h = (t1 - t0) / n;
-        let half: T = c(0.5);
-        let sixth: T = c(1.0 / 6.0);
-        let two: T = c(2.0);
         let mut x = *x0;
         for i in 0..self.steps {
             // t from the step index, not by accumulation: no drift, and the
             // last step ends exactly at t1.
             let t = t0 + h * c::<T>(i as f64);
-            let k1 = checked_derivative(system, t, &x)?;
-            let k2 = checked_derivative(system, t + half * h, &(x + k1 * (half * h)))?;
-            let k3 = checked_derivative(system, t + half * h, &(x + k2 * (half * h)))?;
-            let k4 = checked_derivative(system, t + h, &(x + k3 * h))?;
-            x += (k1 + (k2 + k3) * two + k4) * (h * sixth);
+            x = rk4_step(|t, x| checked_derivative(system, t, x), t, &x, h)?;
             let t_next = if i + 1 == self.steps {
                 t1
             } else {
@@ -171,4 +166,27 @@ impl Rk4 {
             stopped: false,
         })
     }
+}
+
+/// The classical tableau, once for both the unchecked step and the checked
+/// integration: `f` may refuse a stage, and the refusal ends the step.
+#[inline(always)]
+fn rk4_step<T, E, F, const N: usize>(
+    mut f: F,
+    t: T,
+    x: &SVector<T, N>,
+    h: T,
+) -> std::result::Result<SVector<T, N>, E>
+where
+    T: RealField + Copy,
+    F: FnMut(T, &SVector<T, N>) -> std::result::Result<SVector<T, N>, E>,
+{
+    let half: T = c(0.5);
+    let sixth: T = c(1.0 / 6.0);
+    let two: T = c(2.0);
+    let k1 = f(t, x)?;
+    let k2 = f(t + half * h, &(x + k1 * (half * h)))?;
+    let k3 = f(t + half * h, &(x + k2 * (half * h)))?;
+    let k4 = f(t + h, &(x + k3 * h))?;
+    Ok(x + (k1 + (k2 + k3) * two + k4) * (h * sixth))
 }
