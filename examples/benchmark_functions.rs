@@ -13,7 +13,7 @@
 use std::process::ExitCode;
 
 use hpsoga::testfns::{Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, Sphere};
-use hpsoga::{Ga, Hpsoga, Optimizer, Parallelism, Pso, Termination};
+use hpsoga::{De, Ga, Hpsoga, NoObserver, Optimizer, Parallelism, Pso, RunOptions, Termination};
 
 struct Args {
     dim: usize,
@@ -93,11 +93,11 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
         Box::new(Griewank::new(d)?),
         Box::new(Schwefel::new(d)?),
     ];
-    let serial = Parallelism::Serial;
     let engines: Vec<Box<dyn Optimizer>> = vec![
-        Box::new(Pso::new().population(40).parallelism(serial)),
-        Box::new(Ga::new().population(40).parallelism(serial)),
-        Box::new(Hpsoga::new().population(40).parallelism(serial)),
+        Box::new(Pso::new().population(40)),
+        Box::new(Ga::new().population(40)),
+        Box::new(Hpsoga::new().population(40)),
+        Box::new(De::new()),
     ];
     let termination = Termination::new().max_evaluations(args.evals);
 
@@ -108,7 +108,8 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
             let mut best = Vec::new();
             let (mut evals, mut secs) = (0u64, 0.0f64);
             for seed in 0..args.seeds {
-                let r = engine.minimize(f.as_ref(), &termination, seed)?;
+                let options = RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
+                let r = engine.minimize_with(f.as_ref(), &options, &mut NoObserver)?;
                 best.push(r.best.objective - f.minimum());
                 evals += r.evaluations;
                 secs += r.elapsed.as_secs_f64();

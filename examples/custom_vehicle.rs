@@ -11,7 +11,7 @@
 //! the engine.
 
 use hpsoga::formation::{FormationProblem, Scenario, Vehicle};
-use hpsoga::{Hpsoga, Optimizer, Ranking, Termination};
+use hpsoga::{Hpsoga, Optimizer, Termination};
 use nalgebra::{SVector, Vector3};
 
 /// State `[x, y, z, vx, vy, vz]` (m, m/s), control `[ax, ay, az]` (m/s^2).
@@ -75,7 +75,8 @@ fn main() -> Result<(), hpsoga::Error> {
         .build()?;
     let problem = FormationProblem::new(scenario)?;
 
-    let engine = Hpsoga::new().population(60).ranking(Ranking::Feasibility);
+    // The default ranking, Deb's feasibility rules, needs no penalty weights.
+    let engine = Hpsoga::new().population(60);
     let report = engine.minimize(&problem, &Termination::new().max_iterations(1500), 7)?;
     let a = problem.assess(&report.best_point)?;
 

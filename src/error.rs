@@ -100,39 +100,20 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A run driven by hand out of order: a tell without a pending ask, or
+    /// after the run has ended.
+    #[error("run used out of order: {0}")]
+    OutOfOrder(&'static str),
+
     /// A termination rule with no limit at all: the run would never end.
     #[error(
         "termination has no limit: set max_iterations, max_evaluations, target or stall_iterations"
     )]
     NoTermination,
 
-    /// The right-hand side of an ODE returned a NaN or infinite derivative.
-    #[error("right-hand side returned a non-finite derivative at t = {t}")]
-    NonFiniteDerivative {
-        /// Time of the failing evaluation.
-        t: f64,
-    },
-
-    /// The adaptive step size fell below its minimum.
-    #[error("step size {step} fell below the minimum {min_step} at t = {t}")]
-    StepSizeUnderflow {
-        /// Time at which the step was attempted.
-        t: f64,
-        /// The step size the controller asked for.
-        step: f64,
-        /// The configured minimum step.
-        min_step: f64,
-    },
-
-    /// The integrator took its maximum number of steps before reaching the
-    /// end of the interval.
-    #[error("maximum of {max_steps} steps reached at t = {t}")]
-    MaxStepsReached {
-        /// Time reached.
-        t: f64,
-        /// The configured maximum.
-        max_steps: usize,
-    },
+    /// An integration failed.
+    #[error(transparent)]
+    Integration(#[from] crate::integrate::Error),
 }
 
 /// `Result` with this crate's [`Error`].

@@ -49,24 +49,33 @@
 //!   nothing.
 #![warn(missing_docs)]
 
-mod engines;
+mod engine;
+pub mod engines;
 mod error;
 pub mod formation;
 pub mod integrate;
 pub mod operators;
 mod optimizer;
+mod parallel;
+mod population;
 mod problem;
 mod ranking;
+mod run;
 pub mod stats;
 pub mod testfns;
 
-pub use engines::{Ga, Hpsoga, Inertia, Parallelism, Pso, VelocityAfterGa};
+pub use engine::{Context, Engine, SearchRng};
+pub use engines::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, VelocityAfterGa};
 pub use error::{Error, Result};
 pub use optimizer::{
-    Control, NoObserver, Observer, Optimizer, Progress, Report, StopReason, Termination,
+    Control, IterationRecord, NoObserver, Observer, Optimizer, Progress, Report, StopReason,
+    Termination,
 };
+pub use parallel::Parallelism;
+pub use population::{Population, PopulationView};
 pub use problem::{Bounds, Evaluation, EvaluationFailure, EvaluationResult, Problem};
 pub use ranking::Ranking;
+pub use run::{Run, RunOptions};
 
 /// The README's code, compiled and run as a doctest so that it stays true.
 #[doc = include_str!("../README.md")]

@@ -2,10 +2,14 @@
 //! ([`Termination`]), who watches it ([`Observer`]) and what it returns
 //! ([`Report`]).
 
+use std::fmt;
 use std::time::Duration;
 
+use crate::engine::Engine;
 use crate::error::{Error, Result};
+use crate::population::{Population, PopulationView};
 use crate::problem::{Evaluation, Problem};
+use crate::run::{Run, RunOptions};
 
 /// When a run ends. Any combination of limits may be set; the first one met
 /// ends the run and the [`Report`] says which.
@@ -17,6 +21,8 @@ use crate::problem::{Evaluation, Problem};
 /// assert!(Termination::new().validate().is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
 pub struct Termination {
     max_iterations: Option<usize>,
     max_evaluations: Option<u64>,
@@ -106,6 +112,7 @@ impl Termination {
 
 /// Why a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum StopReason {
     /// The iteration limit was reached.
@@ -134,10 +141,13 @@ pub struct Progress<'a> {
     /// Mean penalised value of the current population's valid evaluations
     /// (NaN when none is valid).
     pub mean: f64,
+    /// The current population and its evaluations (for plots of the swarm).
+    pub population: PopulationView<'a>,
 }
 
 /// An observer's answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[must_use]
 pub enum Control {
     /// Go on.
     Continue,
@@ -181,7 +191,28 @@ impl Observer for NoObserver {
     }
 }
 
+/// The state of a run after one iteration: what the convergence curves
+/// are drawn from, against iterations or against evaluations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct IterationRecord {
+    /// Points evaluated so far.
+    pub evaluations: u64,
+    /// The best evaluation so far.
+    pub best: Evaluation,
+}
+
 /// The outcome of a run.
+///
+/// Its `Display` is a one-line summary that says plainly when the best
+/// point is infeasible:
+///
+/// ```
+/// use hpsoga::{Optimizer, Pso, Termination, testfns::Sphere};
+/// let report = Pso::new().minimize(&Sphere::new(2)?, &Termination::new().max_iterations(5), 1)?;
+/// assert!(report.to_string().starts_with("feasible: f = "));
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Report {
     /// Best point found.
@@ -192,24 +223,28 @@ pub struct Report {
     pub evaluations: u64,
     /// Iterations completed (the initial population does not count).
     pub iterations: usize,
-    /// Best evaluation after the initial population (`history[0]`) and
-    /// after each iteration: `history.len() == iterations + 1`. The
-    /// convergence curve of the paper's Fig. 3.
-    pub history: Vec<Evaluation>,
+    /// The best after the initial population (`history[0]`) and after each
+    /// iteration, with the evaluations used by then:
+    /// `history.len() == iterations + 1`. The convergence curve of the
+    /// paper's Fig. 3.
+    pub history: Vec<IterationRecord>,
     /// Evaluations that failed or returned a NaN, infinite or negative
     /// value; each was treated as the worst possible point.
     pub invalid_evaluations: u64,
-    /// Why the run ended.
-    pub stop_reason: StopReason,
-    /// Wall-clock time of the run.
+    /// Why the run ended; `None` for the report of a run still going.
+    pub stop_reason: Option<StopReason>,
+    /// Wall-clock time of the run (summed over its resumptions).
     pub elapsed: Duration,
+    /// The engine's population at the end, with its evaluations: a warm
+    /// start for another run.
+    pub population: Population,
 }
 
 impl Report {
     /// The penalised best value after each iteration (see
     /// [`history`](Report::history)).
     pub fn best_values(&self) -> impl Iterator<Item = f64> + '_ {
-        self.history.iter().map(Evaluation::penalized)
+        self.history.iter().map(|r| r.best.penalized())
     }
 
     /// Whether two reports describe the same run: every field but
@@ -217,6 +252,7 @@ impl Report {
     pub fn same_outcome(&self, other: &Report) -> bool {
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let ev_bits = |e: &Evaluation| (e.objective.to_bits(), e.violation.to_bits());
+        let rec_bits = |r: &IterationRecord| (r.evaluations, ev_bits(&r.best));
         bits(&self.best_point) == bits(&other.best_point)
             && ev_bits(&self.best) == ev_bits(&other.best)
             && self.evaluations == other.evaluations
@@ -224,16 +260,49 @@ impl Report {
             && self
                 .history
                 .iter()
-                .map(ev_bits)
-                .eq(other.history.iter().map(ev_bits))
+                .map(rec_bits)
+                .eq(other.history.iter().map(rec_bits))
             && self.invalid_evaluations == other.invalid_evaluations
             && self.stop_reason == other.stop_reason
+            && bits(self.population.points()) == bits(other.population.points())
+            && self.population.evaluations().iter().map(ev_bits).eq(other
+                .population
+                .evaluations()
+                .iter()
+                .map(ev_bits))
     }
 }
 
-/// A minimiser: given a problem, a termination rule and a seed, it returns
-/// a [`Report`]. Configuration errors come back as `Err` before any
-/// evaluation.
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.best.is_feasible() {
+            write!(f, "feasible: f = {}", self.best.objective)?;
+        } else {
+            write!(
+                f,
+                "INFEASIBLE (violation {}): f = {}",
+                self.best.violation, self.best.objective
+            )?;
+        }
+        write!(
+            f,
+            " after {} evaluations in {} iterations",
+            self.evaluations, self.iterations
+        )?;
+        if self.invalid_evaluations > 0 {
+            write!(f, " ({} invalid)", self.invalid_evaluations)?;
+        }
+        match self.stop_reason {
+            Some(reason) => write!(f, ", stopped by {reason:?}"),
+            None => write!(f, ", still running"),
+        }
+    }
+}
+
+/// A minimiser: given a problem and the run's options, it returns a
+/// [`Report`]. Configuration errors come back as `Err` before any
+/// evaluation. Every [`Engine`] is one; the trait is object-safe, so
+/// engines of different types fit in one list.
 ///
 /// The same seed gives the same report, bit for bit, whatever the number
 /// of threads (see [`Report::same_outcome`]).
@@ -247,32 +316,52 @@ impl Report {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 pub trait Optimizer {
-    /// A short name for tables and logs ("PSO", "GA", "HPSOGA").
+    /// A short name for tables and logs ("PSO", "GA", "HPSOGA", "DE").
     fn name(&self) -> &str;
 
-    /// Minimises `problem`, calling `observer` after every iteration.
+    /// Minimises `problem` with these options, calling `observer` after
+    /// every iteration.
     ///
     /// # Errors
-    /// An invalid termination or engine setting, found before any
-    /// evaluation.
-    fn minimize_observed(
+    /// An invalid termination, engine setting or initial population, found
+    /// before any evaluation.
+    fn minimize_with(
         &self,
         problem: &dyn Problem,
-        termination: &Termination,
-        seed: u64,
+        options: &RunOptions,
         observer: &mut dyn Observer,
     ) -> Result<Report>;
 
-    /// Minimises `problem` without an observer.
+    /// Minimises `problem` with the default options (Deb's feasibility
+    /// rules, parallel where it pays) and no observer.
     ///
     /// # Errors
-    /// As [`minimize_observed`](Optimizer::minimize_observed).
+    /// As [`minimize_with`](Optimizer::minimize_with).
     fn minimize(
         &self,
         problem: &dyn Problem,
         termination: &Termination,
         seed: u64,
     ) -> Result<Report> {
-        self.minimize_observed(problem, termination, seed, &mut NoObserver)
+        self.minimize_with(
+            problem,
+            &RunOptions::new(*termination, seed),
+            &mut NoObserver,
+        )
+    }
+}
+
+impl<E: Engine + Clone> Optimizer for E {
+    fn name(&self) -> &str {
+        Engine::name(self)
+    }
+
+    fn minimize_with(
+        &self,
+        problem: &dyn Problem,
+        options: &RunOptions,
+        observer: &mut dyn Observer,
+    ) -> Result<Report> {
+        Run::new(self.clone(), problem.bounds(), options.clone())?.minimize(problem, observer)
     }
 }

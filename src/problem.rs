@@ -17,6 +17,11 @@ use crate::error::{Error, Result};
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "RawBounds")
+)]
 pub struct Bounds {
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -111,6 +116,22 @@ impl Bounds {
     }
 }
 
+/// Bounds as stored, checked by [`Bounds::new`] when read back.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawBounds {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawBounds> for Bounds {
+    type Error = Error;
+    fn try_from(raw: RawBounds) -> Result<Self> {
+        Bounds::new(raw.lower, raw.upper)
+    }
+}
+
 /// The value of one point: the objective to minimise and the total
 /// constraint violation.
 ///
@@ -126,6 +147,7 @@ impl Bounds {
 /// assert!(Evaluation::feasible(1.0).is_feasible());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Evaluation {
     /// Objective value (lower is better).
     pub objective: f64,

@@ -25,14 +25,18 @@ use crate::problem::Evaluation;
 /// assert_eq!(Ranking::Feasibility.compare(&feasible, &infeasible), Ordering::Less);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Ranking {
     /// Compare `objective + violation` (the paper's eq. 22, where the
-    /// problem has already weighted its violations).
-    #[default]
+    /// problem has already weighted its violations). The paper's rule:
+    /// with weights too small, an infeasible point can win on objective.
     Penalty,
     /// Deb's feasibility rules (Deb 2000): a feasible point beats an
     /// infeasible one; two feasible points compare by objective; two
-    /// infeasible ones by violation.
+    /// infeasible ones by violation. The default: it needs no weights, and
+    /// it never trades a constraint for objective.
+    #[default]
     Feasibility,
 }
 

@@ -4,36 +4,73 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
-    Bounds, Control, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, Hpsoga, Inertia,
-    Optimizer, Parallelism, Problem, Progress, Pso, Ranking, Report, StopReason, Termination,
+    Bounds, Control, De, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, GeneticStep,
+    Hpsoga, Inertia, NoObserver, Observer, Optimizer, Parallelism, Population, Problem, Progress,
+    Pso, Ranking, Report, RunOptions, StopReason, SwarmMove, Termination,
 };
 
-/// Every engine, in its default settings and in the paper's where it has
-/// them (at a population a test can afford).
-type Engine = Box<dyn Optimizer + Sync>;
+/// An engine with the run options a test runs it under.
+struct Case {
+    engine: Box<dyn Optimizer + Sync>,
+    ranking: Ranking,
+    parallelism: Parallelism,
+}
 
-/// (Evaluation is forced onto the thread pool, so that the thread-count
-/// tests exercise it even on problems this cheap.)
-fn engines(ranking: Ranking) -> Vec<Engine> {
+impl Case {
+    fn name(&self) -> &str {
+        self.engine.name()
+    }
+
+    fn options(&self, t: &Termination, seed: u64) -> RunOptions {
+        RunOptions::new(*t, seed)
+            .ranking(self.ranking)
+            .parallelism(self.parallelism)
+    }
+
+    fn minimize(&self, p: &dyn Problem, t: &Termination, seed: u64) -> Result<Report, Error> {
+        self.minimize_observed(p, t, seed, &mut NoObserver)
+    }
+
+    fn minimize_observed(
+        &self,
+        p: &dyn Problem,
+        t: &Termination,
+        seed: u64,
+        observer: &mut dyn Observer,
+    ) -> Result<Report, Error> {
+        self.engine
+            .minimize_with(p, &self.options(t, seed), observer)
+    }
+}
+
+/// Every engine, in its default settings and in the paper's where it has
+/// them (at a population a test can afford). Evaluation is forced onto the
+/// thread pool, so that the thread-count tests exercise it even on
+/// problems this cheap.
+fn engines(ranking: Ranking) -> Vec<Case> {
     let threads = Parallelism::Parallel;
+    let case = |engine: Box<dyn Optimizer + Sync>, parallelism| Case {
+        engine,
+        ranking,
+        parallelism,
+    };
     vec![
-        Box::new(Pso::new().ranking(ranking).parallelism(threads)),
-        Box::new(Ga::new().ranking(ranking).parallelism(threads)),
-        Box::new(Hpsoga::new().ranking(ranking).parallelism(threads)),
-        Box::new(
-            Hpsoga::paper()
-                .population(40)
-                .ranking(ranking)
-                .parallelism(threads),
+        case(Box::new(Pso::new()), threads),
+        case(Box::new(Ga::new()), threads),
+        case(Box::new(Hpsoga::new()), threads),
+        case(Box::new(Hpsoga::paper().population(40)), threads),
+        case(
+            Box::new(
+                Pso::new().swarm(
+                    SwarmMove::new()
+                        .inertia(Inertia::ConstrictionAsInertia)
+                        .c1(2.01)
+                        .c2(2.01),
+                ),
+            ),
+            Parallelism::Auto,
         ),
-        Box::new(
-            Pso::new()
-                .inertia(Inertia::ConstrictionAsInertia)
-                .c1(2.01)
-                .c2(2.01)
-                .ranking(ranking)
-                .parallelism(Parallelism::Auto),
-        ),
+        case(Box::new(De::new().population(30)), threads),
     ]
 }
 
@@ -109,7 +146,7 @@ fn max_evaluations_is_never_exceeded_even_by_the_last_batch() {
             let calls = p.calls.load(Ordering::Relaxed);
             assert_eq!(calls, r.evaluations);
             assert_eq!(calls, budget, "{} with budget {budget}", engine.name());
-            assert_eq!(r.stop_reason, StopReason::MaxEvaluations);
+            assert_eq!(r.stop_reason, Some(StopReason::MaxEvaluations));
         }
     }
 }
@@ -125,7 +162,7 @@ fn the_best_never_gets_worse() {
             assert_eq!(r.history.len(), r.iterations + 1);
             for w in r.history.windows(2) {
                 assert!(
-                    ranking.compare(&w[1], &w[0]).is_le(),
+                    ranking.compare(&w[1].best, &w[0].best).is_le(),
                     "{}: {:?} after {:?}",
                     engine.name(),
                     w[1],
@@ -136,12 +173,18 @@ fn the_best_never_gets_worse() {
                 let v: Vec<f64> = r.best_values().collect();
                 assert!(v.windows(2).all(|w| w[1] <= w[0]));
             }
-            assert_eq!(*r.history.last().unwrap(), r.best);
+            assert_eq!(r.history.last().unwrap().best, r.best);
+            assert!(
+                r.history
+                    .windows(2)
+                    .all(|w| w[1].evaluations > w[0].evaluations)
+            );
+            assert_eq!(r.history.last().unwrap().evaluations, r.evaluations);
         }
     }
 }
 
-fn run_on_threads(engine: &(dyn Optimizer + Sync), threads: usize) -> Report {
+fn run_on_threads(engine: &Case, threads: usize) -> Report {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -158,13 +201,13 @@ fn run_on_threads(engine: &(dyn Optimizer + Sync), threads: usize) -> Report {
 }
 
 #[test]
-fn same_seed_same_report_on_one_thread_and_on_two() {
+fn same_seed_same_report_on_one_two_and_eight_threads() {
     for engine in engines(Ranking::Feasibility) {
-        let one = run_on_threads(engine.as_ref(), 1);
-        let two = run_on_threads(engine.as_ref(), 2);
+        let one = run_on_threads(&engine, 1);
+        let two = run_on_threads(&engine, 2);
         assert!(one.same_outcome(&two), "{}", engine.name());
-        let again = run_on_threads(engine.as_ref(), 2);
-        assert!(two.same_outcome(&again), "{}", engine.name());
+        let eight = run_on_threads(&engine, 8);
+        assert!(two.same_outcome(&eight), "{}", engine.name());
     }
 }
 
@@ -231,10 +274,12 @@ impl Problem for ConstrainedSphere {
 #[test]
 fn constrained_optimum_on_the_constraint_under_feasibility_rules() {
     let n = 5;
+    // The default ranking is Deb's feasibility rules.
     let engines: Vec<Box<dyn Optimizer>> = vec![
-        Box::new(Pso::new().ranking(Ranking::Feasibility)),
-        Box::new(Ga::new().ranking(Ranking::Feasibility)),
-        Box::new(Hpsoga::new().ranking(Ranking::Feasibility)),
+        Box::new(Pso::new()),
+        Box::new(Ga::new()),
+        Box::new(Hpsoga::new()),
+        Box::new(De::new().population(40)),
     ];
     for engine in engines {
         let r = engine
@@ -290,7 +335,7 @@ fn nan_failed_and_infinite_evaluations_are_counted_and_never_best() {
             assert!(r.invalid_evaluations > 0, "{}", engine.name());
             assert!(r.best.is_valid(), "{}: {:?}", engine.name(), r.best);
             assert!(r.best_point[0].abs() <= 0.5 && r.best_point[1] <= 0.9);
-            assert!(r.history.iter().all(|e| e.is_valid()));
+            assert!(r.history.iter().all(|e| e.best.is_valid()));
         }
     }
 }
@@ -329,7 +374,7 @@ fn each_termination_rule_ends_the_run_and_is_reported() {
             .unwrap();
         assert_eq!(
             (r.iterations, r.stop_reason),
-            (7, StopReason::MaxIterations)
+            (7, Some(StopReason::MaxIterations))
         );
 
         let r = engine
@@ -341,14 +386,14 @@ fn each_termination_rule_ends_the_run_and_is_reported() {
             .unwrap();
         assert_eq!(
             r.stop_reason,
-            StopReason::TargetReached,
+            Some(StopReason::TargetReached),
             "{}",
             engine.name()
         );
         assert!(r.best.objective <= 1e-2);
         // The run stopped the first time the target was met.
         let before = &r.history[..r.history.len() - 1];
-        assert!(before.iter().all(|e| e.objective > 1e-2));
+        assert!(before.iter().all(|e| e.best.objective > 1e-2));
 
         // A constant function never improves after the first population.
         struct Flat(Bounds);
@@ -368,7 +413,10 @@ fn each_termination_rule_ends_the_run_and_is_reported() {
                 0,
             )
             .unwrap();
-        assert_eq!((r.iterations, r.stop_reason), (4, StopReason::Stalled));
+        assert_eq!(
+            (r.iterations, r.stop_reason),
+            (4, Some(StopReason::Stalled))
+        );
 
         let mut seen = Vec::new();
         let mut observer = |p: &Progress| {
@@ -387,7 +435,10 @@ fn each_termination_rule_ends_the_run_and_is_reported() {
                 &mut observer,
             )
             .unwrap();
-        assert_eq!((r.iterations, r.stop_reason), (3, StopReason::ObserverStop));
+        assert_eq!(
+            (r.iterations, r.stop_reason),
+            (3, Some(StopReason::ObserverStop))
+        );
         assert_eq!(seen.len(), 4);
         assert!(
             seen.windows(2)
@@ -410,21 +461,37 @@ fn bad_settings_are_refused_before_any_evaluation() {
         Hpsoga::new().population(1).minimize(&p, &t, 0),
         "population",
     );
-    check(Pso::new().c1(-1.0).minimize(&p, &t, 0), "c1");
-    check(Hpsoga::new().c2(f64::NAN).minimize(&p, &t, 0), "c2");
     check(
         Pso::new()
-            .c1(2.0)
-            .c2(2.0)
-            .inertia(Inertia::Constriction)
+            .swarm(SwarmMove::new().c1(-1.0))
+            .minimize(&p, &t, 0),
+        "c1",
+    );
+    check(
+        Hpsoga::new()
+            .swarm(SwarmMove::new().c2(f64::NAN))
+            .minimize(&p, &t, 0),
+        "c2",
+    );
+    check(
+        Pso::new()
+            .swarm(
+                SwarmMove::new()
+                    .c1(2.0)
+                    .c2(2.0)
+                    .inertia(Inertia::Constriction),
+            )
             .minimize(&p, &t, 0),
         "c1 + c2",
     );
     check(
         Hpsoga::new()
-            .c1(1.0)
-            .c2(1.0)
-            .inertia(Inertia::ConstrictionAsInertia)
+            .swarm(
+                SwarmMove::new()
+                    .c1(1.0)
+                    .c2(1.0)
+                    .inertia(Inertia::ConstrictionAsInertia),
+            )
             .minimize(&p, &t, 0),
         "c1 + c2",
     );
@@ -433,27 +500,53 @@ fn bad_settings_are_refused_before_any_evaluation() {
         "hybrid_probability",
     );
     check(
-        Ga::new().crossover_probability(-0.1).minimize(&p, &t, 0),
+        Ga::new()
+            .genetic(GeneticStep::new().crossover_probability(-0.1))
+            .minimize(&p, &t, 0),
         "crossover_probability",
     );
     check(
         Hpsoga::new()
-            .mutation_probability(f64::NAN)
+            .genetic(GeneticStep::new().mutation_probability(f64::NAN))
             .minimize(&p, &t, 0),
         "mutation_probability",
     );
     check(Ga::new().elites(40).minimize(&p, &t, 0), "elites");
     check(
-        Pso::new().velocity_clamp(0.0).minimize(&p, &t, 0),
+        Pso::new()
+            .swarm(SwarmMove::new().velocity_clamp(0.0))
+            .minimize(&p, &t, 0),
         "velocity_clamp",
     );
+    check(De::new().population(3).minimize(&p, &t, 0), "population");
+    check(
+        De::new().scale_factor_range(0.0, 1.0).minimize(&p, &t, 0),
+        "f_min",
+    );
+    check(
+        De::new().scale_factor_range(0.5, 0.4).minimize(&p, &t, 0),
+        "f_max",
+    );
+    check(
+        De::new().adaptation_rates(0.1, 2.0).minimize(&p, &t, 0),
+        "tau_cr",
+    );
+    let warm = |points: Vec<f64>| {
+        let options =
+            RunOptions::new(t, 0).initial_population(Population::from_points(2, points).unwrap());
+        Pso::new()
+            .population(2)
+            .minimize_with(&p, &options, &mut NoObserver)
+    };
+    check(warm(vec![0.0, 0.0, 9.0, 0.0]), "outside");
+    check(warm(vec![0.0; 6]), "initial_population");
     check(Pso::new().minimize(&p, &Termination::new(), 0), "no limit");
     check(
         Pso::new()
-            .inertia(Inertia::LinearDecreasing {
+            .swarm(SwarmMove::new().inertia(Inertia::LinearDecreasing {
                 start: 0.9,
                 end: 0.4,
-            })
+            }))
             .minimize(&p, &Termination::new().stall_iterations(3), 0),
         "max_iterations",
     );
@@ -491,31 +584,21 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
     let p = Rastrigin::new(6).unwrap();
     let t = Termination::new().max_iterations(60);
     for ranking in [Ranking::Penalty, Ranking::Feasibility] {
-        let pso = Pso::new().ranking(ranking).minimize(&p, &t, 4).unwrap();
-        let hybrid = Hpsoga::new()
-            .ranking(ranking)
-            .hybrid_probability(1.0)
-            .minimize(&p, &t, 4)
-            .unwrap();
+        let run = |engine: &dyn Optimizer| {
+            engine
+                .minimize_with(&p, &RunOptions::new(t, 4).ranking(ranking), &mut NoObserver)
+                .unwrap()
+        };
+        let pso = run(&Pso::new());
+        let hybrid = run(&Hpsoga::new().hybrid_probability(1.0));
         assert!(pso.same_outcome(&hybrid));
 
-        let selection = hpsoga::operators::Selection::paper();
-        let ga = Ga::new()
-            .ranking(ranking)
-            .elites(0)
-            .selection(selection)
-            .crossover(hpsoga::operators::Crossover::Arithmetic)
-            .mutation_probability(0.3)
-            .minimize(&p, &t, 4)
-            .unwrap();
-        let hybrid = Hpsoga::new()
-            .ranking(ranking)
-            .hybrid_probability(0.0)
-            .selection(selection)
+        let step = GeneticStep::new()
+            .selection(hpsoga::operators::Selection::paper())
             .mutation(hpsoga::operators::AccelerationMutation::section_vi())
-            .mutation_probability(0.3)
-            .minimize(&p, &t, 4)
-            .unwrap();
+            .mutation_probability(0.3);
+        let ga = run(&Ga::new().elites(0).genetic(step));
+        let hybrid = run(&Hpsoga::new().hybrid_probability(0.0).genetic(step));
         assert!(ga.same_outcome(&hybrid));
     }
 }

@@ -85,7 +85,7 @@ fn a_coordinated_level_turn_flies_a_circle_of_radius_v2_over_g_tan_phi() {
             let r = ((s[3] - centre.0).powi(2) + (s[4] - centre.1).powi(2)).sqrt();
             worst = worst.max((r - radius).abs());
             assert!((s[0] - v).abs() < 1e-8 && s[1].abs() < 1e-10);
-            hpsoga::Control::Continue
+            std::ops::ControlFlow::Continue(())
         })
         .unwrap();
     assert!(

@@ -1,10 +1,11 @@
 //! The integrators against closed-form solutions, measured orders and
 //! classic reference problems.
 
+use hpsoga::integrate::Error;
 use hpsoga::integrate::reference::Arenstorf;
 use hpsoga::integrate::{Dopri5, Rk4};
-use hpsoga::{Control, Error};
 use nalgebra::{Vector1, Vector2};
+use std::ops::ControlFlow;
 
 fn decay(_t: f64, x: &Vector1<f64>) -> Vector1<f64> {
     -x
@@ -248,9 +249,9 @@ fn rk4_callback_sees_every_step_and_can_stop() {
         .integrate_with(&oscillator, 0.0, &Vector2::new(1.0, 0.0), 4.0, |t, x| {
             seen.push(t);
             if x[0] < 0.0 {
-                Control::Stop
+                ControlFlow::Break(())
             } else {
-                Control::Continue
+                ControlFlow::Continue(())
             }
         })
         .unwrap();
@@ -337,4 +338,13 @@ fn every_bad_input_and_failure_is_a_clear_error() {
     }
     assert!(dp.integrate_dense(&decay, 0.0, &x0, &[0.5, 0.2]).is_err());
     assert!(dp.integrate_dense(&decay, 0.0, &x0, &[]).is_err());
+}
+
+#[test]
+fn integration_errors_convert_into_the_crate_error_and_keep_their_message() {
+    let e = Rk4::new(0).unwrap_err();
+    let message = e.to_string();
+    let crate_error: hpsoga::Error = e.clone().into();
+    assert_eq!(crate_error, hpsoga::Error::Integration(e));
+    assert_eq!(crate_error.to_string(), message);
 }

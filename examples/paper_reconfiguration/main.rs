@@ -23,7 +23,9 @@ use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
 use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
-use hpsoga::{Control, Optimizer, Parallelism, Progress, Ranking, Termination};
+use hpsoga::{
+    Control, NoObserver, Optimizer, Parallelism, Progress, Ranking, RunOptions, Termination,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
@@ -74,16 +76,11 @@ struct Args {
 
 const ALGORITHMS: [&str; 3] = ["HPSOGA", "PSO", "GA"];
 
-fn engine(
-    name: &str,
-    preset: &Preset,
-    ranking: Ranking,
-    parallelism: Parallelism,
-) -> Box<dyn Optimizer + Sync> {
+fn engine(name: &str, preset: &Preset) -> Box<dyn Optimizer + Sync> {
     match name {
-        "HPSOGA" => Box::new(preset.hpsoga(ranking, parallelism)),
-        "PSO" => Box::new(preset.pso(ranking, parallelism)),
-        _ => Box::new(preset.ga(ranking, parallelism)),
+        "HPSOGA" => Box::new(preset.hpsoga()),
+        "PSO" => Box::new(preset.pso()),
+        _ => Box::new(preset.ga()),
     }
 }
 
@@ -175,7 +172,7 @@ fn single(
     let start = Instant::now();
     let mut runs = Vec::new();
     for name in ALGORITHMS {
-        let engine = engine(name, preset, ranking, Parallelism::Auto);
+        let engine = engine(name, preset);
         let bar = ProgressBar::new(preset.iterations as u64);
         bar.set_style(
             ProgressStyle::with_template("{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}")
@@ -193,8 +190,11 @@ fn single(
             ));
             Control::Continue
         };
+        let options = RunOptions::new(termination(preset), args.seed)
+            .ranking(ranking)
+            .parallelism(Parallelism::Auto);
         let report = engine
-            .minimize_observed(problem, &termination(preset), args.seed, &mut observer)
+            .minimize_with(problem, &options, &mut observer)
             .map_err(|e| Failure::Input(e.to_string()))?;
         bar.finish();
         let assessment = problem.assess(&report.best_point).map_err(io)?;
@@ -265,9 +265,12 @@ fn seeds(
     let results: Vec<Result<(&str, SeedResult), String>> = jobs
         .par_iter()
         .map(|&(name, seed)| {
-            let engine = engine(name, preset, ranking, Parallelism::Serial);
+            let engine = engine(name, preset);
+            let options = RunOptions::new(termination(preset), seed)
+                .ranking(ranking)
+                .parallelism(Parallelism::Serial);
             let report = engine
-                .minimize(problem, &termination(preset), seed)
+                .minimize_with(problem, &options, &mut NoObserver)
                 .map_err(|e| e.to_string())?;
             let assessment = problem
                 .assess(&report.best_point)

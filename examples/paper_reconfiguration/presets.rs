@@ -3,7 +3,7 @@
 
 use hpsoga::formation::Penalties;
 use hpsoga::operators::{AccelerationMutation, Selection};
-use hpsoga::{Ga, Hpsoga, Inertia, Parallelism, Pso, Ranking};
+use hpsoga::{Ga, GeneticStep, Hpsoga, Inertia, Pso, Ranking, SwarmMove};
 use serde_json::{Value, json};
 
 /// A named set of settings for the three algorithms and the problem.
@@ -95,42 +95,38 @@ impl Preset {
         (self.population * (self.iterations + 1)) as u64
     }
 
-    pub fn hpsoga(&self, ranking: Ranking, parallelism: Parallelism) -> Hpsoga {
+    /// The swarm move both swarm algorithms use.
+    pub fn swarm(&self) -> SwarmMove {
+        SwarmMove::new().c1(self.c).c2(self.c).inertia(self.inertia)
+    }
+
+    /// The genetic step both genetic algorithms use.
+    pub fn genetic(&self) -> GeneticStep {
+        GeneticStep::new()
+            .selection(self.selection)
+            .crossover_probability(self.crossover_probability)
+            .mutation_probability(self.mutation_probability)
+            .mutation(self.mutation)
+    }
+
+    pub fn hpsoga(&self) -> Hpsoga {
         Hpsoga::new()
             .population(self.population)
             .hybrid_probability(self.hybrid_probability)
-            .c1(self.c)
-            .c2(self.c)
-            .inertia(self.inertia)
-            .selection(self.selection)
-            .crossover_probability(self.crossover_probability)
-            .mutation_probability(self.mutation_probability)
-            .mutation(self.mutation)
-            .ranking(ranking)
-            .parallelism(parallelism)
+            .swarm(self.swarm())
+            .genetic(self.genetic())
     }
 
     /// The paper's comparison: a basic PSO with the hybrid's swarm settings.
-    pub fn pso(&self, ranking: Ranking, parallelism: Parallelism) -> Pso {
-        Pso::new()
-            .population(self.population)
-            .c1(self.c)
-            .c2(self.c)
-            .inertia(self.inertia)
-            .ranking(ranking)
-            .parallelism(parallelism)
+    pub fn pso(&self) -> Pso {
+        Pso::new().population(self.population).swarm(self.swarm())
     }
 
     /// A GA with the hybrid's genetic operators.
-    pub fn ga(&self, ranking: Ranking, parallelism: Parallelism) -> Ga {
+    pub fn ga(&self) -> Ga {
         Ga::paper()
             .population(self.population)
-            .selection(self.selection)
-            .crossover_probability(self.crossover_probability)
-            .mutation_probability(self.mutation_probability)
-            .mutation(self.mutation)
-            .ranking(ranking)
-            .parallelism(parallelism)
+            .genetic(self.genetic())
     }
 
     pub fn to_json(&self, ranking: Ranking) -> Value {

@@ -1,25 +1,25 @@
+use crate::engine::{Context, Engine};
 use crate::error::{Error, Result};
-use crate::operators::{AccelerationMutation, Crossover, Repair, Selection};
-use crate::optimizer::{Observer, Optimizer, Report, Termination};
-use crate::problem::{Evaluation, Problem};
-use crate::ranking::Ranking;
+use crate::operators::{AccelerationMutation, Crossover};
+use crate::optimizer::Termination;
+use crate::population::{Population, PopulationView};
+use crate::problem::Evaluation;
 
-use super::driver::Driver;
+use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 
 /// A real-coded genetic algorithm, the paper's Section V, step 5.
 ///
 /// Each generation keeps the `elites` best individuals unchanged (they are
 /// not evaluated again) and fills the rest of the population with
-/// children: two parents chosen by the [`Selection`], arithmetic crossover
+/// children: two parents chosen by the [`Selection`](crate::operators::Selection), arithmetic crossover
 /// (eqs. 25-26) with probability Pr, then the adaptive acceleration
 /// mutation (eqs. 27-28) towards the best individual with probability Pm
 /// per child.
 ///
 /// Defaults: 40 individuals, 2 elites, binary tournament, BLX-0.6 crossover
 /// with Pr = 0.9, Pm = 0.2 with [`AccelerationMutation::section_vi`],
-/// [`Repair::Clamp`], [`Ranking::Penalty`]. The paper's own operators
+/// [`Repair::Clamp`](crate::operators::Repair::Clamp). The paper's own operators
 /// ([`Ga::paper`]: roulette, arithmetic crossover, Pm = 0.05) only ever
 /// contract the population towards its best, so a GA made of them alone
 /// converges early, far from the optimum (on a 10-dimensional sphere it
@@ -34,12 +34,16 @@ use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
 pub struct Ga {
-    population: usize,
-    elites: usize,
-    genetic: GeneticStep,
-    ranking: Ranking,
-    parallelism: Parallelism,
+    /// Number of individuals (at least 2).
+    pub population: usize,
+    /// Number of best individuals copied unchanged into the next
+    /// generation (below the population).
+    pub elites: usize,
+    /// Selection, crossover and mutation.
+    pub genetic: GeneticStep,
 }
 
 impl Default for Ga {
@@ -53,8 +57,6 @@ impl Default for Ga {
                 mutation: AccelerationMutation::section_vi(),
                 ..GeneticStep::default()
             },
-            ranking: Ranking::default(),
-            parallelism: Parallelism::default(),
         }
     }
 }
@@ -67,15 +69,13 @@ impl Ga {
 
     /// The paper's genetic operators alone: roulette with the reciprocal
     /// fitness, arithmetic crossover (eqs. 25-26) with Pr = 0.9, Pm = 0.05
-    /// and the Section VI mutation (rho = 1, beta = 0.2), 400 individuals.
+    /// and the Section VI mutation (rho = 1, beta = 0.2), 400 individuals,
+    /// 2 elites (the paper's GA side has none of its own, but a GA without
+    /// elites loses its best between generations). Run it with
+    /// [`Ranking::Penalty`](crate::Ranking::Penalty) for the paper's
+    /// eq. (22).
     pub fn paper() -> Self {
-        Ga::new()
-            .population(400)
-            .selection(Selection::paper())
-            .crossover(Crossover::Arithmetic)
-            .crossover_probability(0.9)
-            .mutation_probability(0.05)
-            .mutation(AccelerationMutation::section_vi())
+        Ga::new().population(400).genetic(GeneticStep::paper())
     }
 
     /// Number of individuals (at least 2).
@@ -91,52 +91,9 @@ impl Ga {
         self
     }
 
-    /// How parents are chosen.
-    pub fn selection(mut self, selection: Selection) -> Self {
-        self.genetic.selection = selection;
-        self
-    }
-
-    /// Which crossover pairs of parents go through.
-    pub fn crossover(mut self, crossover: Crossover) -> Self {
-        self.genetic.crossover = crossover;
-        self
-    }
-
-    /// Probability Pr that a pair of parents is crossed (else copied).
-    pub fn crossover_probability(mut self, p: f64) -> Self {
-        self.genetic.crossover_probability = p;
-        self
-    }
-
-    /// Probability Pm that a child is mutated.
-    pub fn mutation_probability(mut self, p: f64) -> Self {
-        self.genetic.mutation_probability = p;
-        self
-    }
-
-    /// The mutation's weights.
-    pub fn mutation(mut self, mutation: AccelerationMutation) -> Self {
-        self.genetic.mutation = mutation;
-        self
-    }
-
-    /// What happens at the bounds after a mutation.
-    pub fn repair(mut self, repair: Repair) -> Self {
-        self.genetic.repair = repair;
-        self
-    }
-
-    /// How evaluations compare.
-    pub fn ranking(mut self, ranking: Ranking) -> Self {
-        self.ranking = ranking;
-        self
-    }
-
-    /// Where populations are evaluated (results are identical either
-    /// way).
-    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
-        self.parallelism = parallelism;
+    /// Selection, crossover and mutation.
+    pub fn genetic(mut self, genetic: GeneticStep) -> Self {
+        self.genetic = genetic;
         self
     }
 
@@ -157,76 +114,95 @@ impl Ga {
     }
 }
 
-impl Optimizer for Ga {
+/// The state of a [`Ga`] run.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GaState {
+    dim: usize,
+    x: Vec<f64>,
+    evals: Vec<Evaluation>,
+    next: Vec<f64>,
+    next_evals: Vec<Evaluation>,
+    genetic: GeneticState,
+    everyone: Vec<usize>,
+    children: Vec<usize>,
+    order: Vec<usize>,
+}
+
+impl Engine for Ga {
+    type State = GaState;
+
     fn name(&self) -> &str {
         "GA"
     }
 
-    fn minimize_observed(
-        &self,
-        problem: &dyn Problem,
-        termination: &Termination,
-        seed: u64,
-        observer: &mut dyn Observer,
-    ) -> Result<Report> {
-        self.validate()?;
-        let mut driver = Driver::new(
-            problem,
-            self.ranking,
-            termination,
-            observer,
-            self.parallelism,
-        )?;
-        let bounds = problem.bounds().clone();
-        let (m, dim, e) = (self.population, bounds.dimension(), self.elites);
-        let mut rng = rng_from_seed(seed);
+    fn validate(&self, _: &Termination) -> Result<()> {
+        Ga::validate(self)
+    }
 
-        let mut x = vec![0.0; m * dim];
-        uniform_points(&bounds, &mut x, &mut rng);
-        let mut evals = vec![Evaluation::WORST; m];
-        driver.evaluate(&x, &mut evals);
-        if let Some(reason) = driver.end_iteration(&evals) {
-            return Ok(driver.finish(reason));
-        }
+    fn population_size(&self) -> usize {
+        self.population
+    }
 
-        let mut next = x.clone();
-        let mut next_evals = evals.clone();
-        let mut state = GeneticState::new(m, dim);
+    fn start(&self, ctx: &mut Context<'_>, initial: &Population) -> GaState {
+        let (m, dim) = (initial.len(), ctx.bounds.dimension());
         let everyone: Vec<usize> = (0..m).collect();
-        let children: Vec<usize> = (e..m).collect();
-        let mut order = everyone.clone();
-        loop {
-            // A stable sort keeps ties in slot order, so elites are
-            // deterministic.
-            order.copy_from_slice(&everyone);
-            order.sort_by(|&a, &b| self.ranking.compare(&evals[a], &evals[b]));
-            for (k, &i) in order[..e].iter().enumerate() {
-                next[k * dim..(k + 1) * dim].copy_from_slice(&x[i * dim..(i + 1) * dim]);
-                next_evals[k] = evals[i];
-                state.carry(i, k);
-            }
-            let parents = Parents {
-                positions: &x,
-                evaluations: &evals,
-                pool: &everyone,
-                best: driver.best_point(),
-            };
-            state.breed(
-                &self.genetic,
-                self.ranking,
-                &bounds,
-                &parents,
-                &children,
-                &mut next,
-                &mut rng,
-            );
-            driver.evaluate(&next[e * dim..], &mut next_evals[e..]);
-            state.commit(&self.genetic, self.ranking, &everyone, &next_evals);
-            std::mem::swap(&mut x, &mut next);
-            std::mem::swap(&mut evals, &mut next_evals);
-            if let Some(reason) = driver.end_iteration(&evals) {
-                return Ok(driver.finish(reason));
-            }
+        GaState {
+            dim,
+            x: initial.points().to_vec(),
+            evals: initial.evaluations().to_vec(),
+            next: initial.points().to_vec(),
+            next_evals: initial.evaluations().to_vec(),
+            genetic: GeneticState::new(m, dim),
+            children: (self.elites..m).collect(),
+            order: everyone.clone(),
+            everyone,
         }
+    }
+
+    fn ask(&self, s: &mut GaState, ctx: &mut Context<'_>) {
+        let (dim, e) = (s.dim, self.elites);
+        // A stable sort keeps ties in slot order, so elites are
+        // deterministic.
+        s.order.copy_from_slice(&s.everyone);
+        let (evals, ranking) = (&s.evals, ctx.ranking);
+        s.order
+            .sort_by(|&a, &b| ranking.compare(&evals[a], &evals[b]));
+        for (k, &i) in s.order[..e].iter().enumerate() {
+            s.next[k * dim..(k + 1) * dim].copy_from_slice(&s.x[i * dim..(i + 1) * dim]);
+            s.next_evals[k] = s.evals[i];
+            s.genetic.carry(i, k);
+        }
+        let parents = Parents {
+            positions: &s.x,
+            evaluations: &s.evals,
+            pool: &s.everyone,
+            best: ctx.best_point,
+        };
+        s.genetic.breed(
+            &self.genetic,
+            ctx.ranking,
+            ctx.bounds,
+            &parents,
+            &s.children,
+            &mut s.next,
+            ctx.rng,
+        );
+    }
+
+    fn candidates<'s>(&self, s: &'s GaState) -> &'s [f64] {
+        &s.next[self.elites * s.dim..]
+    }
+
+    fn tell(&self, s: &mut GaState, ctx: &mut Context<'_>, evaluations: &[Evaluation]) {
+        s.next_evals[self.elites..].copy_from_slice(evaluations);
+        s.genetic
+            .commit(&self.genetic, ctx.ranking, &s.everyone, &s.next_evals);
+        std::mem::swap(&mut s.x, &mut s.next);
+        std::mem::swap(&mut s.evals, &mut s.next_evals);
+    }
+
+    fn population<'s>(&self, s: &'s GaState) -> PopulationView<'s> {
+        PopulationView::new(s.dim, &s.x, &s.evals)
     }
 }

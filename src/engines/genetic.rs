@@ -11,20 +11,103 @@ use crate::operators::{
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
 
-/// The settings of the genetic step.
+/// The settings of the genetic step of Section V, step 5: parents chosen
+/// by the [`Selection`], crossed with probability Pr, each child mutated
+/// with probability Pm by the acceleration mutation (eqs. 27-28).
+///
+/// A value shared by [`Ga`](crate::Ga) and [`Hpsoga`](crate::Hpsoga).
+/// Checked when a run starts.
+///
+/// Defaults: the paper's Pr = 0.9 and Pm = 0.05 with its arithmetic
+/// crossover and Section V mutation, a binary tournament,
+/// [`Repair::Clamp`]. ([`Ga`](crate::Ga) starts from stronger settings
+/// of its own, see there.)
+///
+/// ```
+/// use hpsoga::{GeneticStep, Hpsoga};
+/// use hpsoga::operators::{Crossover, Selection};
+///
+/// let step = GeneticStep::new()
+///     .selection(Selection::paper())
+///     .crossover(Crossover::Blend { alpha: 0.5 })
+///     .mutation_probability(0.1);
+/// let hybrid = Hpsoga::new().genetic(step);
+/// assert_eq!(hybrid.genetic.mutation_probability, 0.1);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct GeneticStep {
-    pub(crate) selection: Selection,
-    pub(crate) crossover: Crossover,
-    pub(crate) crossover_probability: f64,
-    pub(crate) mutation_probability: f64,
-    pub(crate) mutation: AccelerationMutation,
-    pub(crate) repair: Repair,
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
+pub struct GeneticStep {
+    /// How parents are chosen.
+    pub selection: Selection,
+    /// Which crossover pairs of parents go through.
+    pub crossover: Crossover,
+    /// Probability Pr that a pair of parents is crossed (else copied).
+    pub crossover_probability: f64,
+    /// Probability Pm that a child is mutated.
+    pub mutation_probability: f64,
+    /// The mutation's weights.
+    pub mutation: AccelerationMutation,
+    /// What happens at the bounds after a crossover or a mutation.
+    pub repair: Repair,
+}
+
+impl GeneticStep {
+    /// The paper's Section VI: roulette with the reciprocal fitness,
+    /// arithmetic crossover (eqs. 25-26) with Pr = 0.9, Pm = 0.05, and the
+    /// Section VI mutation (rho = 1, beta = 0.2).
+    pub fn paper() -> Self {
+        GeneticStep::new()
+            .selection(Selection::paper())
+            .crossover(Crossover::Arithmetic)
+            .crossover_probability(0.9)
+            .mutation_probability(0.05)
+            .mutation(AccelerationMutation::section_vi())
+    }
+
+    /// The default step.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// How parents are chosen.
+    pub fn selection(mut self, selection: Selection) -> Self {
+        self.selection = selection;
+        self
+    }
+
+    /// Which crossover pairs of parents go through.
+    pub fn crossover(mut self, crossover: Crossover) -> Self {
+        self.crossover = crossover;
+        self
+    }
+
+    /// Probability Pr that a pair of parents is crossed (else copied).
+    pub fn crossover_probability(mut self, p: f64) -> Self {
+        self.crossover_probability = p;
+        self
+    }
+
+    /// Probability Pm that a child is mutated.
+    pub fn mutation_probability(mut self, p: f64) -> Self {
+        self.mutation_probability = p;
+        self
+    }
+
+    /// The mutation's weights.
+    pub fn mutation(mut self, mutation: AccelerationMutation) -> Self {
+        self.mutation = mutation;
+        self
+    }
+
+    /// What happens at the bounds.
+    pub fn repair(mut self, repair: Repair) -> Self {
+        self.repair = repair;
+        self
+    }
 }
 
 impl Default for GeneticStep {
-    /// The paper's Pr = 0.9 and Pm = 0.05 with its Section V mutation, and
-    /// a binary tournament.
     fn default() -> Self {
         GeneticStep {
             selection: Selection::default(),
@@ -38,18 +121,27 @@ impl Default for GeneticStep {
 }
 
 impl GeneticStep {
-    pub(crate) fn validate(&self) -> Result<()> {
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// first bad one.
+    pub fn validate(&self) -> Result<()> {
         self.selection.validate()?;
         check_probability("crossover_probability", self.crossover_probability)?;
         if let Crossover::Blend { alpha } = self.crossover {
             crate::error::check_non_negative("blend alpha", alpha)?;
         }
-        check_probability("mutation_probability", self.mutation_probability)
+        check_probability("mutation_probability", self.mutation_probability)?;
+        crate::error::check_non_negative("rho", self.mutation.rho())?;
+        crate::error::check_non_negative("beta", self.mutation.beta())
     }
 }
 
 /// Per-slot memory of the genetic step: the mutation's step memory, and
 /// what its acceleration term needs to know after evaluation.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct GeneticState {
     dim: usize,
     /// Step memory `s` of eq. (27), one row per slot.

@@ -1,19 +1,20 @@
 use rand::RngExt;
 
+use crate::engine::{Context, Engine};
 use crate::error::{Result, check_probability};
-use crate::operators::{AccelerationMutation, Crossover, Repair, Selection};
-use crate::optimizer::{Observer, Optimizer, Report, Termination};
-use crate::problem::{Evaluation, Problem};
-use crate::ranking::Ranking;
+use crate::optimizer::Termination;
+use crate::population::{Population, PopulationView};
+use crate::problem::Evaluation;
 
-use super::driver::Driver;
+use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::swarm::{Inertia, SwarmMove, keep_personal_bests};
-use super::{Parallelism, check_population, rng_from_seed, uniform_points};
+use super::swarm::{SwarmMove, keep_personal_bests};
 
 /// What velocity a particle carries after the genetic step has replaced
 /// its position. The paper does not say; see `docs/paper-notes.md`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum VelocityAfterGa {
     /// Keep the velocity it had: the genetic step moves the particle, its
     /// momentum stays its own (and points the way it pointed from the old
@@ -72,8 +73,12 @@ impl VelocityAfterGa {
 /// the two sides' bests equal after each iteration; the engine keeps that
 /// one shared global best (the best point found) and both sides use it.
 ///
-/// Defaults: 40 particles, P = 0.5, the swarm move of [`Pso`](super::Pso)
-/// and the genetic step of [`Ga`](super::Ga), [`VelocityAfterGa::Displacement`].
+/// The hybrid is composed of the settings of its two halves: a
+/// [`SwarmMove`] and a [`GeneticStep`], the same values [`Pso`](super::Pso)
+/// and [`Ga`](super::Ga) take.
+///
+/// Defaults: 40 particles, P = 0.5, [`SwarmMove::default`],
+/// [`GeneticStep::default`], [`VelocityAfterGa::Displacement`].
 /// [`Hpsoga::paper`] gives the settings of the paper's Section VI.
 ///
 /// ```
@@ -85,14 +90,20 @@ impl VelocityAfterGa {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
 pub struct Hpsoga {
-    population: usize,
-    hybrid_probability: f64,
-    swarm: SwarmMove,
-    genetic: GeneticStep,
-    velocity_after_ga: VelocityAfterGa,
-    ranking: Ranking,
-    parallelism: Parallelism,
+    /// Number of particles (at least 2).
+    pub population: usize,
+    /// Probability P that a particle takes the swarm move in an iteration
+    /// (else the genetic step).
+    pub hybrid_probability: f64,
+    /// The swarm side's move.
+    pub swarm: SwarmMove,
+    /// The genetic side's step.
+    pub genetic: GeneticStep,
+    /// The velocity of a particle after the genetic step.
+    pub velocity_after_ga: VelocityAfterGa,
 }
 
 impl Default for Hpsoga {
@@ -103,8 +114,6 @@ impl Default for Hpsoga {
             swarm: SwarmMove::default(),
             genetic: GeneticStep::default(),
             velocity_after_ga: VelocityAfterGa::default(),
-            ranking: Ranking::default(),
-            parallelism: Parallelism::default(),
         }
     }
 }
@@ -115,25 +124,18 @@ impl Hpsoga {
         Self::default()
     }
 
-    /// The settings of the paper's Section VI: M = 400, P = 0.5,
-    /// c1 = c2 = 2.01, inertia from 0.8 falling linearly to 0.4 (the
-    /// paper's "initial value of w = 0.8"; the end value is Shi and
-    /// Eberhart's), roulette selection with the reciprocal fitness,
-    /// Pr = 0.9, Pm = 0.05, rho = 1 and beta = 0.2.
+    /// The settings of the paper's Section VI: M = 400, P = 0.5, the swarm
+    /// move of [`SwarmMove::paper`] (c1 = c2 = 2.01, inertia 0.8 falling to
+    /// 0.4) and the genetic step of [`GeneticStep::paper`] (roulette with
+    /// the reciprocal fitness, Pr = 0.9, Pm = 0.05, rho = 1, beta = 0.2).
+    /// Run it with [`Ranking::Penalty`](crate::Ranking::Penalty) for the
+    /// paper's eq. (22).
     pub fn paper() -> Self {
         Hpsoga::new()
             .population(400)
             .hybrid_probability(0.5)
-            .c1(2.01)
-            .c2(2.01)
-            .inertia(Inertia::LinearDecreasing {
-                start: 0.8,
-                end: 0.4,
-            })
-            .selection(Selection::paper())
-            .crossover_probability(0.9)
-            .mutation_probability(0.05)
-            .mutation(AccelerationMutation::section_vi())
+            .swarm(SwarmMove::paper())
+            .genetic(GeneticStep::paper())
     }
 
     /// Number of particles (at least 2).
@@ -149,83 +151,21 @@ impl Hpsoga {
         self
     }
 
-    /// Cognitive coefficient c1 (>= 0).
-    pub fn c1(mut self, c1: f64) -> Self {
-        self.swarm.c1 = c1;
+    /// The swarm side's move.
+    pub fn swarm(mut self, swarm: SwarmMove) -> Self {
+        self.swarm = swarm;
         self
     }
 
-    /// Social coefficient c2 (>= 0).
-    pub fn c2(mut self, c2: f64) -> Self {
-        self.swarm.c2 = c2;
-        self
-    }
-
-    /// The inertia rule of the swarm move.
-    pub fn inertia(mut self, inertia: Inertia) -> Self {
-        self.swarm.inertia = inertia;
-        self
-    }
-
-    /// Largest speed along a coordinate, as a fraction of its range (> 0).
-    pub fn velocity_clamp(mut self, fraction: f64) -> Self {
-        self.swarm.velocity_clamp = fraction;
-        self
-    }
-
-    /// What happens at the bounds, for both moves.
-    pub fn repair(mut self, repair: Repair) -> Self {
-        self.swarm.repair = repair;
-        self.genetic.repair = repair;
-        self
-    }
-
-    /// How the genetic side chooses parents.
-    pub fn selection(mut self, selection: Selection) -> Self {
-        self.genetic.selection = selection;
-        self
-    }
-
-    /// Which crossover pairs of parents go through.
-    pub fn crossover(mut self, crossover: Crossover) -> Self {
-        self.genetic.crossover = crossover;
-        self
-    }
-
-    /// Probability Pr that a pair of parents is crossed (else copied).
-    pub fn crossover_probability(mut self, p: f64) -> Self {
-        self.genetic.crossover_probability = p;
-        self
-    }
-
-    /// Probability Pm that a child is mutated.
-    pub fn mutation_probability(mut self, p: f64) -> Self {
-        self.genetic.mutation_probability = p;
-        self
-    }
-
-    /// The mutation's weights.
-    pub fn mutation(mut self, mutation: AccelerationMutation) -> Self {
-        self.genetic.mutation = mutation;
+    /// The genetic side's step.
+    pub fn genetic(mut self, genetic: GeneticStep) -> Self {
+        self.genetic = genetic;
         self
     }
 
     /// The velocity of a particle after the genetic step.
     pub fn velocity_after_ga(mut self, rule: VelocityAfterGa) -> Self {
         self.velocity_after_ga = rule;
-        self
-    }
-
-    /// How evaluations compare.
-    pub fn ranking(mut self, ranking: Ranking) -> Self {
-        self.ranking = ranking;
-        self
-    }
-
-    /// Where populations are evaluated (results are identical either
-    /// way).
-    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
-        self.parallelism = parallelism;
         self
     }
 
@@ -242,131 +182,145 @@ impl Hpsoga {
     }
 }
 
-impl Optimizer for Hpsoga {
+/// The state of an [`Hpsoga`] run.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct HpsogaState {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    evals: Vec<Evaluation>,
+    pbest: Vec<f64>,
+    pbest_eval: Vec<Evaluation>,
+    vmax: Vec<f64>,
+    genetic: GeneticState,
+    children: Vec<f64>,
+    swarm_side: Vec<usize>,
+    genetic_side: Vec<usize>,
+}
+
+impl Engine for Hpsoga {
+    type State = HpsogaState;
+
     fn name(&self) -> &str {
         "HPSOGA"
     }
 
-    fn minimize_observed(
-        &self,
-        problem: &dyn Problem,
-        termination: &Termination,
-        seed: u64,
-        observer: &mut dyn Observer,
-    ) -> Result<Report> {
-        self.validate()?;
-        let mut driver = Driver::new(
-            problem,
-            self.ranking,
-            termination,
-            observer,
-            self.parallelism,
-        )?;
-        self.swarm
-            .check_schedule(driver.fraction_done().is_some())?;
-        let bounds = problem.bounds().clone();
-        let (m, dim) = (self.population, bounds.dimension());
-        let mut rng = rng_from_seed(seed);
-        let vmax = self.swarm.max_speeds(&bounds);
+    fn validate(&self, termination: &Termination) -> Result<()> {
+        Hpsoga::validate(self)?;
+        self.swarm.check_schedule(termination)
+    }
 
-        // Step 1: random positions and velocities.
-        let mut x = vec![0.0; m * dim];
+    fn population_size(&self) -> usize {
+        self.population
+    }
+
+    /// Steps 1 and 2: the initial positions are the run's; velocities are
+    /// drawn here.
+    fn start(&self, ctx: &mut Context<'_>, initial: &Population) -> HpsogaState {
+        let (m, dim) = (initial.len(), ctx.bounds.dimension());
+        let vmax = self.swarm.max_speeds(ctx.bounds);
         let mut v = vec![0.0; m * dim];
-        uniform_points(&bounds, &mut x, &mut rng);
         // With P = 0 no particle ever takes a swarm move: no velocity is
         // drawn, and the run is exactly the genetic algorithm's (tested).
         if self.hybrid_probability > 0.0 {
-            self.swarm.initial_velocities(&mut v, &vmax, &mut rng);
+            self.swarm.initial_velocities(&mut v, &vmax, ctx.rng);
         }
-        // Step 2: evaluate, take the best as the global best.
-        let mut evals = vec![Evaluation::WORST; m];
-        driver.evaluate(&x, &mut evals);
-        let mut pbest = x.clone();
-        let mut pbest_eval = evals.clone();
-        if let Some(reason) = driver.end_iteration(&evals) {
-            return Ok(driver.finish(reason));
+        HpsogaState {
+            x: initial.points().to_vec(),
+            v,
+            evals: initial.evaluations().to_vec(),
+            pbest: initial.points().to_vec(),
+            pbest_eval: initial.evaluations().to_vec(),
+            vmax,
+            genetic: GeneticState::new(m, dim),
+            children: vec![0.0; m * dim],
+            swarm_side: Vec::with_capacity(m),
+            genetic_side: Vec::with_capacity(m),
         }
+    }
 
-        let mut state = GeneticState::new(m, dim);
-        let mut children = vec![0.0; m * dim];
-        let mut swarm_side = Vec::with_capacity(m);
-        let mut genetic_side = Vec::with_capacity(m);
-        loop {
-            // Step 3: split by the hybrid probability.
-            swarm_side.clear();
-            genetic_side.clear();
-            // With P = 0 or 1 the split is certain and draws nothing, so
-            // that the hybrid is then exactly its one half (tested).
-            for i in 0..m {
-                let swarm = match self.hybrid_probability {
-                    p if p >= 1.0 => true,
-                    p if p <= 0.0 => false,
-                    p => rng.random::<f64>() < p,
-                };
-                if swarm {
-                    swarm_side.push(i);
-                } else {
-                    genetic_side.push(i);
-                }
-            }
-            let gbest = driver.best_point();
-
-            // Step 5 reads the genetic side's current positions, which
-            // step 4 does not touch, so the order of the two is free; the
-            // genetic side breeds first into a separate buffer.
-            let parents = Parents {
-                positions: &x,
-                evaluations: &evals,
-                pool: &genetic_side,
-                best: gbest,
+    fn ask(&self, s: &mut HpsogaState, ctx: &mut Context<'_>) {
+        let (m, dim) = (s.evals.len(), ctx.bounds.dimension());
+        // Step 3: split by the hybrid probability.
+        s.swarm_side.clear();
+        s.genetic_side.clear();
+        // With P = 0 or 1 the split is certain and draws nothing, so that
+        // the hybrid is then exactly its one half (tested).
+        for i in 0..m {
+            let swarm = match self.hybrid_probability {
+                p if p >= 1.0 => true,
+                p if p <= 0.0 => false,
+                p => ctx.rng.random::<f64>() < p,
             };
-            state.breed(
-                &self.genetic,
-                self.ranking,
-                &bounds,
-                &parents,
-                &genetic_side,
-                &mut children,
-                &mut rng,
-            );
-
-            // Step 4: the swarm side moves.
-            let coef = self
-                .swarm
-                .coefficients(driver.fraction_done().unwrap_or(0.0));
-            for &i in &swarm_side {
-                let r = i * dim..(i + 1) * dim;
-                self.swarm.step(
-                    coef,
-                    &mut x[r.clone()],
-                    &mut v[r.clone()],
-                    &pbest[r],
-                    gbest,
-                    &bounds,
-                    &vmax,
-                    &mut rng,
-                );
-            }
-            for &i in &genetic_side {
-                let r = i * dim..(i + 1) * dim;
-                self.velocity_after_ga.apply(
-                    &mut v[r.clone()],
-                    &x[r.clone()],
-                    &children[r.clone()],
-                    &vmax,
-                );
-                x[r.clone()].copy_from_slice(&children[r]);
-            }
-
-            driver.evaluate(&x, &mut evals);
-            state.commit(&self.genetic, self.ranking, &genetic_side, &evals);
-            // Personal bests survive the genetic step: a child is a new
-            // position of its particle, kept as its best only if better.
-            keep_personal_bests(self.ranking, &x, &evals, &mut pbest, &mut pbest_eval);
-            // Step 6 is the driver's best point; step 7 the termination.
-            if let Some(reason) = driver.end_iteration(&evals) {
-                return Ok(driver.finish(reason));
+            if swarm {
+                s.swarm_side.push(i);
+            } else {
+                s.genetic_side.push(i);
             }
         }
+        let gbest = ctx.best_point;
+
+        // Step 5 reads the genetic side's current positions, which step 4
+        // does not touch, so the order of the two is free; the genetic side
+        // breeds first into a separate buffer.
+        let parents = Parents {
+            positions: &s.x,
+            evaluations: &s.evals,
+            pool: &s.genetic_side,
+            best: gbest,
+        };
+        s.genetic.breed(
+            &self.genetic,
+            ctx.ranking,
+            ctx.bounds,
+            &parents,
+            &s.genetic_side,
+            &mut s.children,
+            ctx.rng,
+        );
+
+        // Step 4: the swarm side moves.
+        let coef = self.swarm.coefficients(ctx.progress.unwrap_or(0.0));
+        for &i in &s.swarm_side {
+            let r = i * dim..(i + 1) * dim;
+            self.swarm.step(
+                coef,
+                &mut s.x[r.clone()],
+                &mut s.v[r.clone()],
+                &s.pbest[r],
+                gbest,
+                ctx.bounds,
+                &s.vmax,
+                ctx.rng,
+            );
+        }
+        for &i in &s.genetic_side {
+            let r = i * dim..(i + 1) * dim;
+            self.velocity_after_ga.apply(
+                &mut s.v[r.clone()],
+                &s.x[r.clone()],
+                &s.children[r.clone()],
+                &s.vmax,
+            );
+            s.x[r.clone()].copy_from_slice(&s.children[r]);
+        }
+    }
+
+    fn candidates<'s>(&self, s: &'s HpsogaState) -> &'s [f64] {
+        &s.x
+    }
+
+    fn tell(&self, s: &mut HpsogaState, ctx: &mut Context<'_>, evaluations: &[Evaluation]) {
+        s.evals.copy_from_slice(evaluations);
+        s.genetic
+            .commit(&self.genetic, ctx.ranking, &s.genetic_side, &s.evals);
+        // Personal bests survive the genetic step: a child is a new position
+        // of its particle, kept as its best only if better. Step 6 is the
+        // run's best point; step 7 its termination.
+        keep_personal_bests(ctx.ranking, &s.x, &s.evals, &mut s.pbest, &mut s.pbest_eval);
+    }
+
+    fn population<'s>(&self, s: &'s HpsogaState) -> PopulationView<'s> {
+        PopulationView::new(s.vmax.len(), &s.x, &s.evals)
     }
 }

@@ -1,26 +1,22 @@
+use crate::engine::{Context, Engine};
 use crate::error::Result;
-use crate::operators::Repair;
-use crate::optimizer::{Observer, Optimizer, Report, Termination};
-use crate::problem::{Evaluation, Problem};
-use crate::ranking::Ranking;
+use crate::optimizer::Termination;
+use crate::population::{Population, PopulationView};
+use crate::problem::Evaluation;
 
-use super::driver::Driver;
-use super::swarm::{Inertia, SwarmMove, keep_personal_bests};
-use super::{Parallelism, check_population, rng_from_seed, uniform_points};
+use super::check_population;
+use super::swarm::{SwarmMove, keep_personal_bests};
 
 /// Global-best particle swarm optimisation, the paper's eqs. (1)-(2) and
 /// (23)-(24).
 ///
-/// Each particle moves by `v <- k (w v + c1 r1 (p - x) + c2 r2 (g - x))`,
-/// `x <- x + v`, with `r1`, `r2` uniform in [0, 1) drawn per coordinate,
-/// `p` its personal best and `g` the swarm's best, both under the
-/// configured [`Ranking`]. Moves are synchronous: the whole swarm moves,
-/// then is evaluated as one batch.
+/// Each particle moves by the [`SwarmMove`]: `r1`, `r2` uniform in [0, 1)
+/// drawn per coordinate, `p` its personal best and `g` the swarm's best,
+/// both under the run's [`Ranking`](crate::Ranking). Moves are synchronous:
+/// the whole swarm moves, then is evaluated as one batch.
 ///
-/// Defaults: 40 particles, Clerc and Kennedy's constriction with
-/// c1 = c2 = 2.05 (chi = 0.7298), speed clamped to half the range,
-/// [`Repair::Clamp`] at the bounds, [`Ranking::Penalty`], parallel
-/// evaluation when the `parallel` feature is on.
+/// Defaults: 40 particles and [`SwarmMove::default`] (Clerc and Kennedy's
+/// constriction).
 ///
 /// ```
 /// use hpsoga::{Optimizer, Pso, Termination, testfns::Rastrigin};
@@ -33,11 +29,13 @@ use super::{Parallelism, check_population, rng_from_seed, uniform_points};
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
 pub struct Pso {
-    population: usize,
-    swarm: SwarmMove,
-    ranking: Ranking,
-    parallelism: Parallelism,
+    /// Number of particles (at least 2).
+    pub population: usize,
+    /// The move.
+    pub swarm: SwarmMove,
 }
 
 impl Default for Pso {
@@ -45,8 +43,6 @@ impl Default for Pso {
         Pso {
             population: 40,
             swarm: SwarmMove::default(),
-            ranking: Ranking::default(),
-            parallelism: Parallelism::default(),
         }
     }
 }
@@ -57,52 +53,24 @@ impl Pso {
         Self::default()
     }
 
+    /// The paper's swarm settings of Section VI: M = 400, c1 = c2 = 2.01,
+    /// inertia from 0.8 falling linearly to 0.4 (the paper's "initial value
+    /// of w = 0.8"; the end value is Shi and Eberhart's). Run it with
+    /// [`Ranking::Penalty`](crate::Ranking::Penalty) for the paper's
+    /// eq. (22).
+    pub fn paper() -> Self {
+        Pso::new().population(400).swarm(SwarmMove::paper())
+    }
+
     /// Number of particles (at least 2).
     pub fn population(mut self, n: usize) -> Self {
         self.population = n;
         self
     }
 
-    /// Cognitive coefficient c1 (>= 0).
-    pub fn c1(mut self, c1: f64) -> Self {
-        self.swarm.c1 = c1;
-        self
-    }
-
-    /// Social coefficient c2 (>= 0).
-    pub fn c2(mut self, c2: f64) -> Self {
-        self.swarm.c2 = c2;
-        self
-    }
-
-    /// The inertia rule.
-    pub fn inertia(mut self, inertia: Inertia) -> Self {
-        self.swarm.inertia = inertia;
-        self
-    }
-
-    /// Largest speed along a coordinate, as a fraction of its range (> 0).
-    pub fn velocity_clamp(mut self, fraction: f64) -> Self {
-        self.swarm.velocity_clamp = fraction;
-        self
-    }
-
-    /// What happens at the bounds.
-    pub fn repair(mut self, repair: Repair) -> Self {
-        self.swarm.repair = repair;
-        self
-    }
-
-    /// How evaluations compare.
-    pub fn ranking(mut self, ranking: Ranking) -> Self {
-        self.ranking = ranking;
-        self
-    }
-
-    /// Where populations are evaluated (results are identical either
-    /// way).
-    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
-        self.parallelism = parallelism;
+    /// The move.
+    pub fn swarm(mut self, swarm: SwarmMove) -> Self {
+        self.swarm = swarm;
         self
     }
 
@@ -117,65 +85,81 @@ impl Pso {
     }
 }
 
-impl Optimizer for Pso {
+/// The state of a [`Pso`] run.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PsoState {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    evals: Vec<Evaluation>,
+    pbest: Vec<f64>,
+    pbest_eval: Vec<Evaluation>,
+    vmax: Vec<f64>,
+}
+
+impl Engine for Pso {
+    type State = PsoState;
+
     fn name(&self) -> &str {
         "PSO"
     }
 
-    fn minimize_observed(
-        &self,
-        problem: &dyn Problem,
-        termination: &Termination,
-        seed: u64,
-        observer: &mut dyn Observer,
-    ) -> Result<Report> {
-        self.validate()?;
-        let mut driver = Driver::new(
-            problem,
-            self.ranking,
-            termination,
-            observer,
-            self.parallelism,
-        )?;
-        self.swarm
-            .check_schedule(driver.fraction_done().is_some())?;
-        let bounds = problem.bounds().clone();
-        let (m, dim) = (self.population, bounds.dimension());
-        let mut rng = rng_from_seed(seed);
-        let vmax = self.swarm.max_speeds(&bounds);
+    fn validate(&self, termination: &Termination) -> Result<()> {
+        Pso::validate(self)?;
+        self.swarm.check_schedule(termination)
+    }
 
-        let mut x = vec![0.0; m * dim];
-        let mut v = vec![0.0; m * dim];
-        uniform_points(&bounds, &mut x, &mut rng);
-        self.swarm.initial_velocities(&mut v, &vmax, &mut rng);
-        let mut evals = vec![Evaluation::WORST; m];
-        driver.evaluate(&x, &mut evals);
-        let mut pbest = x.clone();
-        let mut pbest_eval = evals.clone();
-        if let Some(reason) = driver.end_iteration(&evals) {
-            return Ok(driver.finish(reason));
-        }
+    fn population_size(&self) -> usize {
+        self.population
+    }
 
-        loop {
-            let coef = self
-                .swarm
-                .coefficients(driver.fraction_done().unwrap_or(0.0));
-            // The driver's best is the best personal best: both are updated
-            // with the same ranking from the same evaluations.
-            let gbest = driver.best_point();
-            for ((xi, vi), pi) in x
-                .chunks_exact_mut(dim)
-                .zip(v.chunks_exact_mut(dim))
-                .zip(pbest.chunks_exact(dim))
-            {
-                self.swarm
-                    .step(coef, xi, vi, pi, gbest, &bounds, &vmax, &mut rng);
-            }
-            driver.evaluate(&x, &mut evals);
-            keep_personal_bests(self.ranking, &x, &evals, &mut pbest, &mut pbest_eval);
-            if let Some(reason) = driver.end_iteration(&evals) {
-                return Ok(driver.finish(reason));
-            }
+    fn start(&self, ctx: &mut Context<'_>, initial: &Population) -> PsoState {
+        let vmax = self.swarm.max_speeds(ctx.bounds);
+        let mut v = vec![0.0; initial.points().len()];
+        self.swarm.initial_velocities(&mut v, &vmax, ctx.rng);
+        PsoState {
+            x: initial.points().to_vec(),
+            v,
+            evals: initial.evaluations().to_vec(),
+            pbest: initial.points().to_vec(),
+            pbest_eval: initial.evaluations().to_vec(),
+            vmax,
         }
+    }
+
+    fn ask(&self, s: &mut PsoState, ctx: &mut Context<'_>) {
+        let dim = ctx.bounds.dimension();
+        let coef = self.swarm.coefficients(ctx.progress.unwrap_or(0.0));
+        // The run's best is the best personal best: both are updated with
+        // the same ranking from the same evaluations.
+        for ((xi, vi), pi) in
+            s.x.chunks_exact_mut(dim)
+                .zip(s.v.chunks_exact_mut(dim))
+                .zip(s.pbest.chunks_exact(dim))
+        {
+            self.swarm.step(
+                coef,
+                xi,
+                vi,
+                pi,
+                ctx.best_point,
+                ctx.bounds,
+                &s.vmax,
+                ctx.rng,
+            );
+        }
+    }
+
+    fn candidates<'s>(&self, s: &'s PsoState) -> &'s [f64] {
+        &s.x
+    }
+
+    fn tell(&self, s: &mut PsoState, ctx: &mut Context<'_>, evaluations: &[Evaluation]) {
+        s.evals.copy_from_slice(evaluations);
+        keep_personal_bests(ctx.ranking, &s.x, &s.evals, &mut s.pbest, &mut s.pbest_eval);
+    }
+
+    fn population<'s>(&self, s: &'s PsoState) -> PopulationView<'s> {
+        PopulationView::new(s.vmax.len(), &s.x, &s.evals)
     }
 }

@@ -3,6 +3,7 @@
 
 use rand::{Rng, RngExt};
 
+use crate::engine::SearchRng;
 use crate::error::{Error, Result};
 use crate::operators::Repair;
 use crate::problem::{Bounds, Evaluation};
@@ -20,6 +21,8 @@ use crate::ranking::Ranking;
 /// assert!((w - 0.868_2).abs() < 1e-4);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Inertia {
     /// A constant weight `w` (eq. 1).
     Constant(f64),
@@ -51,19 +54,92 @@ impl Inertia {
     }
 }
 
-/// The settings of the particle-swarm move.
+/// The settings of the particle-swarm move, eqs. (1)-(2) and (23)-(24):
+/// each particle moves by `v <- k (w v + c1 r1 (p - x) + c2 r2 (g - x))`,
+/// `x <- x + v`, with `k` and `w` from the [`Inertia`] rule.
+///
+/// A value shared by [`Pso`](crate::Pso) and [`Hpsoga`](crate::Hpsoga):
+/// set it once and hand it to either. Checked when a run starts.
+///
+/// Defaults: Clerc and Kennedy's constriction with c1 = c2 = 2.05
+/// (chi = 0.7298, equivalent to the widely used w = 0.7298,
+/// c1 = c2 = 1.4962), speed clamped to half the range, [`Repair::Clamp`].
+///
+/// ```
+/// use hpsoga::{Hpsoga, Inertia, Pso, SwarmMove};
+///
+/// let swarm = SwarmMove::new().c1(2.01).c2(2.01).inertia(Inertia::ConstrictionAsInertia);
+/// let pso = Pso::new().swarm(swarm);
+/// let hybrid = Hpsoga::new().swarm(swarm);
+/// assert_eq!(pso.swarm.c1, hybrid.swarm.c1);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SwarmMove {
-    pub(crate) c1: f64,
-    pub(crate) c2: f64,
-    pub(crate) inertia: Inertia,
-    pub(crate) velocity_clamp: f64,
-    pub(crate) repair: Repair,
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
+pub struct SwarmMove {
+    /// Cognitive coefficient c1 (>= 0).
+    pub c1: f64,
+    /// Social coefficient c2 (>= 0).
+    pub c2: f64,
+    /// The inertia rule.
+    pub inertia: Inertia,
+    /// Largest speed along a coordinate, as a fraction of its range (> 0).
+    pub velocity_clamp: f64,
+    /// What happens at the bounds.
+    pub repair: Repair,
+}
+
+impl SwarmMove {
+    /// The default move.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The paper's Section VI: c1 = c2 = 2.01, inertia from 0.8 falling
+    /// linearly to 0.4 (the paper's "initial value of w = 0.8"; the end
+    /// value is Shi and Eberhart's).
+    pub fn paper() -> Self {
+        SwarmMove::new()
+            .c1(2.01)
+            .c2(2.01)
+            .inertia(Inertia::LinearDecreasing {
+                start: 0.8,
+                end: 0.4,
+            })
+    }
+
+    /// Cognitive coefficient c1 (>= 0).
+    pub fn c1(mut self, c1: f64) -> Self {
+        self.c1 = c1;
+        self
+    }
+
+    /// Social coefficient c2 (>= 0).
+    pub fn c2(mut self, c2: f64) -> Self {
+        self.c2 = c2;
+        self
+    }
+
+    /// The inertia rule.
+    pub fn inertia(mut self, inertia: Inertia) -> Self {
+        self.inertia = inertia;
+        self
+    }
+
+    /// Largest speed along a coordinate, as a fraction of its range (> 0).
+    pub fn velocity_clamp(mut self, fraction: f64) -> Self {
+        self.velocity_clamp = fraction;
+        self
+    }
+
+    /// What happens at the bounds.
+    pub fn repair(mut self, repair: Repair) -> Self {
+        self.repair = repair;
+        self
+    }
 }
 
 impl Default for SwarmMove {
-    /// Clerc and Kennedy's constriction with c1 = c2 = 2.05 (chi = 0.7298),
-    /// equivalent to the widely used w = 0.7298, c1 = c2 = 1.4962.
     fn default() -> Self {
         SwarmMove {
             c1: 2.05,
@@ -83,7 +159,11 @@ pub(crate) struct Coefficients {
 }
 
 impl SwarmMove {
-    pub(crate) fn validate(&self) -> Result<()> {
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the first bad one.
+    pub fn validate(&self) -> Result<()> {
         for (name, c) in [("c1", self.c1), ("c2", self.c2)] {
             if !(c.is_finite() && c >= 0.0) {
                 return Err(Error::setting(name, c, "a finite value >= 0"));
@@ -115,7 +195,9 @@ impl SwarmMove {
     }
 
     /// Checks that the run gives the schedule a length to follow.
-    pub(crate) fn check_schedule(&self, has_length: bool) -> Result<()> {
+    pub(crate) fn check_schedule(&self, termination: &crate::Termination) -> Result<()> {
+        let has_length =
+            termination.iteration_limit().is_some() || termination.evaluation_limit().is_some();
         if matches!(self.inertia, Inertia::LinearDecreasing { .. }) && !has_length {
             return Err(Error::setting(
                 "inertia",
@@ -152,12 +234,7 @@ impl SwarmMove {
 
     /// Draws every particle's starting velocity (rows of `vmax.len()`),
     /// uniform within the clamp.
-    pub(crate) fn initial_velocities<R: Rng + ?Sized>(
-        &self,
-        v: &mut [f64],
-        vmax: &[f64],
-        rng: &mut R,
-    ) {
+    pub(crate) fn initial_velocities(&self, v: &mut [f64], vmax: &[f64], rng: &mut SearchRng) {
         for row in v.chunks_exact_mut(vmax.len()) {
             for (vi, &m) in row.iter_mut().zip(vmax) {
                 *vi = m * (2.0 * rng.random::<f64>() - 1.0);
@@ -168,7 +245,7 @@ impl SwarmMove {
     /// Moves one particle, eqs. (23)-(24), and repairs it into `bounds`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    pub(crate) fn step<R: Rng + ?Sized>(
+    pub(crate) fn step(
         &self,
         coef: Coefficients,
         x: &mut [f64],
@@ -177,7 +254,7 @@ impl SwarmMove {
         global_best: &[f64],
         bounds: &Bounds,
         vmax: &[f64],
-        rng: &mut R,
+        rng: &mut SearchRng,
     ) {
         let (c1, c2) = (self.c1, self.c2);
         let lower = bounds.lower();

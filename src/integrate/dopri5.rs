@@ -1,5 +1,6 @@
-use crate::error::{Error, Result};
-use crate::optimizer::Control;
+use std::ops::ControlFlow;
+
+use super::error::{Error, Result};
 
 use super::{
     OdeSystem, RealField, SVector, all_finite, c, check_inputs, checked_derivative, to_f64,
@@ -369,7 +370,7 @@ impl<T: RealField + Copy> Dopri5<T> {
     where
         S: OdeSystem<T, N> + ?Sized,
     {
-        self.integrate_with(system, t0, x0, t1, |_| Control::Continue)
+        self.integrate_with(system, t0, x0, t1, |_| ControlFlow::Continue(()))
     }
 
     /// The states at each of `times` (which must run monotonically away
@@ -433,14 +434,14 @@ impl<T: RealField + Copy> Dopri5<T> {
                 });
                 next += 1;
             }
-            Control::Continue
+            ControlFlow::Continue(())
         })?;
         Ok((out, sol))
     }
 
     /// As [`integrate`](Self::integrate), calling `on_step` after every
     /// accepted step with the step and its continuous extension; returning
-    /// [`Control::Stop`] ends the integration at the end of that step.
+    /// [`ControlFlow::Break`] ends the integration at the end of that step.
     ///
     /// # Errors
     /// As [`integrate`](Self::integrate).
@@ -454,7 +455,7 @@ impl<T: RealField + Copy> Dopri5<T> {
     ) -> Result<Dopri5Solution<T, N>>
     where
         S: OdeSystem<T, N> + ?Sized,
-        F: FnMut(&Dopri5Step<T, N>) -> Control,
+        F: FnMut(&Dopri5Step<T, N>) -> ControlFlow<()>,
     {
         self.validate(N)?;
         check_inputs(t0, x0, t1)?;
@@ -592,7 +593,7 @@ impl<T: RealField + Copy> Dopri5<T> {
                 t = t_new;
                 sol.t = t;
                 sol.state = x;
-                if on_step(&step) == Control::Stop {
+                if on_step(&step).is_break() {
                     sol.stopped = !last;
                     return Ok(sol);
                 }

@@ -30,14 +30,14 @@
 //! ```
 
 mod dopri5;
+mod error;
 pub mod reference;
 mod rk4;
 
 pub use dopri5::{Dopri5, Dopri5Solution, Dopri5Step};
+pub use error::{Error, Result};
 pub use nalgebra::{RealField, SVector};
 pub use rk4::{Rk4, Rk4Outcome};
-
-use crate::error::{Error, Result};
 
 /// The right-hand side `f(t, x)` of `x' = f(t, x)` for a state of `N`
 /// components of type `T`.

@@ -1,5 +1,6 @@
-use crate::error::{Error, Result};
-use crate::optimizer::Control;
+use std::ops::ControlFlow;
+
+use super::error::{Error, Result};
 
 use super::{OdeSystem, RealField, SVector, c, check_inputs, checked_derivative};
 
@@ -100,21 +101,22 @@ impl Rk4 {
         T: RealField + Copy,
         S: OdeSystem<T, N> + ?Sized,
     {
-        self.integrate_with(system, t0, x0, t1, |_, _| Control::Continue)
+        self.integrate_with(system, t0, x0, t1, |_, _| ControlFlow::Continue(()))
             .map(|o| o.state)
     }
 
     /// As [`integrate`](Self::integrate), calling `after_step(t, x)` after
-    /// every step; returning [`Control::Stop`] ends the integration there.
+    /// every step; returning [`ControlFlow::Break`] ends the integration there.
     ///
     /// ```
-    /// use hpsoga::{Control, integrate::Rk4};
+    /// use std::ops::ControlFlow;
+    /// use hpsoga::integrate::Rk4;
     /// use nalgebra::Vector1;
     /// // Stop the first time x' = 1 carries x past 0.5.
     /// let out = Rk4::new(10)?.integrate_with(
     ///     &|_t: f64, _x: &Vector1<f64>| Vector1::new(1.0),
     ///     0.0, &Vector1::new(0.0), 1.0,
-    ///     |_t, x| if x[0] > 0.5 { Control::Stop } else { Control::Continue },
+    ///     |_t, x| if x[0] > 0.5 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) },
     /// )?;
     /// assert!(out.stopped);
     /// assert_eq!(out.steps, 6);
@@ -134,7 +136,7 @@ impl Rk4 {
     where
         T: RealField + Copy,
         S: OdeSystem<T, N> + ?Sized,
-        F: FnMut(T, &SVector<T, N>) -> Control,
+        F: FnMut(T, &SVector<T, N>) -> ControlFlow<()>,
     {
         check_inputs(t0, x0, t1)?;
         let n: T = c(self.steps as f64);
@@ -150,7 +152,7 @@ impl Rk4 {
             } else {
                 t0 + h * c::<T>((i + 1) as f64)
             };
-            if after_step(t_next, &x) == Control::Stop {
+            if after_step(t_next, &x).is_break() {
                 return Ok(Rk4Outcome {
                     t: t_next,
                     state: x,

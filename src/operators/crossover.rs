@@ -69,6 +69,8 @@ pub fn blend_crossover(
 
 /// Which crossover the genetic step uses.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Crossover {
     /// The paper's arithmetic crossover, eqs. (25)-(26): one weight per
     /// pair, children on the segment between the parents.

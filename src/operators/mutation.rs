@@ -35,6 +35,7 @@ use crate::error::{Result, check_non_negative};
 /// assert!(x[0] >= 0.0 && x[1] <= 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AccelerationMutation {
     rho: f64,
     beta: f64,

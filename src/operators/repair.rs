@@ -7,6 +7,8 @@
 /// assert_eq!(Repair::Reflect.apply(-0.25, 0.0, 1.0), 0.25);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Repair {
     /// Put the coordinate on the bound it crossed (a particle's velocity
     /// along it is zeroed: the "absorbing wall"). The default: it keeps the

@@ -11,6 +11,8 @@ use crate::ranking::Ranking;
 /// infinite individual is never picked while a finite one exists, and each
 /// is defined for zero and negative values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum FitnessTransform {
     /// The paper's reciprocal: weight `1 / J` when every finite `J` is
     /// positive. To stay defined otherwise, values are shifted so that the
@@ -119,6 +121,8 @@ pub fn roulette_pick(weights: &[f64], u: f64) -> usize {
 
 /// How parents are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Selection {
     /// Roulette wheel (the paper's Section V, step 5.1) with the given
     /// transform from objective values to weights.

@@ -1,0 +1,116 @@
+//! Where a batch of candidates is evaluated: on the calling thread or on
+//! rayon's pool. Nothing here draws a random number, so the choice changes
+//! the speed of a run and never its result.
+
+use std::time::{Duration, Instant};
+
+use crate::problem::{EvaluationResult, Problem};
+
+/// Under [`Parallelism::Auto`], batches that take less than this on one
+/// thread stay on one thread: waking rayon's workers and joining them costs
+/// tens of microseconds a batch on this kind of machine.
+const AUTO_PARALLEL_BATCH_TIME: Duration = Duration::from_micros(500);
+
+/// Where a population is evaluated. Results are identical under every
+/// choice: only the speed differs.
+///
+/// Without the `parallel` feature every choice evaluates on the calling
+/// thread.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Parallelism {
+    /// On the calling thread.
+    Serial,
+    /// Spread over rayon's thread pool, in a few slices per thread.
+    Parallel,
+    /// Time the initial population on the calling thread, and go parallel
+    /// for the rest of the run only if one batch took 0.5 ms or more. The
+    /// default with the `parallel` feature: a cheap objective (a test
+    /// function, tens of nanoseconds) would run several times slower
+    /// spread over threads, an expensive one (a simulation) scales.
+    Auto,
+}
+
+impl Default for Parallelism {
+    fn default() -> Self {
+        if cfg!(feature = "parallel") {
+            Parallelism::Auto
+        } else {
+            Parallelism::Serial
+        }
+    }
+}
+
+/// Evaluates batches through a problem's batch method, keeping its result
+/// buffer between batches.
+pub(crate) struct Evaluator {
+    use_threads: Option<bool>,
+    results: Vec<EvaluationResult>,
+}
+
+impl Evaluator {
+    pub(crate) fn new(parallelism: Parallelism) -> Self {
+        Evaluator {
+            use_threads: match parallelism {
+                Parallelism::Serial => Some(false),
+                Parallelism::Parallel => Some(true),
+                Parallelism::Auto => None,
+            },
+            results: Vec::new(),
+        }
+    }
+
+    /// The results of the rows of `points`, in their order.
+    pub(crate) fn evaluate(
+        &mut self,
+        problem: &dyn Problem,
+        points: &[f64],
+    ) -> &[EvaluationResult] {
+        let n = points.len() / problem.dimension().max(1);
+        self.results.clear();
+        self.results.resize(n, Ok(crate::Evaluation::WORST));
+        match self.use_threads {
+            Some(threads) => evaluate_rows(problem, points, &mut self.results, threads),
+            None => {
+                // Auto: time the first batch on this thread, then spread
+                // later batches over threads only if one batch costs well
+                // above what spreading it does.
+                let start = Instant::now();
+                evaluate_rows(problem, points, &mut self.results, false);
+                self.use_threads = Some(start.elapsed() >= AUTO_PARALLEL_BATCH_TIME);
+            }
+        }
+        &self.results
+    }
+}
+
+/// Evaluates rows through the problem's batch evaluation, split into
+/// slices over rayon's pool when `parallel` is set and the feature is on.
+/// The split changes nothing but speed: each row gets what `evaluate`
+/// gives it.
+fn evaluate_rows(
+    problem: &dyn Problem,
+    points: &[f64],
+    results: &mut [EvaluationResult],
+    parallel: bool,
+) {
+    #[cfg(feature = "parallel")]
+    if parallel && results.len() > 1 && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        let dim = problem.dimension();
+        // A few slices per thread balance uneven evaluation times without
+        // paying rayon's overhead once per point.
+        let per_slice = results
+            .len()
+            .div_ceil(4 * rayon::current_num_threads())
+            .max(1);
+        points
+            .par_chunks(per_slice * dim)
+            .zip(results.par_chunks_mut(per_slice))
+            .for_each(|(p, r)| problem.evaluate_batch(p, r));
+        return;
+    }
+    let _ = parallel;
+    problem.evaluate_batch(points, results);
+}

@@ -1,0 +1,599 @@
+//! The one run loop every engine shares: [`Run`], driven by hand (ask and
+//! tell) or to the end ([`Run::minimize`]), and the settings of a run
+//! ([`RunOptions`]).
+
+use std::time::{Duration, Instant};
+
+use crate::engine::{Context, Engine, SearchRng};
+use crate::error::{Error, Result};
+use crate::optimizer::{
+    Control, IterationRecord, Observer, Progress, Report, StopReason, Termination,
+};
+use crate::parallel::{Evaluator, Parallelism};
+use crate::population::{Population, PopulationView};
+use crate::problem::{Bounds, Evaluation, EvaluationResult, Problem};
+use crate::ranking::Ranking;
+
+/// Everything about a run that is not the engine: when it ends, its seed,
+/// how evaluations compare, where they are computed, and what it starts
+/// from.
+///
+/// Defaults: [`Ranking::Feasibility`] (Deb's rules: a feasible point always
+/// beats an infeasible one, so a constraint is never traded for objective),
+/// [`Parallelism::default`], a uniform initial population.
+///
+/// ```
+/// use hpsoga::{Parallelism, Ranking, RunOptions, Termination};
+///
+/// let options = RunOptions::new(Termination::new().max_iterations(100), 7)
+///     .ranking(Ranking::Penalty)
+///     .parallelism(Parallelism::Serial);
+/// assert_eq!(options.seed(), 7);
+/// assert_eq!(options.ranking_rule(), Ranking::Penalty);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
+pub struct RunOptions {
+    termination: Termination,
+    seed: u64,
+    ranking: Ranking,
+    parallelism: Parallelism,
+    initial_population: Option<Population>,
+}
+
+impl RunOptions {
+    /// A run that ends by `termination`, drawing from `seed`.
+    pub fn new(termination: Termination, seed: u64) -> Self {
+        RunOptions {
+            termination,
+            seed,
+            ranking: Ranking::default(),
+            parallelism: Parallelism::default(),
+            initial_population: None,
+        }
+    }
+
+    /// How evaluations compare, everywhere in the run.
+    pub fn ranking(mut self, ranking: Ranking) -> Self {
+        self.ranking = ranking;
+        self
+    }
+
+    /// Where [`Run::minimize`] evaluates (results are identical either way).
+    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
+        self
+    }
+
+    /// Start from these points (a warm start). Up to the engine's
+    /// population size; missing points are drawn uniformly after them.
+    /// The points are evaluated again: their stored evaluations, if any,
+    /// are not trusted across problems.
+    pub fn initial_population(mut self, population: Population) -> Self {
+        self.initial_population = Some(population);
+        self
+    }
+
+    /// The termination rule.
+    pub fn termination_rule(&self) -> &Termination {
+        &self.termination
+    }
+
+    /// The seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The ranking.
+    pub fn ranking_rule(&self) -> Ranking {
+        self.ranking
+    }
+
+    /// The parallelism.
+    pub fn parallelism_choice(&self) -> Parallelism {
+        self.parallelism
+    }
+
+    /// The initial population, if one was given.
+    pub fn initial(&self) -> Option<&Population> {
+        self.initial_population.as_ref()
+    }
+}
+
+/// Where a run is: drawn but not yet evaluated, or in the engine's hands.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+enum Phase<S> {
+    Initial(Vec<f64>),
+    Running(S),
+}
+
+/// One run of an engine on a problem's bounds: a state machine that owns
+/// everything the engines share (budget and termination, failed and NaN
+/// evaluations, the best point under the ranking, the history) and hands
+/// the engine only what it needs.
+///
+/// Drive it by hand when your own code evaluates (an external simulator,
+/// a cluster): [`ask`](Run::ask) for candidates, [`tell`](Run::tell) their
+/// results, until [`is_finished`](Run::is_finished). Or let
+/// [`minimize`](Run::minimize) evaluate with a [`Problem`]. Both give the
+/// same report for the same seed.
+///
+/// ```
+/// use hpsoga::{Evaluation, Problem, Pso, Run, RunOptions, Termination, testfns::Sphere};
+///
+/// let sphere = Sphere::new(3)?;
+/// let options = RunOptions::new(Termination::new().max_evaluations(2_000), 5);
+/// let mut run = Run::new(Pso::new(), sphere.bounds(), options.clone())?;
+/// while !run.is_finished() {
+///     let results: Vec<_> = run
+///         .ask()
+///         .chunks(3)
+///         .map(|x| Ok(Evaluation::feasible(x.iter().map(|v| v * v).sum())))
+///         .collect();
+///     run.tell(&results)?;
+/// }
+/// let by_hand = run.into_report();
+///
+/// let mut run = Run::new(Pso::new(), sphere.bounds(), options)?;
+/// let by_loop = run.minimize(&sphere, &mut hpsoga::NoObserver)?;
+/// assert!(by_hand.same_outcome(&by_loop));
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "E: serde::Serialize, E::State: serde::Serialize",
+        deserialize = "E: serde::Deserialize<'de>, E::State: serde::Deserialize<'de>"
+    ))
+)]
+pub struct Run<E: Engine> {
+    pub(crate) engine: E,
+    pub(crate) options: RunOptions,
+    pub(crate) bounds: Bounds,
+    rng: SearchRng,
+    phase: Phase<E::State>,
+    /// Rows handed out by the last `ask` and not yet told.
+    pending: Option<usize>,
+    evaluations: u64,
+    invalid: u64,
+    iterations: usize,
+    best_point: Vec<f64>,
+    best: Evaluation,
+    history: Vec<IterationRecord>,
+    since_improvement: usize,
+    improved: bool,
+    stop: Option<StopReason>,
+    elapsed: Duration,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    evals: Vec<Evaluation>,
+}
+
+impl<E: Engine> Run<E> {
+    /// A run of `engine` inside `bounds`: checks every setting and the
+    /// initial population, and draws the rest of the initial population.
+    ///
+    /// # Errors
+    /// A bad termination ([`Termination::validate`], or an evaluation limit
+    /// of 0), a bad engine setting ([`Engine::validate`]), or an initial
+    /// population of another dimension, outside the bounds or larger than
+    /// the engine's population.
+    pub fn new(engine: E, bounds: &Bounds, options: RunOptions) -> Result<Self> {
+        let termination = options.termination;
+        termination.validate()?;
+        if termination.evaluation_limit() == Some(0) {
+            return Err(Error::setting(
+                "max_evaluations",
+                0,
+                "at least 1 evaluation",
+            ));
+        }
+        engine.validate(&termination)?;
+        let size = engine.population_size();
+        let dim = bounds.dimension();
+        let mut rng = SearchRng::from_seed(options.seed);
+        let mut points = vec![0.0; size * dim];
+        let given = match &options.initial_population {
+            Some(p) => {
+                p.check_within(bounds)?;
+                if p.len() > size {
+                    return Err(Error::InvalidSetting {
+                        name: "initial_population",
+                        value: format!("{} points", p.len()),
+                        expected: "at most the engine's population size",
+                    });
+                }
+                points[..p.points().len()].copy_from_slice(p.points());
+                p.len()
+            }
+            None => 0,
+        };
+        uniform_points(bounds, &mut points[given * dim..], &mut rng);
+        Ok(Run {
+            engine,
+            options,
+            bounds: bounds.clone(),
+            rng,
+            phase: Phase::Initial(points),
+            pending: None,
+            evaluations: 0,
+            invalid: 0,
+            iterations: 0,
+            best_point: Vec::new(),
+            best: Evaluation::WORST,
+            history: Vec::new(),
+            since_improvement: 0,
+            improved: false,
+            stop: None,
+            elapsed: Duration::ZERO,
+            evals: Vec::new(),
+        })
+    }
+
+    /// The engine.
+    pub fn engine(&self) -> &E {
+        &self.engine
+    }
+
+    /// The run's settings.
+    pub fn options(&self) -> &RunOptions {
+        &self.options
+    }
+
+    /// Whether the run has ended; [`stop_reason`](Self::stop_reason) says why.
+    pub fn is_finished(&self) -> bool {
+        self.stop.is_some()
+    }
+
+    /// Why the run ended, once it has.
+    pub fn stop_reason(&self) -> Option<StopReason> {
+        self.stop
+    }
+
+    /// Iterations completed (the initial population does not count).
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// Points evaluated so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// The best evaluation so far ([`Evaluation::WORST`] before any).
+    pub fn best(&self) -> Evaluation {
+        self.best
+    }
+
+    /// The best point so far (empty before any evaluation).
+    pub fn best_point(&self) -> &[f64] {
+        &self.best_point
+    }
+
+    /// The current population: the initial one until it is evaluated, then
+    /// the engine's.
+    pub fn population(&self) -> PopulationView<'_> {
+        let dim = self.bounds.dimension();
+        match &self.phase {
+            Phase::Initial(points) => PopulationView::new(dim, points, &[]),
+            Phase::Running(state) => self.engine.population(state),
+        }
+    }
+
+    /// The candidates to evaluate now, row after row (`dimension` values
+    /// each); empty once the run has ended. The rows never exceed the
+    /// evaluation budget left, and each lies inside the bounds. Asking again
+    /// before [`tell`](Self::tell) returns the same rows.
+    pub fn ask(&mut self) -> &[f64] {
+        if self.stop.is_some() {
+            return &[];
+        }
+        let dim = self.bounds.dimension();
+        if self.pending.is_none() {
+            if let Phase::Running(state) = &mut self.phase {
+                let progress =
+                    progress_of(&self.options.termination, self.iterations, self.evaluations);
+                let mut context = Context {
+                    bounds: &self.bounds,
+                    ranking: self.options.ranking,
+                    rng: &mut self.rng,
+                    best_point: &self.best_point,
+                    best: self.best,
+                    iteration: self.iterations,
+                    progress,
+                };
+                self.engine.ask(state, &mut context);
+            }
+            let rows = self.all_candidates().len() / dim;
+            let affordable = match self.options.termination.evaluation_limit() {
+                Some(limit) => usize::try_from(limit.saturating_sub(self.evaluations))
+                    .unwrap_or(usize::MAX)
+                    .min(rows),
+                None => rows,
+            };
+            self.pending = Some(affordable);
+        }
+        let n = self.pending.unwrap_or(0);
+        &self.all_candidates()[..n * dim]
+    }
+
+    fn all_candidates(&self) -> &[f64] {
+        match &self.phase {
+            Phase::Initial(points) => points,
+            Phase::Running(state) => self.engine.candidates(state),
+        }
+    }
+
+    /// Hands back the results of the candidates of the last
+    /// [`ask`](Self::ask), in their order, and closes the iteration.
+    /// Returns why the run ended, if it has.
+    ///
+    /// A failed evaluation, or one with a NaN or infinite value or a
+    /// negative violation, is counted and becomes [`Evaluation::WORST`]: it
+    /// is never the best.
+    ///
+    /// # Errors
+    /// [`Error::OutOfOrder`] without a pending ask (or after the end),
+    /// [`Error::LengthMismatch`] for another number of results than
+    /// candidates; the run is unchanged by either.
+    pub fn tell(&mut self, results: &[EvaluationResult]) -> Result<Option<StopReason>> {
+        let n = match (self.pending, self.stop) {
+            (_, Some(_)) => return Err(Error::OutOfOrder("tell after the run has ended")),
+            (None, None) => return Err(Error::OutOfOrder("tell without a pending ask")),
+            (Some(n), None) => n,
+        };
+        if results.len() != n {
+            return Err(Error::LengthMismatch {
+                what: "evaluation results",
+                actual: results.len(),
+                expected: n,
+            });
+        }
+        self.pending = None;
+        let dim = self.bounds.dimension();
+        let rows = self.all_candidates().len() / dim;
+        self.evals.clear();
+        self.evals.resize(rows, Evaluation::WORST);
+        self.evaluations += n as u64;
+        let candidates = match &self.phase {
+            Phase::Initial(points) => points.as_slice(),
+            Phase::Running(state) => self.engine.candidates(state),
+        };
+        for (i, (result, slot)) in results.iter().zip(self.evals.iter_mut()).enumerate() {
+            let e = match result {
+                Ok(e) if e.is_valid() => *e,
+                _ => {
+                    self.invalid += 1;
+                    Evaluation::WORST
+                }
+            };
+            *slot = e;
+            if self.best_point.is_empty() || self.options.ranking.is_better(&e, &self.best) {
+                self.improved = true;
+                self.best = e;
+                self.best_point.clear();
+                self.best_point
+                    .extend_from_slice(&candidates[i * dim..(i + 1) * dim]);
+            }
+        }
+
+        let progress = progress_of(&self.options.termination, self.iterations, self.evaluations);
+        let mut context = Context {
+            bounds: &self.bounds,
+            ranking: self.options.ranking,
+            rng: &mut self.rng,
+            best_point: &self.best_point,
+            best: self.best,
+            iteration: self.iterations,
+            progress,
+        };
+        match &mut self.phase {
+            Phase::Initial(points) => {
+                let initial =
+                    Population::from_parts(dim, std::mem::take(points), self.evals.clone());
+                let state = self.engine.start(&mut context, &initial);
+                self.phase = Phase::Running(state);
+            }
+            Phase::Running(state) => self.engine.tell(state, &mut context, &self.evals),
+        }
+        self.close_iteration();
+        Ok(self.stop)
+    }
+
+    /// Records the iteration just told and checks the limits.
+    fn close_iteration(&mut self) {
+        // Improvements inside the initial population are not progress:
+        // only iterations after it count towards the stall limit.
+        if !self.history.is_empty() {
+            self.iterations += 1;
+            if self.improved {
+                self.since_improvement = 0;
+            } else {
+                self.since_improvement += 1;
+            }
+        }
+        self.improved = false;
+        self.history.push(IterationRecord {
+            evaluations: self.evaluations,
+            best: self.best,
+        });
+        self.stop = self.limit_reached();
+    }
+
+    fn limit_reached(&self) -> Option<StopReason> {
+        let t = &self.options.termination;
+        if let Some(target) = t.target_value() {
+            let reached = self.best.is_valid()
+                && match self.options.ranking {
+                    Ranking::Penalty => self.best.penalized() <= target,
+                    Ranking::Feasibility => {
+                        self.best.is_feasible() && self.best.objective <= target
+                    }
+                };
+            if reached {
+                return Some(StopReason::TargetReached);
+            }
+        }
+        if t.evaluation_limit().is_some_and(|n| self.evaluations >= n) {
+            return Some(StopReason::MaxEvaluations);
+        }
+        if t.iteration_limit().is_some_and(|n| self.iterations >= n) {
+            return Some(StopReason::MaxIterations);
+        }
+        if t.stall_limit().is_some_and(|k| self.since_improvement >= k) {
+            return Some(StopReason::Stalled);
+        }
+        None
+    }
+
+    /// Ends the run now with [`StopReason::ObserverStop`] (what an
+    /// observer's [`Control::Stop`] does). A pending ask is dropped.
+    pub fn stop(&mut self) {
+        if self.stop.is_none() {
+            self.pending = None;
+            self.stop = Some(StopReason::ObserverStop);
+        }
+    }
+
+    /// What an observer sees now.
+    pub fn progress(&self) -> Progress<'_> {
+        let population = self.population();
+        let (sum, count) = population
+            .evaluations()
+            .iter()
+            .filter(|e| e.is_valid())
+            .fold((0.0, 0usize), |(s, c), e| (s + e.penalized(), c + 1));
+        Progress {
+            iteration: self.iterations,
+            evaluations: self.evaluations,
+            best: self.best,
+            best_point: &self.best_point,
+            mean: if count > 0 {
+                sum / count as f64
+            } else {
+                f64::NAN
+            },
+            population,
+        }
+    }
+
+    /// Evaluates with `problem` until the run ends, calling `observer`
+    /// after every iteration (the initial population's included), and
+    /// returns the report. Evaluation runs where the options'
+    /// [`Parallelism`] says; the results do not depend on it.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] or [`Error::InvalidSetting`] when the
+    /// problem's bounds are not the run's.
+    pub fn minimize(
+        &mut self,
+        problem: &dyn Problem,
+        observer: &mut dyn Observer,
+    ) -> Result<Report> {
+        self.minimize_until(problem, observer, &mut |_| Ok(()))?;
+        Ok(self.report())
+    }
+
+    /// The loop of [`minimize`](Self::minimize), with `after` called after
+    /// each iteration's observer (checkpoints hook in here).
+    pub(crate) fn minimize_until(
+        &mut self,
+        problem: &dyn Problem,
+        observer: &mut dyn Observer,
+        after: &mut dyn FnMut(&Self) -> Result<()>,
+    ) -> Result<()> {
+        self.check_problem(problem)?;
+        let clock = Instant::now();
+        let before = self.elapsed;
+        let mut evaluator = Evaluator::new(self.options.parallelism);
+        while !self.is_finished() {
+            let results = evaluator.evaluate(problem, self.ask());
+            // The results were made for exactly the rows asked for.
+            self.tell_owned(results);
+            if observer.observe(&self.progress()) == Control::Stop {
+                self.stop();
+            }
+            self.elapsed = before + clock.elapsed();
+            after(self)?;
+        }
+        Ok(())
+    }
+
+    fn tell_owned(&mut self, results: &[EvaluationResult]) {
+        // Cannot fail: the rows are those of the pending ask.
+        let told = self.tell(results);
+        debug_assert!(told.is_ok());
+    }
+
+    fn check_problem(&self, problem: &dyn Problem) -> Result<()> {
+        let dim = problem.dimension();
+        if problem.bounds().dimension() != dim || dim != self.bounds.dimension() {
+            return Err(Error::LengthMismatch {
+                what: "problem bounds",
+                actual: problem.bounds().dimension(),
+                expected: self.bounds.dimension(),
+            });
+        }
+        if problem.bounds() != &self.bounds {
+            return Err(Error::setting(
+                "problem",
+                "bounds differ from the run's",
+                "the problem the run was made for",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The report so far (the final one once the run has ended).
+    pub fn report(&self) -> Report {
+        Report {
+            best_point: self.best_point.clone(),
+            best: self.best,
+            evaluations: self.evaluations,
+            iterations: self.iterations,
+            history: self.history.clone(),
+            invalid_evaluations: self.invalid,
+            stop_reason: self.stop,
+            elapsed: self.elapsed,
+            population: self.population().to_population(),
+        }
+    }
+
+    /// The report, consuming the run.
+    pub fn into_report(self) -> Report {
+        self.report()
+    }
+}
+
+/// How far a run has gone, in [0, 1], by the tighter of the iteration and
+/// evaluation limits; `None` when neither is set.
+fn progress_of(termination: &Termination, iterations: usize, evaluations: u64) -> Option<f64> {
+    let by_iter = termination.iteration_limit().map(|n| {
+        if n == 0 {
+            1.0
+        } else {
+            iterations as f64 / n as f64
+        }
+    });
+    let by_eval = termination
+        .evaluation_limit()
+        .map(|n| evaluations as f64 / n as f64);
+    match (by_iter, by_eval) {
+        (Some(a), Some(b)) => Some(a.max(b).min(1.0)),
+        (Some(a), None) | (None, Some(a)) => Some(a.min(1.0)),
+        (None, None) => None,
+    }
+}
+
+/// Fills `points` (rows of `bounds.dimension()`) uniformly inside `bounds`.
+pub(crate) fn uniform_points(bounds: &Bounds, points: &mut [f64], rng: &mut SearchRng) {
+    use rand::RngExt;
+    for row in points.chunks_exact_mut(bounds.dimension()) {
+        for ((x, &lo), &hi) in row.iter_mut().zip(bounds.lower()).zip(bounds.upper()) {
+            *x = (lo + (hi - lo) * rng.random::<f64>()).clamp(lo, hi);
+        }
+    }
+}
