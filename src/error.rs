@@ -111,6 +111,17 @@ pub enum Error {
     )]
     NoTermination,
 
+    /// A checkpoint that cannot be written or read, or that belongs to
+    /// another run: the reason says which (another seed, engine settings,
+    /// problem, crate version; truncated; corrupt).
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint {
+        /// The file (`<memory>` for bytes).
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+
     /// An integration failed.
     #[error(transparent)]
     Integration(#[from] crate::integrate::Error),

@@ -49,6 +49,8 @@
 //!   nothing.
 #![warn(missing_docs)]
 
+#[cfg(feature = "serde")]
+pub mod checkpoint;
 mod engine;
 pub mod engines;
 mod error;
@@ -64,6 +66,8 @@ mod run;
 pub mod stats;
 pub mod testfns;
 
+#[cfg(feature = "serde")]
+pub use checkpoint::Checkpointing;
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, VelocityAfterGa};
 pub use error::{Error, Result};

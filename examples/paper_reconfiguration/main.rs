@@ -6,6 +6,8 @@
 //! cargo run --release --example paper_reconfiguration                # one seed, figures in results/
 //! cargo run --release --example paper_reconfiguration -- --seeds 20  # statistics over 20 seeds
 //! cargo run --release --example paper_reconfiguration -- --help
+//! cargo run --release --example paper_reconfiguration -- --checkpoint-every 10   # killable ...
+//! cargo run --release --example paper_reconfiguration -- --checkpoint-every 10 --resume  # ... and resumable
 //! ```
 //!
 //! Progress goes to stderr, the tables to stdout, files under `--out`.
@@ -24,13 +26,16 @@ use std::time::Instant;
 use clap::{Parser, ValueEnum};
 use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
 use hpsoga::{
-    Control, NoObserver, Optimizer, Parallelism, Progress, Ranking, RunOptions, Termination,
+    Checkpointing, Control, Engine, NoObserver, Optimizer, Parallelism, Problem, Progress, Ranking,
+    Report, Run, RunOptions, Termination,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 use serde_json::json;
 
-use output::Run;
+use output::Run as Outcome;
 use presets::Preset;
 use statistics::SeedResult;
 
@@ -72,9 +77,50 @@ struct Args {
     /// Override the preset's population.
     #[arg(long)]
     population: Option<usize>,
+    /// Write a checkpoint of each algorithm's run every K iterations (and
+    /// at its end), to OUT/<algorithm>/checkpoint.bin.
+    #[arg(long, value_name = "K")]
+    checkpoint_every: Option<usize>,
+    /// Continue each algorithm from its checkpoint under --out (finished
+    /// ones end at once with their result); give the same other flags as
+    /// the interrupted run.
+    #[arg(long)]
+    resume: bool,
 }
 
 const ALGORITHMS: [&str; 3] = ["HPSOGA", "PSO", "GA"];
+
+/// One algorithm's run, from its checkpoint if `--resume` finds one, with
+/// checkpoints if `--checkpoint-every` asks for them.
+fn checkpointed<E>(
+    engine: E,
+    problem: &AircraftFormation,
+    options: RunOptions,
+    observer: &mut dyn hpsoga::Observer,
+    args: &Args,
+    path: &Path,
+) -> Result<Report, Failure>
+where
+    E: Engine + Serialize + DeserializeOwned + PartialEq + std::fmt::Debug,
+    E::State: Serialize + DeserializeOwned,
+{
+    let input = |e: hpsoga::Error| Failure::Input(e.to_string());
+    let mut run = if args.resume && path.exists() {
+        Run::resume(engine, problem.bounds(), &options, path).map_err(input)?
+    } else {
+        Run::new(engine, problem.bounds(), options).map_err(input)?
+    };
+    match args.checkpoint_every {
+        Some(k) => {
+            let every = Checkpointing::every(k, path).map_err(input)?;
+            run.minimize_checkpointed(problem, observer, &every)
+                .map_err(|e| Failure::Run(e.to_string()))
+        }
+        None => run
+            .minimize(problem, observer)
+            .map_err(|e| Failure::Run(e.to_string())),
+    }
+}
 
 fn engine(name: &str, preset: &Preset) -> Box<dyn Optimizer + Sync> {
     match name {
@@ -172,7 +218,6 @@ fn single(
     let start = Instant::now();
     let mut runs = Vec::new();
     for name in ALGORITHMS {
-        let engine = engine(name, preset);
         let bar = ProgressBar::new(preset.iterations as u64);
         bar.set_style(
             ProgressStyle::with_template("{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}")
@@ -193,12 +238,24 @@ fn single(
         let options = RunOptions::new(termination(preset), args.seed)
             .ranking(ranking)
             .parallelism(Parallelism::Auto);
-        let report = engine
-            .minimize_with(problem, &options, &mut observer)
-            .map_err(|e| Failure::Input(e.to_string()))?;
+        let dir = args.out.join(name.to_lowercase());
+        std::fs::create_dir_all(&dir).map_err(io)?;
+        let path = dir.join("checkpoint.bin");
+        let report = match name {
+            "HPSOGA" => checkpointed(
+                preset.hpsoga(),
+                problem,
+                options,
+                &mut observer,
+                args,
+                &path,
+            ),
+            "PSO" => checkpointed(preset.pso(), problem, options, &mut observer, args, &path),
+            _ => checkpointed(preset.ga(), problem, options, &mut observer, args, &path),
+        }?;
         bar.finish();
         let assessment = problem.assess(&report.best_point).map_err(io)?;
-        runs.push(Run {
+        runs.push(Outcome {
             algorithm: name.to_string(),
             report,
             assessment,

@@ -20,13 +20,13 @@ pub struct Run {
 
 pub fn table(runs: &[Run]) -> String {
     let mut s = String::new();
-    s.push_str("| algorithm | T (s) | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | solution | evaluations | wall (s) |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    s.push_str("| algorithm | T (s) | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | best point | solution | evaluations | wall (s) |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in runs {
         let a = &r.assessment;
         let _ = writeln!(
             s,
-            "| {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {:.1} |",
+            "| {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {} | {:.1} |",
             r.algorithm,
             a.terminal_time_s,
             a.rms_slot_error_m,
@@ -35,6 +35,11 @@ pub fn table(runs: &[Run]) -> String {
             a.min_speed_mps,
             a.max_speed_mps,
             a.max_abs_flight_path_rad,
+            if r.report.best.is_feasible() {
+                "feasible"
+            } else {
+                "INFEASIBLE"
+            },
             if a.is_solution { "yes" } else { "no" },
             r.report.evaluations,
             r.report.elapsed.as_secs_f64()

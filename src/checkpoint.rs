@@ -1,0 +1,346 @@
+//! Checkpoints: the whole state of a [`Run`] in a file, written atomically,
+//! and a resume that continues it bit for bit (feature `serde`).
+//!
+//! A checkpoint file is
+//!
+//! ```text
+//! "HPSOGA-C" | format version: u32 LE | payload length: u64 LE
+//!            | FNV-1a 64 of the payload: u64 LE | payload
+//! ```
+//!
+//! where the payload is the [postcard](https://docs.rs/postcard) encoding
+//! (a stable wire format; floats stored as their bits, so infinities and
+//! every last digit survive) of the crate version, the engine's name and
+//! the run. The checksum catches truncation and accidental corruption, not
+//! tampering.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::engine::Engine;
+use crate::error::{Error, Result};
+use crate::optimizer::{Observer, Report};
+use crate::problem::{Bounds, Problem};
+use crate::run::{Run, RunOptions};
+
+const MAGIC: &[u8; 8] = b"HPSOGA-C";
+const FORMAT_VERSION: u32 = 1;
+const HEADER_LEN: usize = 8 + 4 + 8 + 8;
+const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// When and where [`Run::minimize_checkpointed`] writes checkpoints.
+///
+/// ```
+/// use hpsoga::Checkpointing;
+/// let c = Checkpointing::every(10, "run.ckpt")?;
+/// assert_eq!(c.interval(), 10);
+/// assert!(Checkpointing::every(0, "run.ckpt").is_err());
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[must_use]
+pub struct Checkpointing {
+    every: usize,
+    path: PathBuf,
+}
+
+impl Checkpointing {
+    /// A checkpoint at `path` every `iterations` iterations, and one when
+    /// the run ends.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for `iterations == 0`.
+    pub fn every(iterations: usize, path: impl Into<PathBuf>) -> Result<Self> {
+        if iterations == 0 {
+            return Err(Error::setting(
+                "checkpoint interval",
+                0,
+                "at least 1 iteration",
+            ));
+        }
+        Ok(Checkpointing {
+            every: iterations,
+            path: path.into(),
+        })
+    }
+
+    /// Iterations between two checkpoints.
+    pub fn interval(&self) -> usize {
+        self.every
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+#[derive(Serialize)]
+#[serde(bound(serialize = "E: Serialize, E::State: Serialize"))]
+struct PayloadOut<'a, E: Engine> {
+    crate_version: &'a str,
+    engine_name: &'a str,
+    run: &'a Run<E>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(bound(deserialize = "E: DeserializeOwned, E::State: DeserializeOwned"))]
+struct PayloadIn<E: Engine> {
+    crate_version: String,
+    engine_name: String,
+    run: Run<E>,
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+fn refuse(path: &str, reason: impl Into<String>) -> Error {
+    Error::Checkpoint {
+        path: path.to_string(),
+        reason: reason.into(),
+    }
+}
+
+impl<E> Run<E>
+where
+    E: Engine + Serialize + DeserializeOwned + PartialEq + std::fmt::Debug,
+    E::State: Serialize + DeserializeOwned,
+{
+    /// The run as checkpoint bytes (see the [module](crate::checkpoint)
+    /// docs for the layout).
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] if the state cannot be encoded.
+    pub fn to_checkpoint_bytes(&self) -> Result<Vec<u8>> {
+        let payload = postcard::to_stdvec(&PayloadOut {
+            crate_version: CRATE_VERSION,
+            engine_name: self.engine.name(),
+            run: self,
+        })
+        .map_err(|e| refuse("<memory>", format!("cannot encode the run: {e}")))?;
+        let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
+        out.extend_from_slice(&payload);
+        Ok(out)
+    }
+
+    /// Writes the run to `path` atomically: to a temporary file in the same
+    /// folder, flushed to disk, then renamed over `path`, so that a kill at
+    /// any moment leaves either the previous checkpoint or this one.
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] naming the path when it cannot be written.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let bytes = self.to_checkpoint_bytes()?;
+        let shown = path.display().to_string();
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let io = |what: &str, e: std::io::Error| refuse(&shown, format!("cannot {what}: {e}"));
+        let mut file = tempfile::NamedTempFile::new_in(dir).map_err(|e| io("create", e))?;
+        file.write_all(&bytes).map_err(|e| io("write", e))?;
+        file.as_file().sync_all().map_err(|e| io("flush", e))?;
+        file.persist(path).map_err(|e| io("rename", e.error))?;
+        Ok(())
+    }
+
+    /// A run read back from checkpoint bytes, for `engine` inside `bounds`
+    /// with `options`: everything must be what the checkpoint was made
+    /// with, or it is refused.
+    ///
+    /// # Errors
+    /// [`Error::Checkpoint`] for bytes that are not a checkpoint, are
+    /// truncated or corrupt, come from another crate version or format, or
+    /// from another engine, engine settings, problem bounds, seed, ranking,
+    /// termination or initial population; the reason names which. Parallelism
+    /// may differ: it never changes a result.
+    pub fn from_checkpoint_bytes(
+        engine: E,
+        bounds: &Bounds,
+        options: &RunOptions,
+        bytes: &[u8],
+    ) -> Result<Self> {
+        Self::decode(engine, bounds, options, bytes, "<memory>")
+    }
+
+    /// Reads a checkpoint file written by [`save`](Self::save), as
+    /// [`from_checkpoint_bytes`](Self::from_checkpoint_bytes) does.
+    ///
+    /// # Errors
+    /// As [`from_checkpoint_bytes`](Self::from_checkpoint_bytes), and
+    /// [`Error::Checkpoint`] when the file cannot be read.
+    pub fn resume(engine: E, bounds: &Bounds, options: &RunOptions, path: &Path) -> Result<Self> {
+        let shown = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|e| refuse(&shown, format!("cannot read: {e}")))?;
+        Self::decode(engine, bounds, options, &bytes, &shown)
+    }
+
+    fn decode(
+        engine: E,
+        bounds: &Bounds,
+        options: &RunOptions,
+        bytes: &[u8],
+        path: &str,
+    ) -> Result<Self> {
+        if bytes.len() < HEADER_LEN || &bytes[..8] != MAGIC {
+            return Err(refuse(path, "not a checkpoint file"));
+        }
+        let word = |at: usize, n: usize| {
+            let mut b = [0u8; 8];
+            b[..n].copy_from_slice(&bytes[at..at + n]);
+            u64::from_le_bytes(b)
+        };
+        let format = word(8, 4);
+        if format != u64::from(FORMAT_VERSION) {
+            return Err(refuse(
+                path,
+                format!("format version {format}, this crate reads {FORMAT_VERSION}"),
+            ));
+        }
+        let (length, checksum) = (word(12, 8), word(20, 8));
+        let payload = &bytes[HEADER_LEN..];
+        if payload.len() as u64 != length {
+            return Err(refuse(
+                path,
+                format!(
+                    "truncated or padded: {} payload bytes, the header says {length}",
+                    payload.len()
+                ),
+            ));
+        }
+        if fnv1a(payload) != checksum {
+            return Err(refuse(path, "corrupt: the checksum does not match"));
+        }
+        let stored: PayloadIn<E> = postcard::from_bytes(payload)
+            .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
+        if stored.crate_version != CRATE_VERSION {
+            return Err(refuse(
+                path,
+                format!(
+                    "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
+                    stored.crate_version
+                ),
+            ));
+        }
+        if stored.engine_name != engine.name() {
+            return Err(refuse(
+                path,
+                format!(
+                    "made by engine {}, not {}",
+                    stored.engine_name,
+                    engine.name()
+                ),
+            ));
+        }
+        let run = stored.run;
+        let mismatch = |what: &str, stored: String, given: String| {
+            refuse(
+                path,
+                format!("{what} differ: the checkpoint has {stored}, the run asks for {given}"),
+            )
+        };
+        if run.engine != engine {
+            return Err(mismatch(
+                "engine settings",
+                format!("{:?}", run.engine),
+                format!("{engine:?}"),
+            ));
+        }
+        if &run.bounds != bounds {
+            return Err(refuse(
+                path,
+                "problem bounds differ: it was made for another problem",
+            ));
+        }
+        let (a, b) = (&run.options, options);
+        if a.seed() != b.seed() {
+            return Err(mismatch(
+                "seeds",
+                a.seed().to_string(),
+                b.seed().to_string(),
+            ));
+        }
+        if a.ranking_rule() != b.ranking_rule() {
+            return Err(mismatch(
+                "rankings",
+                format!("{:?}", a.ranking_rule()),
+                format!("{:?}", b.ranking_rule()),
+            ));
+        }
+        if a.termination_rule() != b.termination_rule() {
+            return Err(mismatch(
+                "terminations",
+                format!("{:?}", a.termination_rule()),
+                format!("{:?}", b.termination_rule()),
+            ));
+        }
+        if a.initial() != b.initial() {
+            return Err(refuse(path, "initial populations differ"));
+        }
+        let mut run = run;
+        // Parallelism never changes a result: the resumed run takes the
+        // caller's.
+        run.options = options.clone();
+        Ok(run)
+    }
+
+    /// As [`minimize`](Self::minimize), writing a checkpoint every
+    /// `checkpointing.interval()` iterations and once at the end (a
+    /// finished run's checkpoint resumes to its final report).
+    ///
+    /// ```
+    /// use hpsoga::{Checkpointing, NoObserver, Problem, Pso, Run, RunOptions, Termination,
+    ///              testfns::Sphere};
+    ///
+    /// let dir = std::env::temp_dir().join(format!("hpsoga-doc-{}", std::process::id()));
+    /// std::fs::create_dir_all(&dir).unwrap();
+    /// let path = dir.join("pso.ckpt");
+    /// let sphere = Sphere::new(4)?;
+    /// let options = RunOptions::new(Termination::new().max_iterations(50), 3);
+    ///
+    /// // A run stopped after 20 iterations and saved...
+    /// let mut run = Run::new(Pso::new(), sphere.bounds(), options.clone())?;
+    /// for _ in 0..=20 {
+    ///     let results: Vec<_> = run.ask().chunks(4).map(|x| sphere.evaluate(x)).collect();
+    ///     run.tell(&results)?;
+    /// }
+    /// run.save(&path)?;
+    /// // ... resumed from its checkpoint ends where an uninterrupted one does.
+    /// let resumed = Run::resume(Pso::new(), sphere.bounds(), &options, &path)?
+    ///     .minimize_checkpointed(&sphere, &mut NoObserver, &Checkpointing::every(10, &path)?)?;
+    /// let whole = Run::new(Pso::new(), sphere.bounds(), options)?.minimize(&sphere, &mut NoObserver)?;
+    /// assert!(resumed.same_outcome(&whole));
+    /// # std::fs::remove_dir_all(&dir).ok();
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`minimize`](Self::minimize), and [`Error::Checkpoint`] when a
+    /// checkpoint cannot be written (the run stops there; the last
+    /// checkpoint written is intact).
+    pub fn minimize_checkpointed(
+        &mut self,
+        problem: &dyn Problem,
+        observer: &mut dyn Observer,
+        checkpointing: &Checkpointing,
+    ) -> Result<Report> {
+        let every = checkpointing.every;
+        self.minimize_until(problem, observer, &mut |run| {
+            if run.is_finished() || run.iterations() % every == 0 {
+                run.save(&checkpointing.path)?;
+            }
+            Ok(())
+        })?;
+        Ok(self.report())
+    }
+}

@@ -1,0 +1,178 @@
+//! Checkpoints: a run stopped at any point and resumed from its checkpoint
+//! ends exactly where the uninterrupted run ends; a checkpoint of another
+//! run, or a damaged one, is refused with a reason that names the cause.
+
+use hpsoga::testfns::Rastrigin;
+use hpsoga::{
+    Bounds, Checkpointing, De, Engine, Error, EvaluationResult, Ga, Hpsoga, NoObserver, Problem,
+    Pso, Ranking, Report, Run, RunOptions, Termination,
+};
+use proptest::prelude::*;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+fn problem() -> Rastrigin {
+    Rastrigin::new(3).unwrap()
+}
+
+fn options() -> RunOptions {
+    // 8 * 16 = 128 evaluations; 100 cuts the last batches short.
+    RunOptions::new(
+        Termination::new().max_iterations(15).max_evaluations(100),
+        21,
+    )
+    .ranking(Ranking::Penalty)
+}
+
+fn evaluate(problem: &dyn Problem, rows: &[f64]) -> Vec<EvaluationResult> {
+    rows.chunks(problem.dimension())
+        .map(|x| problem.evaluate(x))
+        .collect()
+}
+
+/// Runs `told` iterations by hand (and one more ask if `mid_iteration`),
+/// checkpoints to bytes, resumes from them and runs to the end.
+fn interrupted<E>(engine: E, told: usize, mid_iteration: bool) -> Report
+where
+    E: Engine + Clone + Serialize + DeserializeOwned + PartialEq + std::fmt::Debug,
+    E::State: Serialize + DeserializeOwned,
+{
+    let p = problem();
+    let mut run = Run::new(engine.clone(), p.bounds(), options()).unwrap();
+    for _ in 0..told {
+        if run.is_finished() {
+            break;
+        }
+        let results = evaluate(&p, run.ask());
+        run.tell(&results).unwrap();
+    }
+    if mid_iteration {
+        let _ = run.ask();
+    }
+    let bytes = run.to_checkpoint_bytes().unwrap();
+    drop(run);
+    let mut resumed = Run::from_checkpoint_bytes(engine, p.bounds(), &options(), &bytes).unwrap();
+    resumed.minimize(&p, &mut NoObserver).unwrap()
+}
+
+fn uninterrupted<E: Engine + Clone>(engine: E) -> Report {
+    let p = problem();
+    Run::new(engine, p.bounds(), options())
+        .unwrap()
+        .minimize(&p, &mut NoObserver)
+        .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn resuming_at_any_point_gives_the_uninterrupted_run(told in 0usize..18, mid in any::<bool>()) {
+        let pso = Pso::new().population(8);
+        prop_assert!(interrupted(pso.clone(), told, mid).same_outcome(&uninterrupted(pso)));
+        let ga = Ga::new().population(8);
+        prop_assert!(interrupted(ga.clone(), told, mid).same_outcome(&uninterrupted(ga)));
+        let hybrid = Hpsoga::paper().population(8);
+        prop_assert!(interrupted(hybrid.clone(), told, mid).same_outcome(&uninterrupted(hybrid)));
+        let de = De::new().population(8);
+        prop_assert!(interrupted(de.clone(), told, mid).same_outcome(&uninterrupted(de)));
+    }
+}
+
+fn refusal(result: Result<Run<Pso>, Error>) -> String {
+    match result {
+        Err(Error::Checkpoint { reason, .. }) => reason,
+        Err(other) => panic!("expected a checkpoint error, got {other}"),
+        Ok(_) => panic!("a foreign checkpoint was accepted"),
+    }
+}
+
+#[test]
+fn a_checkpoint_of_another_run_is_refused_with_the_reason() {
+    let p = problem();
+    let pso = Pso::new().population(8);
+    let mut run = Run::new(pso.clone(), p.bounds(), options()).unwrap();
+    let results = evaluate(&p, run.ask());
+    run.tell(&results).unwrap();
+    let bytes = run.to_checkpoint_bytes().unwrap();
+    let load = |engine: Pso, bounds: &Bounds, options: &RunOptions, bytes: &[u8]| {
+        refusal(Run::from_checkpoint_bytes(engine, bounds, options, bytes))
+    };
+
+    let other_seed = RunOptions::new(*options().termination_rule(), 22).ranking(Ranking::Penalty);
+    assert!(load(pso.clone(), p.bounds(), &other_seed, &bytes).contains("seed"));
+    let other_ranking = options().ranking(Ranking::Feasibility);
+    assert!(load(pso.clone(), p.bounds(), &other_ranking, &bytes).contains("ranking"));
+    let other_end =
+        RunOptions::new(Termination::new().max_iterations(16), 21).ranking(Ranking::Penalty);
+    assert!(load(pso.clone(), p.bounds(), &other_end, &bytes).contains("termination"));
+    let other_settings = Pso::new().population(9);
+    assert!(load(other_settings, p.bounds(), &options(), &bytes).contains("engine settings"));
+    let other_bounds = Bounds::uniform(3, -1.0, 1.0).unwrap();
+    assert!(load(pso.clone(), &other_bounds, &options(), &bytes).contains("bounds"));
+
+    // Another engine's checkpoint.
+    let ga = Ga::new().population(8);
+    let mut ga_run = Run::new(ga, p.bounds(), options()).unwrap();
+    let results = evaluate(&p, ga_run.ask());
+    ga_run.tell(&results).unwrap();
+    let ga_bytes = ga_run.to_checkpoint_bytes().unwrap();
+    let reason = load(pso.clone(), p.bounds(), &options(), &ga_bytes);
+    assert!(
+        reason.contains("GA") || reason.contains("engine"),
+        "{reason}"
+    );
+
+    // Damaged bytes: truncated at every length, one byte flipped anywhere
+    // in the payload, another format version, not a checkpoint at all.
+    for cut in [0, 7, 27, 28, bytes.len() / 2, bytes.len() - 1] {
+        let reason = load(pso.clone(), p.bounds(), &options(), &bytes[..cut]);
+        assert!(
+            reason.contains("truncated") || reason.contains("not a checkpoint"),
+            "cut at {cut}: {reason}"
+        );
+    }
+    for at in [28, 40, bytes.len() - 1] {
+        let mut flipped = bytes.clone();
+        flipped[at] ^= 0x10;
+        assert!(load(pso.clone(), p.bounds(), &options(), &flipped).contains("corrupt"));
+    }
+    let mut versioned = bytes.clone();
+    versioned[8] = 99;
+    assert!(load(pso.clone(), p.bounds(), &options(), &versioned).contains("format version"));
+    assert!(load(pso, p.bounds(), &options(), b"{\"json\": true}").contains("not a checkpoint"));
+}
+
+#[test]
+fn checkpoint_files_are_written_atomically_and_resume_a_finished_run_to_its_report() {
+    let dir = std::env::temp_dir().join(format!("hpsoga-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("hybrid.ckpt");
+    let p = problem();
+    let engine = Hpsoga::new().population(8);
+    let every = Checkpointing::every(4, &path).unwrap();
+    let first = Run::new(engine.clone(), p.bounds(), options())
+        .unwrap()
+        .minimize_checkpointed(&p, &mut NoObserver, &every)
+        .unwrap();
+    // Only the checkpoint is left in the folder: no temporary file.
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("hybrid.ckpt")]);
+    // The last checkpoint is of the finished run: resuming it evaluates
+    // nothing more and gives the same report.
+    let mut resumed = Run::resume(engine, p.bounds(), &options(), &path).unwrap();
+    assert!(resumed.is_finished());
+    assert!(
+        resumed
+            .minimize(&p, &mut NoObserver)
+            .unwrap()
+            .same_outcome(&first)
+    );
+
+    let missing = Run::resume(Pso::new(), p.bounds(), &options(), &dir.join("none"));
+    assert!(refusal(missing).contains("cannot read"));
+    std::fs::remove_dir_all(&dir).ok();
+}
