@@ -51,6 +51,7 @@
 
 #[cfg(feature = "serde")]
 pub mod checkpoint;
+mod constraints;
 mod engine;
 pub mod engines;
 mod error;
@@ -68,6 +69,7 @@ pub mod testfns;
 
 #[cfg(feature = "serde")]
 pub use checkpoint::Checkpointing;
+pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, VelocityAfterGa};
 pub use error::{Error, Result};
@@ -77,7 +79,9 @@ pub use optimizer::{
 };
 pub use parallel::Parallelism;
 pub use population::{Population, PopulationView};
-pub use problem::{Bounds, Evaluation, EvaluationFailure, EvaluationResult, Problem};
+pub use problem::{
+    Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
+};
 pub use ranking::Ranking;
 pub use run::{Run, RunOptions};
 

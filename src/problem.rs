@@ -270,6 +270,33 @@ pub trait Problem: Sync {
         self.bounds().dimension()
     }
 
+    /// How many constraints [`constraints`](Problem::constraints) reports
+    /// one by one. Defaults to none: a problem may report only the total
+    /// violation of its [`Evaluation`].
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::default()
+    }
+
+    /// Writes each inequality constraint `g_i(x)` (it holds when
+    /// `g_i(x) <= 0`) and each equality constraint `h_j(x)` (it holds when
+    /// `h_j(x) = 0`, within the problem's tolerance), as pymoo's G and H:
+    /// what a gradient-based local solver needs, where the engines need
+    /// only the total. The slices have the lengths of
+    /// [`constraint_counts`](Problem::constraint_counts).
+    ///
+    /// # Errors
+    /// The evaluation's failure, as [`evaluate`](Problem::evaluate) would
+    /// report it.
+    fn constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        equality: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        let _ = (x, inequality, equality);
+        Ok(())
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -297,5 +324,49 @@ impl<P: Problem + ?Sized> Problem for &P {
     }
     fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
         (**self).evaluate_batch(points, out)
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        (**self).constraint_counts()
+    }
+    fn constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        equality: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        (**self).constraints(x, inequality, equality)
+    }
+}
+
+/// How many inequality and equality constraints a problem reports one by
+/// one (see [`Problem::constraints`]).
+///
+/// ```
+/// use hpsoga::ConstraintCounts;
+/// let c = ConstraintCounts::new(3, 1);
+/// assert_eq!(c.total(), 4);
+/// assert_eq!(ConstraintCounts::default().total(), 0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ConstraintCounts {
+    /// Number of inequality constraints `g_i(x) <= 0`.
+    pub inequality: usize,
+    /// Number of equality constraints `h_j(x) = 0`.
+    pub equality: usize,
+}
+
+impl ConstraintCounts {
+    /// `inequality` constraints `g <= 0` and `equality` constraints `h = 0`.
+    pub fn new(inequality: usize, equality: usize) -> Self {
+        ConstraintCounts {
+            inequality,
+            equality,
+        }
+    }
+
+    /// Both together.
+    pub fn total(&self) -> usize {
+        self.inequality + self.equality
     }
 }

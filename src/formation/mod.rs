@@ -36,8 +36,8 @@ mod vehicle;
 pub use cptd::{ControlSchedule, DecisionLayout};
 pub use objective::{MinimumEffort, MinimumTime, Objective, ObjectiveInputs, TimeAndEffort};
 pub use problem::{
-    ABORT_VIOLATION, AircraftFormation, Assessment, FormationProblem, PathMeasure, Penalties,
-    Trajectory, Violations,
+    ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,
+    PathMeasure, Penalties, Trajectory, Violations,
 };
 pub use scenario::{Alignment, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder};
 pub use vehicle::{AircraftParams, PointMassAircraft, Vehicle};

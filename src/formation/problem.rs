@@ -6,7 +6,9 @@ use nalgebra::{SVector, Vector3};
 
 use crate::error::{Error, Result, check_non_negative, check_positive};
 use crate::integrate::Rk4;
-use crate::problem::{Bounds, Evaluation, EvaluationFailure, EvaluationResult, Problem};
+use crate::problem::{
+    Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
+};
 
 use super::cptd::DecisionLayout;
 use super::objective::{MinimumTime, Objective, ObjectiveInputs};
@@ -179,6 +181,107 @@ impl<const S: usize, const C: usize> Trajectory<S, C> {
     /// control of the last interval).
     pub fn control(&self, node: usize, vehicle: usize) -> &SVector<f64, C> {
         &self.controls[node * self.vehicles + vehicle]
+    }
+}
+
+/// Where each entry of a [`FormationProblem`]'s constraint vector
+/// ([`Problem::constraints`]) sits. Every entry holds when it is `<= 0`;
+/// there are no equality constraints.
+///
+/// In this order:
+///
+/// 1. the terminal constraint: RMS slot error minus the terminal
+///    tolerance, m (eq. 19);
+/// 2. if the scenario asks for a terminal alignment, its error beyond the
+///    tolerances (each relative to its tolerance, summed; 0 when met);
+/// 3. for each pair and interval, the safety distance minus the pair's
+///    smallest distance over the interval's sub-step nodes, m (eq. 20);
+/// 4. for each pair and interval, the pair's largest distance minus the
+///    communication distance, m;
+/// 5. for each vehicle, interval and envelope limit, the largest value of
+///    that limit over the interval's nodes
+///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)).
+///
+/// Pairs are numbered (0, 1), (0, 2), ..., (1, 2), ...; the first interval
+/// also holds the initial node. Path constraints are aggregated per
+/// interval, not reported at each of the nodes: the count stays at
+/// (pairs x 2 + vehicles x limits) x intervals (352 for the reference
+/// scenario, against 7,000 node by node), each entry depends on the
+/// controls of its own and earlier intervals only, and a maximum over 20
+/// nodes of a smooth function is kinked only where the node attaining it
+/// changes, which a quasi-Newton solver tolerates. The per-run worst that
+/// the total violation uses is the largest of these per-interval values.
+///
+/// ```
+/// use hpsoga::Problem;
+/// use hpsoga::formation::{FormationProblem, Scenario};
+///
+/// let problem = FormationProblem::new(Scenario::duan2013())?;
+/// let layout = problem.constraint_layout();
+/// assert_eq!(layout.len(), 1 + 2 * 10 * 10 + 5 * 10 * 3);
+/// assert_eq!(problem.constraint_counts().inequality, layout.len());
+/// assert_eq!(layout.safety(0, 0), 1);
+/// assert_eq!(layout.communication(0, 0), 1 + 100);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ConstraintLayout {
+    /// Number of control intervals.
+    pub intervals: usize,
+    /// Number of vehicles.
+    pub vehicles: usize,
+    /// Number of envelope limits per vehicle.
+    pub envelope_limits: usize,
+    /// Whether there is an alignment entry.
+    pub alignment: bool,
+}
+
+impl ConstraintLayout {
+    /// Number of vehicle pairs.
+    pub fn pairs(&self) -> usize {
+        self.vehicles * (self.vehicles.saturating_sub(1)) / 2
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.first_path()
+            + (2 * self.pairs() + self.vehicles * self.envelope_limits) * self.intervals
+    }
+
+    /// Whether there is no entry (never: the terminal one is always there).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Index of the terminal constraint (always 0).
+    pub fn terminal(&self) -> usize {
+        0
+    }
+
+    /// Index of the alignment constraint, if there is one.
+    pub fn alignment(&self) -> Option<usize> {
+        self.alignment.then_some(1)
+    }
+
+    fn first_path(&self) -> usize {
+        1 + usize::from(self.alignment)
+    }
+
+    /// Index of the safety constraint of `pair` over `interval`.
+    pub fn safety(&self, pair: usize, interval: usize) -> usize {
+        self.first_path() + pair * self.intervals + interval
+    }
+
+    /// Index of the communication constraint of `pair` over `interval`.
+    pub fn communication(&self, pair: usize, interval: usize) -> usize {
+        self.safety(self.pairs(), 0) + pair * self.intervals + interval
+    }
+
+    /// Index of envelope limit `limit` of `vehicle` over `interval`.
+    pub fn envelope(&self, vehicle: usize, interval: usize, limit: usize) -> usize {
+        self.communication(self.pairs(), 0)
+            + (vehicle * self.intervals + interval) * self.envelope_limits
+            + limit
     }
 }
 
@@ -356,6 +459,87 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// The objective.
     pub fn objective(&self) -> &dyn Objective {
         self.objective.as_ref()
+    }
+
+    /// Where each constraint of [`constraints`](Problem::constraints) sits.
+    pub fn constraint_layout(&self) -> ConstraintLayout {
+        ConstraintLayout {
+            intervals: self.scenario.intervals,
+            vehicles: self.scenario.vehicles.len(),
+            envelope_limits: V::ENVELOPE_LIMITS,
+            alignment: !self.scenario.alignment.is_off(),
+        }
+    }
+
+    /// Fills the constraint vector of [`ConstraintLayout`].
+    fn write_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        self.check_decision(x)
+            .map_err(|e| EvaluationFailure::new(e.to_string()))?;
+        let layout = self.constraint_layout();
+        if g.len() != layout.len() {
+            return Err(EvaluationFailure::new(format!(
+                "constraint vector of length {}, expected {}",
+                g.len(),
+                layout.len()
+            )));
+        }
+        let sc = &self.scenario;
+        let (n, k, limits) = (sc.vehicles.len(), sc.intervals, V::ENVELOPE_LIMITS);
+        let pairs = layout.pairs();
+        let mut pair_min = vec![f64::INFINITY; pairs * k];
+        let mut pair_max = vec![0.0f64; pairs * k];
+        let mut envelope = vec![f64::NEG_INFINITY; n * k * limits];
+        let mut positions = vec![Vector3::<f64>::zeros(); n];
+        let mut values = vec![0.0; limits];
+        let mut node = 0usize;
+        let o = self.simulate_with::<false, _>(x, |_, states, _| {
+            // Node 0 is the initial state; node m > 0 ends a sub-step of
+            // interval (m - 1) / substeps.
+            let interval = node.saturating_sub(1) / sc.substeps;
+            node += 1;
+            for (i, (state, vehicle)) in states.iter().zip(&sc.vehicles).enumerate() {
+                positions[i] = vehicle.position(state);
+                vehicle.envelope_limits(state, &mut values);
+                for (l, &v) in values.iter().enumerate() {
+                    let slot = &mut envelope[(i * k + interval) * limits + l];
+                    *slot = slot.max(v);
+                }
+            }
+            let mut p = 0;
+            for i in 0..n {
+                for j in i + 1..n {
+                    let d2 = (positions[i] - positions[j]).norm_squared();
+                    let at = p * k + interval;
+                    pair_min[at] = pair_min[at].min(d2);
+                    pair_max[at] = pair_max[at].max(d2);
+                    p += 1;
+                }
+            }
+        });
+        if let Some(t) = o.aborted_at {
+            return Err(EvaluationFailure::new(format!(
+                "the simulation stopped at t = {t} s: the model went singular"
+            )));
+        }
+        g[layout.terminal()] = (o.g1 / n as f64).sqrt() - self.terminal_tolerance;
+        if let Some(a) = layout.alignment() {
+            g[a] = o.alignment;
+        }
+        for p in 0..pairs {
+            for interval in 0..k {
+                let at = p * k + interval;
+                g[layout.safety(p, interval)] = sc.safety_distance - pair_min[at].sqrt();
+                g[layout.communication(p, interval)] =
+                    pair_max[at].sqrt() - sc.communication_distance;
+            }
+        }
+        let first = layout.envelope(0, 0, 0);
+        g[first..].copy_from_slice(&envelope);
+        Ok(())
     }
 
     /// Checks a decision vector: its length, finite values, within bounds.
@@ -696,5 +880,21 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         }
         let o = self.simulate_with::<false, _>(x, |_, _, _| {});
         Ok(self.evaluation(&o))
+    }
+
+    /// The constraints one by one, as [`ConstraintLayout`] orders them.
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(self.constraint_layout().len(), 0)
+    }
+
+    /// Fills the constraint vector of [`ConstraintLayout`]; a decision that
+    /// is out of bounds, or whose simulation stops early, is a failure.
+    fn constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        _equality: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        self.write_constraints(x, inequality)
     }
 }

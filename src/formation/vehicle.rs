@@ -55,6 +55,24 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// dimensionless measure suits the model).
     fn envelope_violation(&self, state: &SVector<f64, S>) -> f64;
 
+    /// How many limits [`envelope_limits`](Vehicle::envelope_limits)
+    /// writes (1 by default).
+    const ENVELOPE_LIMITS: usize = 1;
+
+    /// The envelope as signed limits `l_k(state) <= 0`, one per limit, in
+    /// a normalised measure (negative inside, telling how far inside), for
+    /// the constraint vector a gradient-based solver reads
+    /// ([`FormationProblem`](super::FormationProblem)'s
+    /// [`constraints`](crate::Problem::constraints)). `out` has
+    /// [`ENVELOPE_LIMITS`](Vehicle::ENVELOPE_LIMITS) entries. The default
+    /// writes [`envelope_violation`](Vehicle::envelope_violation) alone
+    /// (zero inside: correct, but blind to the margin).
+    fn envelope_limits(&self, state: &SVector<f64, S>, out: &mut [f64]) {
+        if let Some(first) = out.first_mut() {
+            *first = self.envelope_violation(state);
+        }
+    }
+
     /// Whether the model can still be integrated from `state`. A state
     /// where it is singular (or not finite) ends the simulation with a
     /// large, finite violation. Defaults to "every component is finite".
@@ -288,6 +306,20 @@ impl Vehicle<6, 3> for PointMassAircraft {
         (lo - v).max(0.0) / lo
             + (v - hi).max(0.0) / hi
             + (gamma - p.max_flight_path).max(0.0) / p.max_flight_path
+    }
+
+    /// Least speed, greatest speed and greatest flight-path angle, each
+    /// relative to its limit: `envelope_violation` is the sum of their
+    /// positive parts.
+    const ENVELOPE_LIMITS: usize = 3;
+
+    fn envelope_limits(&self, s: &SVector<f64, 6>, out: &mut [f64]) {
+        let p = &self.params;
+        let (v, gamma) = (s[0], s[1].abs());
+        let (lo, hi) = p.speed;
+        out[0] = (lo - v) / lo;
+        out[1] = (v - hi) / hi;
+        out[2] = (gamma - p.max_flight_path) / p.max_flight_path;
     }
 
     /// The model is singular at v = 0 and at cos gamma = 0: integration
