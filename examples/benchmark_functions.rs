@@ -5,7 +5,8 @@
 //! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10]
 //! ```
 //!
-//! Population 40 throughout, so the default budget is 5,000 iterations.
+//! Population 40 for PSO, GA and HPSOGA (5,000 iterations of the default
+//! budget), jDE's own 100 for DE (2,000 generations).
 //! Evaluation stays on one thread (`Parallelism::Serial`): the objectives
 //! cost nanoseconds, and `evals/s` then measures the engine itself. Only the
 //! table goes to stdout.

@@ -142,8 +142,8 @@ impl ViolationMeasure {
 /// pymoo writes them. Wrap it in [`VectorConstrained`] to minimise it.
 ///
 /// ```
-/// use hpsoga::{Bounds, ConstrainedProblem, ConstraintCounts, EvaluationFailure,
-///              Optimizer, Pso, Termination, VectorConstrained};
+/// use hpsoga::{Bounds, ConstrainedProblem, ConstraintCounts, De, EvaluationFailure,
+///              Optimizer, Termination, VectorConstrained};
 ///
 /// /// Minimise x0 + x1 subject to x0 * x1 >= 1 and x0 = 2 x1.
 /// struct Example(Bounds);
@@ -160,7 +160,7 @@ impl ViolationMeasure {
 /// }
 ///
 /// let problem = VectorConstrained::new(Example(Bounds::uniform(2, 0.0, 4.0)?));
-/// let report = Pso::new().minimize(&problem, &Termination::new().max_evaluations(40_000), 1)?;
+/// let report = De::new().minimize(&problem, &Termination::new().max_evaluations(40_000), 1)?;
 /// assert!(report.best.is_feasible());
 /// // The optimum is x = (sqrt 2, 1 / sqrt 2), f = 3 / sqrt 2.
 /// assert!((report.best.objective - 1.5 * 2f64.sqrt()).abs() < 1e-3);

@@ -8,10 +8,22 @@
 //!
 //! - [`Problem`]: what is minimised. Box bounds, and an [`Evaluation`] of
 //!   each point: an objective and a total constraint violation.
-//! - [`Optimizer`]: how. Three engines implement it: [`Pso`], [`Ga`] and the
-//!   paper's hybrid [`Hpsoga`]. All three honour the same [`Ranking`] of
-//!   evaluations (the paper's penalised sum, or Deb's feasibility rules)
-//!   everywhere they compare, personal and global bests included.
+//! - [`Engine`]: how. A search algorithm as a state machine that asks for
+//!   candidates and is told their evaluations: [`Pso`], [`Ga`], the
+//!   paper's hybrid [`Hpsoga`] and differential evolution [`De`], built
+//!   from settings values ([`SwarmMove`], [`GeneticStep`]). All honour the
+//!   run's [`Ranking`] (Deb's feasibility rules by default, or the paper's
+//!   penalised sum) everywhere they compare, personal and global bests
+//!   included.
+//! - [`Run`]: the one run loop every engine shares (budget, termination,
+//!   failed evaluations, best point, history, observers, threads), driven
+//!   by hand ([`Run::ask`], [`Run::tell`]) or to the end
+//!   ([`Run::minimize`]), from a [`Population`] of one's own if wanted, and
+//!   with the `serde` feature checkpointed and resumed bit for bit.
+//!   [`Optimizer::minimize`] is the one-call path.
+//! - Constraints as a total violation in each [`Evaluation`], or one by one
+//!   ([`Problem::constraints`], [`ConstrainedProblem`] with
+//!   [`VectorConstrained`] and its [`ViolationMeasure`]).
 //! - [`testfns`]: the usual test functions, each a `Problem`.
 //! - [`formation`]: the paper's multi-UAV formation-reconfiguration
 //!   problem, for its point-mass aircraft or any vehicle model of yours.
@@ -35,12 +47,30 @@
 //! # Ok::<(), hpsoga::Error>(())
 //! ```
 //!
+//! Driving a run by hand, when your own code evaluates:
+//!
+//! ```
+//! use hpsoga::{De, Evaluation, Run, RunOptions, Termination, Bounds};
+//!
+//! let bounds = Bounds::uniform(2, -5.0, 5.0)?;
+//! let mut run = Run::new(De::new().population(20), &bounds, RunOptions::new(
+//!     Termination::new().max_evaluations(4_000), 1))?;
+//! while !run.is_finished() {
+//!     let results: Vec<_> = run.ask().chunks(2)
+//!         .map(|x| Ok(Evaluation::feasible((x[0] - 1.0).powi(2) + (x[1] + 2.0).powi(2))))
+//!         .collect();
+//!     run.tell(&results)?;
+//! }
+//! assert!((run.best_point()[0] - 1.0).abs() < 1e-3);
+//! # Ok::<(), hpsoga::Error>(())
+//! ```
+//!
 //! # Rules that hold everywhere
 //!
 //! - The same seed gives the same [`Report`], bit for bit, on one thread or
-//!   many: random numbers are drawn on one thread in a fixed order, only
-//!   evaluation fans out (with the default `parallel` feature, on rayon's
-//!   pool).
+//!   many, and after a checkpoint and resume: random numbers are drawn on
+//!   one thread in a fixed order, only evaluation fans out (with the
+//!   default `parallel` feature, on rayon's pool).
 //! - No engine evaluates a point outside the problem's bounds.
 //! - A failed evaluation, or one with a NaN or infinite value, is counted
 //!   and treated as the worst point; it is never reported as the best.

@@ -233,7 +233,9 @@ pub struct Report {
     pub invalid_evaluations: u64,
     /// Why the run ended; `None` for the report of a run still going.
     pub stop_reason: Option<StopReason>,
-    /// Wall-clock time of the run (summed over its resumptions).
+    /// Wall-clock time spent in [`Run::minimize`] (summed over the run's
+    /// resumptions; zero for a run driven by hand, whose time is the
+    /// caller's).
     pub elapsed: Duration,
     /// The engine's population at the end, with its evaluations: a warm
     /// start for another run.
