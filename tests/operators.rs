@@ -2,7 +2,7 @@
 
 use hpsoga::operators::{
     AccelerationMutation, FitnessTransform, Repair, arithmetic_crossover, blend_crossover,
-    roulette_pick, roulette_weights,
+    polynomial_mutation, roulette_pick, roulette_weights, simulated_binary_crossover,
 };
 use hpsoga::{Evaluation, Ranking};
 use proptest::prelude::*;
@@ -258,4 +258,97 @@ fn reciprocal_fitness_is_the_papers_on_positive_values() {
     // And defined, still favouring the best, when values reach zero or below.
     roulette_weights(&[-4.0, 0.0, 4.0], FitnessTransform::Reciprocal, &mut w);
     assert_eq!(w, [0.25, 1.0 / 8.0, 1.0 / 12.0]);
+}
+
+proptest! {
+    #[test]
+    fn simulated_binary_children_stay_inside_the_bounds_on_each_side_of_the_mean(
+        (lo, hi, a, b) in box_and_two_points(),
+        eta in 0.5f64..50.0,
+        seed in any::<u64>(),
+    ) {
+        let n = lo.len();
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let u: Vec<f64> = (0..3 * n).map(|_| rng.random::<f64>()).collect();
+        let (mut c1, mut c2) = (vec![0.0; n], vec![0.0; n]);
+        simulated_binary_crossover(&a, &b, &lo, &hi, eta, &u, &mut c1, &mut c2);
+        prop_assert!(inside(&c1, &lo, &hi) && inside(&c2, &lo, &hi));
+        for j in 0..n {
+            if u[3 * j] >= 0.5 {
+                // Not crossed: the parents' values, in place.
+                prop_assert_eq!((c1[j], c2[j]), (a[j], b[j]));
+            } else {
+                // Crossed: the children spread about the parents' mean, one
+                // on each side of it (in either slot).
+                let mid = 0.5 * (a[j] + b[j]);
+                let (low, high) = (c1[j].min(c2[j]), c1[j].max(c2[j]));
+                let slack = 1e-12 * (hi[j] - lo[j]);
+                prop_assert!(low <= mid + slack && mid - slack <= high,
+                    "coordinate {}: {} and {} around {}", j, low, high, mid);
+            }
+        }
+    }
+
+    #[test]
+    fn simulated_binary_crossover_of_a_point_with_itself_copies_it(
+        (lo, hi, a, _b) in box_and_two_points(),
+        eta in 0.5f64..50.0,
+        u in prop::collection::vec(0.0f64..1.0, 36),
+    ) {
+        let n = lo.len();
+        let (mut c1, mut c2) = (vec![0.0; n], vec![0.0; n]);
+        simulated_binary_crossover(&a, &a, &lo, &hi, eta, &u[..3 * n], &mut c1, &mut c2);
+        prop_assert_eq!(&c1, &a);
+        prop_assert_eq!(&c2, &a);
+    }
+
+    #[test]
+    fn polynomial_mutation_stays_inside_the_bounds_and_rate_zero_changes_nothing(
+        (lo, hi, a, _b) in box_and_two_points(),
+        eta in 0.5f64..100.0,
+        rate in 0.0f64..=1.0,
+        seed in any::<u64>(),
+    ) {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut x = a.clone();
+        polynomial_mutation(&mut x, &lo, &hi, eta, rate, &mut rng);
+        prop_assert!(inside(&x, &lo, &hi));
+        let mut y = a.clone();
+        polynomial_mutation(&mut y, &lo, &hi, eta, 0.0, &mut rng);
+        prop_assert_eq!(&y, &a);
+    }
+}
+
+/// Larger distribution indices keep offspring closer to their parents: the
+/// SBX spread factor concentrates around 1 (its mean stays near 1) and the
+/// polynomial mutant around its parent, as eta grows (properties of the
+/// polynomial distribution they draw from).
+#[test]
+fn a_larger_index_keeps_offspring_closer() {
+    let (lo, hi) = ([0.0], [1.0]);
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
+    let mut spread = |eta: f64| {
+        let (mut sbx, mut sbx_mean, mut pm) = (0.0, 0.0, 0.0);
+        for _ in 0..20_000 {
+            let u: Vec<f64> = (0..3).map(|_| rng.random::<f64>()).collect();
+            let u = [0.0, u[1], u[2]]; // always crossed
+            let (mut c1, mut c2) = ([0.0], [0.0]);
+            simulated_binary_crossover(&[0.4], &[0.6], &lo, &hi, eta, &u, &mut c1, &mut c2);
+            // The spread factor is |c1 - c2| / |p1 - p2|, here / 0.2.
+            sbx += ((c1[0] - c2[0]).abs() / 0.2 - 1.0).abs();
+            sbx_mean += (c1[0] - c2[0]).abs() / 0.2;
+            let mut x = [0.5];
+            polynomial_mutation(&mut x, &lo, &hi, eta, 1.0, &mut rng);
+            pm += (x[0] - 0.5).abs();
+        }
+        (sbx, sbx_mean / 20_000.0, pm)
+    };
+    let (sbx2, mean2, pm2) = spread(2.0);
+    let (sbx20, mean20, pm20) = spread(20.0);
+    assert!(sbx20 < 0.5 * sbx2, "{sbx20} vs {sbx2}");
+    assert!(pm20 < 0.3 * pm2, "{pm20} vs {pm2}");
+    // The spread factor averages about 1 whatever the index.
+    for mean in [mean2, mean20] {
+        assert!((mean - 1.0).abs() < 0.15, "mean spread factor {mean}");
+    }
 }

@@ -86,9 +86,13 @@ struct Args {
     /// the interrupted run.
     #[arg(long)]
     resume: bool,
+    /// Run these algorithms (comma-separated: HPSOGA, PSO, GA, DE; the
+    /// paper's experiment is the first three).
+    #[arg(long, value_delimiter = ',', default_value = "HPSOGA,PSO,GA")]
+    algorithms: Vec<String>,
 }
 
-const ALGORITHMS: [&str; 3] = ["HPSOGA", "PSO", "GA"];
+const ALGORITHMS: [&str; 4] = ["HPSOGA", "PSO", "GA", "DE"];
 
 /// One algorithm's run, from its checkpoint if `--resume` finds one, with
 /// checkpoints if `--checkpoint-every` asks for them.
@@ -122,11 +126,27 @@ where
     }
 }
 
+/// The algorithms `--algorithms` names, in the table's order.
+fn chosen(args: &Args) -> Result<Vec<&'static str>, Failure> {
+    for name in &args.algorithms {
+        if !ALGORITHMS.contains(&name.as_str()) {
+            return Err(Failure::Input(format!(
+                "--algorithms: unknown algorithm {name} (expected HPSOGA, PSO, GA or DE)"
+            )));
+        }
+    }
+    Ok(ALGORITHMS
+        .into_iter()
+        .filter(|a| args.algorithms.iter().any(|n| n == a))
+        .collect())
+}
+
 fn engine(name: &str, preset: &Preset) -> Box<dyn Optimizer + Sync> {
     match name {
         "HPSOGA" => Box::new(preset.hpsoga()),
         "PSO" => Box::new(preset.pso()),
-        _ => Box::new(preset.ga()),
+        "GA" => Box::new(preset.ga()),
+        _ => Box::new(preset.de()),
     }
 }
 
@@ -217,7 +237,7 @@ fn single(
 ) -> Result<(), Failure> {
     let start = Instant::now();
     let mut runs = Vec::new();
-    for name in ALGORITHMS {
+    for name in chosen(args)? {
         let bar = ProgressBar::new(preset.iterations as u64);
         bar.set_style(
             ProgressStyle::with_template("{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}")
@@ -251,7 +271,8 @@ fn single(
                 &path,
             ),
             "PSO" => checkpointed(preset.pso(), problem, options, &mut observer, args, &path),
-            _ => checkpointed(preset.ga(), problem, options, &mut observer, args, &path),
+            "GA" => checkpointed(preset.ga(), problem, options, &mut observer, args, &path),
+            _ => checkpointed(preset.de(), problem, options, &mut observer, args, &path),
         }?;
         bar.finish();
         let assessment = problem.assess(&report.best_point).map_err(io)?;
@@ -303,7 +324,8 @@ fn seeds(
     settings: &serde_json::Value,
 ) -> Result<(), Failure> {
     let start = Instant::now();
-    let jobs: Vec<(&str, u64)> = ALGORITHMS
+    let algorithms = chosen(args)?;
+    let jobs: Vec<(&str, u64)> = algorithms
         .iter()
         .flat_map(|&a| (0..k).map(move |i| (a, args.seed + i)))
         .collect();
@@ -366,20 +388,27 @@ fn seeds(
             .collect()
     };
 
-    let summaries: Vec<_> = ALGORITHMS
+    let summaries: Vec<_> = algorithms
         .iter()
         .map(|&a| statistics::summarise(a, &of(a)))
         .collect();
     print!("{}", statistics::table(&summaries));
-    let (sentence, test) = statistics::compare("HPSOGA", &of("HPSOGA"), "PSO", &of("PSO"));
-    println!("\n{sentence}");
+    let both = algorithms.contains(&"HPSOGA") && algorithms.contains(&"PSO");
+    let (sentence, test) = if both {
+        statistics::compare("HPSOGA", &of("HPSOGA"), "PSO", &of("PSO"))
+    } else {
+        (String::new(), serde_json::Value::Null)
+    };
+    if both {
+        println!("\n{sentence}");
+    }
 
     let value = json!({
         "scenario": scenario_name,
         "settings": settings,
         "first_seed": args.seed,
         "seeds": k,
-        "algorithms": ALGORITHMS.iter().zip(&summaries).map(|(&a, s)| statistics::to_json(s, &of(a))).collect::<Vec<_>>(),
+        "algorithms": algorithms.iter().zip(&summaries).map(|(&a, s)| statistics::to_json(s, &of(a))).collect::<Vec<_>>(),
         "mann_whitney_hpsoga_vs_pso": test,
         "wall_time_s": start.elapsed().as_secs_f64(),
     });
@@ -389,7 +418,7 @@ fn seeds(
         serde_json::to_string_pretty(&value).map_err(io)? + "\n",
     )
     .map_err(io)?;
-    let samples: Vec<(String, Vec<f64>)> = ALGORITHMS
+    let samples: Vec<(String, Vec<f64>)> = algorithms
         .iter()
         .map(|&a| {
             (

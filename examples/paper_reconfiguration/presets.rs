@@ -3,7 +3,7 @@
 
 use hpsoga::formation::Penalties;
 use hpsoga::operators::{AccelerationMutation, Selection};
-use hpsoga::{Ga, GeneticStep, Hpsoga, Inertia, Pso, Ranking, SwarmMove};
+use hpsoga::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, Ranking, SwarmMove};
 use serde_json::{Value, json};
 
 /// A named set of settings for the three algorithms and the problem.
@@ -122,11 +122,23 @@ impl Preset {
         Pso::new().population(self.population).swarm(self.swarm())
     }
 
-    /// A GA with the hybrid's genetic operators.
+    /// The paper preset's GA has the hybrid's genetic operators (the
+    /// paper's); the tuned preset's is the crate's default GA (Deb's
+    /// operators), which, unlike the paper's, does not collapse onto its
+    /// first feasible-looking point.
     pub fn ga(&self) -> Ga {
-        Ga::paper()
-            .population(self.population)
-            .genetic(self.genetic())
+        match self.name {
+            "paper" => Ga::paper()
+                .population(self.population)
+                .genetic(self.genetic()),
+            _ => Ga::new().population(self.population),
+        }
+    }
+
+    /// Differential evolution (jDE) with the preset's population, beyond
+    /// the paper.
+    pub fn de(&self) -> De {
+        De::new().population(self.population)
     }
 
     pub fn to_json(&self, ranking: Ranking) -> Value {
@@ -146,6 +158,7 @@ impl Preset {
             "rho": self.mutation.rho(),
             "beta": self.mutation.beta(),
             "selection": format!("{:?}", self.selection),
+            "ga_genetic_step": format!("{:?}", self.ga().genetic),
             "terminal_tolerance_m": self.terminal_tolerance,
             "penalties": {
                 "terminal_per_m2": p.terminal,

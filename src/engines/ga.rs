@@ -1,6 +1,5 @@
 use crate::engine::{Context, Engine};
 use crate::error::{Error, Result};
-use crate::operators::{AccelerationMutation, Crossover};
 use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
 use crate::problem::Evaluation;
@@ -8,29 +7,32 @@ use crate::problem::Evaluation;
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
 
-/// A real-coded genetic algorithm, the paper's Section V, step 5.
+/// A real-coded genetic algorithm: the paper's Section V, step 5, or
+/// Deb's operators.
 ///
 /// Each generation keeps the `elites` best individuals unchanged (they are
 /// not evaluated again) and fills the rest of the population with
-/// children: two parents chosen by the [`Selection`](crate::operators::Selection), arithmetic crossover
-/// (eqs. 25-26) with probability Pr, then the adaptive acceleration
-/// mutation (eqs. 27-28) towards the best individual with probability Pm
-/// per child.
+/// children of the [`GeneticStep`]: two parents chosen by its
+/// [`Selection`](crate::operators::Selection), crossed with probability Pr,
+/// each child then mutated with probability Pm.
 ///
-/// Defaults: 40 individuals, 2 elites, binary tournament, BLX-0.6 crossover
-/// with Pr = 0.9, Pm = 0.2 with [`AccelerationMutation::section_vi`],
-/// [`Repair::Clamp`](crate::operators::Repair::Clamp). The paper's own operators
-/// ([`Ga::paper`]: roulette, arithmetic crossover, Pm = 0.05) only ever
-/// contract the population towards its best, so a GA made of them alone
-/// converges early, far from the optimum (on a 10-dimensional sphere it
-/// stalls near 1 after 50,000 evaluations); inside the hybrid the swarm
-/// side supplies the exploration they lack.
+/// Defaults: 40 individuals, 2 elites and [`GeneticStep::deb`]: a binary
+/// tournament, simulated binary crossover (eta = 15, Pr = 0.9) and
+/// polynomial mutation (eta = 20) of every child. The paper's own operators
+/// ([`Ga::paper`]: roulette, arithmetic crossover, the acceleration
+/// mutation towards the best) only ever contract the population: every
+/// child lies between its parents or closer to the best. On the formation
+/// problem, where almost every uniform initial point stops early, the
+/// population then collapses within 100 generations onto the one initial
+/// point that flies to the end; Deb's operators keep the spread and move
+/// on (`docs/benchmarks.md`). Inside the hybrid the swarm side supplies the
+/// exploration the paper's operators lack.
 ///
 /// ```
-/// use hpsoga::{Ga, Optimizer, Termination, testfns::Sphere};
+/// use hpsoga::{Ga, Optimizer, Termination, testfns::Rastrigin};
 ///
-/// let report = Ga::new().minimize(&Sphere::new(4)?, &Termination::new().max_iterations(300), 3)?;
-/// assert!(report.best.objective < 1e-3);
+/// let report = Ga::new().minimize(&Rastrigin::new(5)?, &Termination::new().max_evaluations(40_000), 3)?;
+/// assert!(report.best.objective < 1e-2);
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -51,12 +53,7 @@ impl Default for Ga {
         Ga {
             population: 40,
             elites: 2,
-            genetic: GeneticStep {
-                crossover: Crossover::Blend { alpha: 0.6 },
-                mutation_probability: 0.2,
-                mutation: AccelerationMutation::section_vi(),
-                ..GeneticStep::default()
-            },
+            genetic: GeneticStep::deb(),
         }
     }
 }

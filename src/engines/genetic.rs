@@ -6,7 +6,8 @@ use rand::{Rng, RngExt};
 
 use crate::error::{Result, check_probability};
 use crate::operators::{
-    AccelerationMutation, Crossover, Repair, Selection, arithmetic_crossover, blend_crossover,
+    AccelerationMutation, Crossover, Mutation, Repair, Selection, arithmetic_crossover,
+    blend_crossover, polynomial_mutation, simulated_binary_crossover,
 };
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
@@ -46,8 +47,8 @@ pub struct GeneticStep {
     pub crossover_probability: f64,
     /// Probability Pm that a child is mutated.
     pub mutation_probability: f64,
-    /// The mutation's weights.
-    pub mutation: AccelerationMutation,
+    /// The mutation applied to a child chosen for it.
+    pub mutation: Mutation,
     /// What happens at the bounds after a crossover or a mutation.
     pub repair: Repair,
 }
@@ -94,10 +95,24 @@ impl GeneticStep {
         self
     }
 
-    /// The mutation's weights.
-    pub fn mutation(mut self, mutation: AccelerationMutation) -> Self {
-        self.mutation = mutation;
+    /// The mutation applied to a child chosen for it (an
+    /// [`AccelerationMutation`] converts into [`Mutation::Acceleration`]).
+    pub fn mutation(mut self, mutation: impl Into<Mutation>) -> Self {
+        self.mutation = mutation.into();
         self
+    }
+
+    /// Deb's operators for real-coded GAs, as NSGA-II and pymoo use them:
+    /// simulated binary crossover (eta = 15) with Pr = 0.9, and polynomial
+    /// mutation (eta = 20, one coordinate in `dimension` on average)
+    /// applied to every child; a binary tournament.
+    pub fn deb() -> Self {
+        GeneticStep::new()
+            .selection(Selection::Tournament { size: 2 })
+            .crossover(Crossover::SimulatedBinary { eta: 15.0 })
+            .crossover_probability(0.9)
+            .mutation_probability(1.0)
+            .mutation(Mutation::polynomial(20.0))
     }
 
     /// What happens at the bounds.
@@ -114,7 +129,7 @@ impl Default for GeneticStep {
             crossover: Crossover::Arithmetic,
             crossover_probability: 0.9,
             mutation_probability: 0.05,
-            mutation: AccelerationMutation::section_v(),
+            mutation: Mutation::Acceleration(AccelerationMutation::section_v()),
             repair: Repair::Clamp,
         }
     }
@@ -132,9 +147,11 @@ impl GeneticStep {
         if let Crossover::Blend { alpha } = self.crossover {
             crate::error::check_non_negative("blend alpha", alpha)?;
         }
+        if let Crossover::SimulatedBinary { eta } = self.crossover {
+            crate::error::check_positive("simulated binary crossover eta", eta)?;
+        }
         check_probability("mutation_probability", self.mutation_probability)?;
-        crate::error::check_non_negative("rho", self.mutation.rho())?;
-        crate::error::check_non_negative("beta", self.mutation.beta())
+        self.mutation.validate()
     }
 }
 
@@ -276,23 +293,41 @@ impl GeneticState {
                     step.repair.apply_all(c0, bounds.lower(), bounds.upper());
                     step.repair.apply_all(c1, bounds.lower(), bounds.upper());
                 }
+                (true, Crossover::SimulatedBinary { eta }) => {
+                    self.uniforms.clear();
+                    self.uniforms
+                        .extend((0..3 * dim).map(|_| rng.random::<f64>()));
+                    let (lo, hi) = (bounds.lower(), bounds.upper());
+                    simulated_binary_crossover(pa, pb, lo, hi, eta, &self.uniforms, c0, c1);
+                }
             }
             for (&t, parent) in pair.iter().zip([a, b]) {
                 self.next_memory[Self::row(dim, t)]
                     .copy_from_slice(&self.memory[Self::row(dim, parent)]);
                 self.parent_eval[t] = parents.evaluations[parent];
                 let mutate = rng.random::<f64>() < step.mutation_probability;
-                self.mutated[t] = mutate;
+                // Only the acceleration mutation has a memory to update.
+                self.mutated[t] = false;
                 if mutate {
                     let child = &mut children[Self::row(dim, t)];
-                    step.mutation.mutate(
-                        child,
-                        parents.best,
-                        &self.next_memory[Self::row(dim, t)],
-                        &mut self.delta[Self::row(dim, t)],
-                        rng,
-                    );
-                    step.repair.apply_all(child, bounds.lower(), bounds.upper());
+                    match step.mutation {
+                        Mutation::Acceleration(m) => {
+                            self.mutated[t] = true;
+                            m.mutate(
+                                child,
+                                parents.best,
+                                &self.next_memory[Self::row(dim, t)],
+                                &mut self.delta[Self::row(dim, t)],
+                                rng,
+                            );
+                            step.repair.apply_all(child, bounds.lower(), bounds.upper());
+                        }
+                        Mutation::Polynomial { eta, rate } => {
+                            let rate = rate.unwrap_or(1.0 / dim as f64);
+                            let (lo, hi) = (bounds.lower(), bounds.upper());
+                            polynomial_mutation(child, lo, hi, eta, rate, rng);
+                        }
+                    }
                 }
             }
         }
@@ -310,9 +345,9 @@ impl GeneticState {
         let dim = self.dim;
         for &t in targets {
             let r = Self::row(dim, t);
-            if self.mutated[t] {
+            if let (true, Mutation::Acceleration(m)) = (self.mutated[t], step.mutation) {
                 let improved = ranking.is_better(&evaluations[t], &self.parent_eval[t]);
-                step.mutation.update_memory(
+                m.update_memory(
                     &mut self.next_memory[r.clone()],
                     &self.delta[r.clone()],
                     improved,

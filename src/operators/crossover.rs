@@ -67,6 +67,92 @@ pub fn blend_crossover(
     }
 }
 
+/// Simulated binary crossover, SBX (Deb and Agrawal 1995), in the bounded
+/// form of NSGA-II and pymoo: each coordinate is crossed with probability
+/// 1/2; a crossed pair of values spreads around its mean by a factor drawn
+/// from a polynomial distribution of index `eta` (large `eta`: children
+/// near their parents; small: far), truncated so that both children stay
+/// inside `[lower, upper]`; the two children then swap that coordinate with
+/// probability 1/2.
+///
+/// Unlike [`arithmetic_crossover`], children can lie outside the segment
+/// between their parents, so a population does not only contract: the
+/// spread of a pair is kept on average. `u` holds three uniform draws in
+/// [0, 1) per coordinate (whether to cross it, the spread, the swap), in
+/// that order coordinate after coordinate. Parents must lie in the bounds;
+/// the children do, exactly.
+///
+/// ```
+/// use hpsoga::operators::simulated_binary_crossover;
+/// let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+/// // Coordinate 0 is crossed (first draw < 1/2), coordinate 1 is not.
+/// let u = [0.1, 0.5, 0.9, 0.7, 0.5, 0.9];
+/// simulated_binary_crossover(&[1.0, 1.0], &[3.0, 3.0], &[0.0; 2], &[10.0; 2], 15.0, &u, &mut a, &mut b);
+/// // A spread draw of 1/2 gives a spread factor of about 1: children near
+/// // the parents (the truncation at the bounds moves them by 5e-7).
+/// assert!((a[0] - 1.0).abs() < 1e-5 && (b[0] - 3.0).abs() < 1e-5);
+/// assert_eq!((a[1], b[1]), (1.0, 3.0));
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn simulated_binary_crossover(
+    parent1: &[f64],
+    parent2: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    eta: f64,
+    u: &[f64],
+    child1: &mut [f64],
+    child2: &mut [f64],
+) {
+    let power = 1.0 / (eta + 1.0);
+    // Beyond this beta, beta^-(eta + 1) < 2^-55 and 2 - it rounds to 2
+    // exactly: the power need not be computed (most pairs lie far from the
+    // bounds relative to their distance), and the result is the same bits.
+    let negligible = 2f64.powf(55.0 / (eta + 1.0));
+    for j in 0..parent1.len() {
+        let (a, b) = (parent1[j], parent2[j]);
+        let (lo, hi) = (lower[j], upper[j]);
+        let (cross, spread, swap) = (u[3 * j], u[3 * j + 1], u[3 * j + 2]);
+        let (y1, y2) = if a <= b { (a, b) } else { (b, a) };
+        // Equal values (to rounding) have no spread to scale.
+        if cross >= 0.5 || y2 - y1 <= 1e-14 * (1.0 + y1.abs().max(y2.abs())) {
+            child1[j] = a;
+            child2[j] = b;
+            continue;
+        }
+        let d = y2 - y1;
+        // The spread factor's distribution, truncated at each bound.
+        let betaq = |distance_to_bound: f64| {
+            let beta = 1.0 + 2.0 * distance_to_bound / d;
+            let alpha = if beta > negligible {
+                2.0
+            } else {
+                2.0 - beta.powf(-(eta + 1.0))
+            };
+            if spread <= 1.0 / alpha {
+                (spread * alpha).powf(power)
+            } else {
+                (1.0 / (2.0 - spread * alpha)).powf(power)
+            }
+        };
+        let mid = 0.5 * (y1 + y2);
+        let c1 = (mid - 0.5 * betaq(y1 - lo) * d).clamp(lo, hi);
+        let c2 = (mid + 0.5 * betaq(hi - y2) * d).clamp(lo, hi);
+        let (c1, c2) = if c1.is_finite() && c2.is_finite() {
+            (c1, c2)
+        } else {
+            (y1, y2)
+        };
+        if swap < 0.5 {
+            child1[j] = c2;
+            child2[j] = c1;
+        } else {
+            child1[j] = c1;
+            child2[j] = c2;
+        }
+    }
+}
+
 /// Which crossover the genetic step uses.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -80,5 +166,10 @@ pub enum Crossover {
     Blend {
         /// Widening on each side, as a fraction of the parents' distance.
         alpha: f64,
+    },
+    /// Simulated binary crossover (see [`simulated_binary_crossover`]).
+    SimulatedBinary {
+        /// Distribution index (> 0; 15 in pymoo, 10 to 20 in NSGA-II).
+        eta: f64,
     },
 }

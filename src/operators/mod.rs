@@ -9,7 +9,7 @@ mod mutation;
 mod repair;
 mod selection;
 
-pub use crossover::{Crossover, arithmetic_crossover, blend_crossover};
-pub use mutation::AccelerationMutation;
+pub use crossover::{Crossover, arithmetic_crossover, blend_crossover, simulated_binary_crossover};
+pub use mutation::{AccelerationMutation, Mutation, polynomial_mutation};
 pub use repair::Repair;
 pub use selection::{FitnessTransform, Selection, roulette_pick, roulette_weights};

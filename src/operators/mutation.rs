@@ -1,7 +1,7 @@
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::error::{Result, check_non_negative};
+use crate::error::{Error, Result, check_non_negative, check_probability};
 
 /// The adaptive acceleration mutation of the paper's eqs. (27)-(28).
 ///
@@ -111,5 +111,121 @@ impl AccelerationMutation {
         for (si, &di) in memory.iter_mut().zip(delta) {
             *si = acc * di + self.rho * *si;
         }
+    }
+}
+
+/// Polynomial mutation (Deb and Goyal 1996), in the bounded form of NSGA-II
+/// and pymoo: each coordinate mutates with probability `rate`; a mutated
+/// coordinate moves by a fraction of its range drawn from a polynomial
+/// distribution of index `eta` (large `eta`: small moves), truncated so
+/// that it stays inside `[lower, upper]`.
+///
+/// Unlike the [`AccelerationMutation`], it does not move towards the best:
+/// it keeps exploring around each individual, which a population needs on
+/// a multimodal problem.
+///
+/// ```
+/// use hpsoga::operators::polynomial_mutation;
+/// use rand::SeedableRng;
+///
+/// let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
+/// let mut x = [0.5, 0.5, 0.5];
+/// polynomial_mutation(&mut x, &[0.0; 3], &[1.0; 3], 20.0, 1.0, &mut rng);
+/// assert!(x.iter().all(|v| (0.0..=1.0).contains(v)));
+/// assert!(x.iter().any(|&v| v != 0.5));
+/// ```
+pub fn polynomial_mutation<R: Rng + ?Sized>(
+    x: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    eta: f64,
+    rate: f64,
+    rng: &mut R,
+) {
+    use rand::RngExt;
+    let power = 1.0 / (eta + 1.0);
+    for ((v, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
+        if rng.random::<f64>() >= rate {
+            continue;
+        }
+        let u: f64 = rng.random();
+        let width = hi - lo;
+        let y = *v;
+        let deltaq = if u < 0.5 {
+            let xy = 1.0 - (y - lo) / width;
+            let val = 2.0 * u + (1.0 - 2.0 * u) * xy.powf(eta + 1.0);
+            val.powf(power) - 1.0
+        } else {
+            let xy = 1.0 - (hi - y) / width;
+            let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xy.powf(eta + 1.0);
+            1.0 - val.powf(power)
+        };
+        let moved = (y + deltaq * width).clamp(lo, hi);
+        if moved.is_finite() {
+            *v = moved;
+        }
+    }
+}
+
+/// Which mutation the genetic step applies to a child.
+///
+/// ```
+/// use hpsoga::operators::Mutation;
+/// assert!(Mutation::polynomial(20.0).validate().is_ok());
+/// assert!(Mutation::Polynomial { eta: -1.0, rate: None }.validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Mutation {
+    /// The paper's adaptive acceleration mutation towards the best
+    /// (eqs. 27-28).
+    Acceleration(AccelerationMutation),
+    /// Polynomial mutation (see [`polynomial_mutation`]).
+    Polynomial {
+        /// Distribution index (> 0; 20 in pymoo and NSGA-II).
+        eta: f64,
+        /// Probability that a coordinate mutates; `None` is 1 / dimension,
+        /// the usual choice (one coordinate per child on average).
+        rate: Option<f64>,
+    },
+}
+
+impl Mutation {
+    /// Polynomial mutation of index `eta` at the usual rate, 1 / dimension.
+    pub fn polynomial(eta: f64) -> Self {
+        Mutation::Polynomial { eta, rate: None }
+    }
+
+    /// Checks the mutation's values.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the bad value.
+    pub fn validate(&self) -> Result<()> {
+        match *self {
+            Mutation::Acceleration(m) => {
+                check_non_negative("rho", m.rho())?;
+                check_non_negative("beta", m.beta())
+            }
+            Mutation::Polynomial { eta, rate } => {
+                if !(eta.is_finite() && eta > 0.0) {
+                    return Err(Error::setting(
+                        "polynomial mutation eta",
+                        eta,
+                        "a finite value > 0",
+                    ));
+                }
+                match rate {
+                    Some(r) => check_probability("polynomial mutation rate", r),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+}
+
+impl From<AccelerationMutation> for Mutation {
+    fn from(m: AccelerationMutation) -> Self {
+        Mutation::Acceleration(m)
     }
 }
