@@ -91,7 +91,7 @@ impl Population {
 
     /// The number of points.
     pub fn len(&self) -> usize {
-        self.points.len().checked_div(self.dimension).unwrap_or(0)
+        self.view().len()
     }
 
     /// Whether there is no point.
@@ -111,7 +111,7 @@ impl Population {
 
     /// Point `i`. Panics if `i >= len()`, like slice indexing.
     pub fn point(&self, i: usize) -> &[f64] {
-        &self.points[i * self.dimension..(i + 1) * self.dimension]
+        self.view().point(i)
     }
 
     /// The evaluations, one per point (empty when unevaluated).

@@ -294,17 +294,13 @@ impl<E: Engine> Run<E> {
         let dim = self.bounds.dimension();
         if self.pending.is_none() {
             if let Phase::Running(state) = &mut self.phase {
-                let progress =
-                    progress_of(&self.options.termination, self.iterations, self.evaluations);
-                let mut context = Context {
-                    bounds: &self.bounds,
-                    ranking: self.options.ranking,
-                    rng: &mut self.rng,
-                    best_point: &self.best_point,
-                    best: self.best,
-                    iteration: self.iterations,
-                    progress,
-                };
+                let mut context = context(
+                    &self.bounds,
+                    &self.options,
+                    &mut self.rng,
+                    (&self.best_point, self.best),
+                    (self.iterations, self.evaluations),
+                );
                 self.engine.ask(state, &mut context);
             }
             let rows = self.all_candidates().len() / dim;
@@ -380,16 +376,13 @@ impl<E: Engine> Run<E> {
             }
         }
 
-        let progress = progress_of(&self.options.termination, self.iterations, self.evaluations);
-        let mut context = Context {
-            bounds: &self.bounds,
-            ranking: self.options.ranking,
-            rng: &mut self.rng,
-            best_point: &self.best_point,
-            best: self.best,
-            iteration: self.iterations,
-            progress,
-        };
+        let mut context = context(
+            &self.bounds,
+            &self.options,
+            &mut self.rng,
+            (&self.best_point, self.best),
+            (self.iterations, self.evaluations),
+        );
         match &mut self.phase {
             Phase::Initial(points) => {
                 let initial =
@@ -565,6 +558,26 @@ impl<E: Engine> Run<E> {
     /// The report, consuming the run.
     pub fn into_report(self) -> Report {
         self.report()
+    }
+}
+
+/// What an engine sees, from the run's parts (borrowed field by field, so
+/// that the engine's state can be borrowed beside it).
+fn context<'a>(
+    bounds: &'a Bounds,
+    options: &RunOptions,
+    rng: &'a mut SearchRng,
+    (best_point, best): (&'a [f64], Evaluation),
+    (iterations, evaluations): (usize, u64),
+) -> Context<'a> {
+    Context {
+        bounds,
+        ranking: options.ranking,
+        rng,
+        best_point,
+        best,
+        iteration: iterations,
+        progress: progress_of(&options.termination, iterations, evaluations),
     }
 }
 

@@ -8,7 +8,7 @@ use crate::problem::Evaluation;
 
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::swarm::{SwarmMove, keep_personal_bests};
+use super::swarm::{Swarm, SwarmMove};
 
 /// What velocity a particle carries after the genetic step has replaced
 /// its position. The paper does not say; see `docs/paper-notes.md`.
@@ -186,12 +186,7 @@ impl Hpsoga {
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HpsogaState {
-    x: Vec<f64>,
-    v: Vec<f64>,
-    evals: Vec<Evaluation>,
-    pbest: Vec<f64>,
-    pbest_eval: Vec<Evaluation>,
-    vmax: Vec<f64>,
+    swarm: Swarm,
     genetic: GeneticState,
     children: Vec<f64>,
     swarm_side: Vec<usize>,
@@ -218,20 +213,11 @@ impl Engine for Hpsoga {
     /// drawn here.
     fn start(&self, ctx: &mut Context<'_>, initial: &Population) -> HpsogaState {
         let (m, dim) = (initial.len(), ctx.bounds.dimension());
-        let vmax = self.swarm.max_speeds(ctx.bounds);
-        let mut v = vec![0.0; m * dim];
         // With P = 0 no particle ever takes a swarm move: no velocity is
         // drawn, and the run is exactly the genetic algorithm's (tested).
-        if self.hybrid_probability > 0.0 {
-            self.swarm.initial_velocities(&mut v, &vmax, ctx.rng);
-        }
+        let draw_velocities = self.hybrid_probability > 0.0;
         HpsogaState {
-            x: initial.points().to_vec(),
-            v,
-            evals: initial.evaluations().to_vec(),
-            pbest: initial.points().to_vec(),
-            pbest_eval: initial.evaluations().to_vec(),
-            vmax,
+            swarm: Swarm::start(&self.swarm, ctx, initial, draw_velocities),
             genetic: GeneticState::new(m, dim),
             children: vec![0.0; m * dim],
             swarm_side: Vec::with_capacity(m),
@@ -240,7 +226,8 @@ impl Engine for Hpsoga {
     }
 
     fn ask(&self, s: &mut HpsogaState, ctx: &mut Context<'_>) {
-        let (m, dim) = (s.evals.len(), ctx.bounds.dimension());
+        let (m, dim) = (s.swarm.evals.len(), ctx.bounds.dimension());
+        let sw = &mut s.swarm;
         // Step 3: split by the hybrid probability.
         s.swarm_side.clear();
         s.genetic_side.clear();
@@ -264,8 +251,8 @@ impl Engine for Hpsoga {
         // does not touch, so the order of the two is free; the genetic side
         // breeds first into a separate buffer.
         let parents = Parents {
-            positions: &s.x,
-            evaluations: &s.evals,
+            positions: &sw.x,
+            evaluations: &sw.evals,
             pool: &s.genetic_side,
             best: gbest,
         };
@@ -285,42 +272,41 @@ impl Engine for Hpsoga {
             let r = i * dim..(i + 1) * dim;
             self.swarm.step(
                 coef,
-                &mut s.x[r.clone()],
-                &mut s.v[r.clone()],
-                &s.pbest[r],
+                &mut sw.x[r.clone()],
+                &mut sw.v[r.clone()],
+                &sw.pbest[r],
                 gbest,
                 ctx.bounds,
-                &s.vmax,
+                &sw.vmax,
                 ctx.rng,
             );
         }
         for &i in &s.genetic_side {
             let r = i * dim..(i + 1) * dim;
             self.velocity_after_ga.apply(
-                &mut s.v[r.clone()],
-                &s.x[r.clone()],
+                &mut sw.v[r.clone()],
+                &sw.x[r.clone()],
                 &s.children[r.clone()],
-                &s.vmax,
+                &sw.vmax,
             );
-            s.x[r.clone()].copy_from_slice(&s.children[r]);
+            sw.x[r.clone()].copy_from_slice(&s.children[r]);
         }
     }
 
     fn candidates<'s>(&self, s: &'s HpsogaState) -> &'s [f64] {
-        &s.x
+        &s.swarm.x
     }
 
     fn tell(&self, s: &mut HpsogaState, ctx: &mut Context<'_>, evaluations: &[Evaluation]) {
-        s.evals.copy_from_slice(evaluations);
         s.genetic
-            .commit(&self.genetic, ctx.ranking, &s.genetic_side, &s.evals);
+            .commit(&self.genetic, ctx.ranking, &s.genetic_side, evaluations);
         // Personal bests survive the genetic step: a child is a new position
         // of its particle, kept as its best only if better. Step 6 is the
         // run's best point; step 7 its termination.
-        keep_personal_bests(ctx.ranking, &s.x, &s.evals, &mut s.pbest, &mut s.pbest_eval);
+        s.swarm.tell(ctx.ranking, evaluations);
     }
 
     fn population<'s>(&self, s: &'s HpsogaState) -> PopulationView<'s> {
-        PopulationView::new(s.vmax.len(), &s.x, &s.evals)
+        s.swarm.view()
     }
 }

@@ -5,7 +5,7 @@ use crate::population::{Population, PopulationView};
 use crate::problem::Evaluation;
 
 use super::check_population;
-use super::swarm::{SwarmMove, keep_personal_bests};
+use super::swarm::{Swarm, SwarmMove};
 
 /// Global-best particle swarm optimisation, the paper's eqs. (1)-(2) and
 /// (23)-(24).
@@ -89,12 +89,7 @@ impl Pso {
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PsoState {
-    x: Vec<f64>,
-    v: Vec<f64>,
-    evals: Vec<Evaluation>,
-    pbest: Vec<f64>,
-    pbest_eval: Vec<Evaluation>,
-    vmax: Vec<f64>,
+    swarm: Swarm,
 }
 
 impl Engine for Pso {
@@ -114,28 +109,21 @@ impl Engine for Pso {
     }
 
     fn start(&self, ctx: &mut Context<'_>, initial: &Population) -> PsoState {
-        let vmax = self.swarm.max_speeds(ctx.bounds);
-        let mut v = vec![0.0; initial.points().len()];
-        self.swarm.initial_velocities(&mut v, &vmax, ctx.rng);
         PsoState {
-            x: initial.points().to_vec(),
-            v,
-            evals: initial.evaluations().to_vec(),
-            pbest: initial.points().to_vec(),
-            pbest_eval: initial.evaluations().to_vec(),
-            vmax,
+            swarm: Swarm::start(&self.swarm, ctx, initial, true),
         }
     }
 
     fn ask(&self, s: &mut PsoState, ctx: &mut Context<'_>) {
         let dim = ctx.bounds.dimension();
         let coef = self.swarm.coefficients(ctx.progress.unwrap_or(0.0));
+        let sw = &mut s.swarm;
         // The run's best is the best personal best: both are updated with
         // the same ranking from the same evaluations.
         for ((xi, vi), pi) in
-            s.x.chunks_exact_mut(dim)
-                .zip(s.v.chunks_exact_mut(dim))
-                .zip(s.pbest.chunks_exact(dim))
+            sw.x.chunks_exact_mut(dim)
+                .zip(sw.v.chunks_exact_mut(dim))
+                .zip(sw.pbest.chunks_exact(dim))
         {
             self.swarm.step(
                 coef,
@@ -144,22 +132,21 @@ impl Engine for Pso {
                 pi,
                 ctx.best_point,
                 ctx.bounds,
-                &s.vmax,
+                &sw.vmax,
                 ctx.rng,
             );
         }
     }
 
     fn candidates<'s>(&self, s: &'s PsoState) -> &'s [f64] {
-        &s.x
+        &s.swarm.x
     }
 
     fn tell(&self, s: &mut PsoState, ctx: &mut Context<'_>, evaluations: &[Evaluation]) {
-        s.evals.copy_from_slice(evaluations);
-        keep_personal_bests(ctx.ranking, &s.x, &s.evals, &mut s.pbest, &mut s.pbest_eval);
+        s.swarm.tell(ctx.ranking, evaluations);
     }
 
     fn population<'s>(&self, s: &'s PsoState) -> PopulationView<'s> {
-        PopulationView::new(s.vmax.len(), &s.x, &s.evals)
+        s.swarm.view()
     }
 }

@@ -3,9 +3,10 @@
 
 use rand::{Rng, RngExt};
 
-use crate::engine::SearchRng;
+use crate::engine::{Context, SearchRng};
 use crate::error::{Error, Result};
 use crate::operators::Repair;
+use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
 
@@ -283,21 +284,62 @@ impl SwarmMove {
     }
 }
 
-/// Keeps each particle's personal best: a new position replaces it only if
-/// strictly better under the ranking.
-pub(crate) fn keep_personal_bests(
-    ranking: Ranking,
-    x: &[f64],
-    evals: &[Evaluation],
-    pbest: &mut [f64],
-    pbest_eval: &mut [Evaluation],
-) {
-    let dim = x.len() / evals.len().max(1);
-    for (i, e) in evals.iter().enumerate() {
-        if ranking.is_better(e, &pbest_eval[i]) {
-            pbest_eval[i] = *e;
-            pbest[i * dim..(i + 1) * dim].copy_from_slice(&x[i * dim..(i + 1) * dim]);
+/// The particles' memory, shared by [`Pso`](super::Pso) and
+/// [`Hpsoga`](super::Hpsoga): positions, velocities, their last
+/// evaluations, personal bests, and the speed limit per coordinate.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub(crate) struct Swarm {
+    pub(crate) x: Vec<f64>,
+    pub(crate) v: Vec<f64>,
+    pub(crate) evals: Vec<Evaluation>,
+    pub(crate) pbest: Vec<f64>,
+    pub(crate) pbest_eval: Vec<Evaluation>,
+    pub(crate) vmax: Vec<f64>,
+}
+
+impl Swarm {
+    /// The swarm of the evaluated initial population, each particle its
+    /// own personal best; velocities drawn uniformly within the clamp when
+    /// `draw_velocities`, zero otherwise.
+    pub(crate) fn start(
+        moves: &SwarmMove,
+        ctx: &mut Context<'_>,
+        initial: &Population,
+        draw_velocities: bool,
+    ) -> Self {
+        let vmax = moves.max_speeds(ctx.bounds);
+        let mut v = vec![0.0; initial.points().len()];
+        if draw_velocities {
+            moves.initial_velocities(&mut v, &vmax, ctx.rng);
         }
+        Swarm {
+            x: initial.points().to_vec(),
+            v,
+            evals: initial.evaluations().to_vec(),
+            pbest: initial.points().to_vec(),
+            pbest_eval: initial.evaluations().to_vec(),
+            vmax,
+        }
+    }
+
+    /// Records the evaluations of the current positions and keeps each
+    /// particle's personal best: a new position replaces it only if
+    /// strictly better under the ranking.
+    pub(crate) fn tell(&mut self, ranking: Ranking, evaluations: &[Evaluation]) {
+        self.evals.copy_from_slice(evaluations);
+        let dim = self.vmax.len();
+        for (i, e) in self.evals.iter().enumerate() {
+            if ranking.is_better(e, &self.pbest_eval[i]) {
+                self.pbest_eval[i] = *e;
+                self.pbest[i * dim..(i + 1) * dim].copy_from_slice(&self.x[i * dim..(i + 1) * dim]);
+            }
+        }
+    }
+
+    /// The current positions and their evaluations.
+    pub(crate) fn view(&self) -> PopulationView<'_> {
+        PopulationView::new(self.vmax.len(), &self.x, &self.evals)
     }
 }
 
