@@ -242,7 +242,7 @@ where
                 ),
             ));
         }
-        let run = stored.run;
+        let mut run = stored.run;
         let mismatch = |what: &str, stored: String, given: String| {
             refuse(
                 path,
@@ -287,7 +287,6 @@ where
         if a.initial() != b.initial() {
             return Err(refuse(path, "initial populations differ"));
         }
-        let mut run = run;
         // Parallelism never changes a result: the resumed run takes the
         // caller's.
         run.options = options.clone();

@@ -354,6 +354,8 @@ impl<E: Engine> Run<E> {
         self.evals.clear();
         self.evals.resize(rows, Evaluation::WORST);
         self.evaluations += n as u64;
+        // `all_candidates` would borrow the whole run; this borrows the
+        // phase alone, so the counters and the best can change beside it.
         let candidates = match &self.phase {
             Phase::Initial(points) => points.as_slice(),
             Phase::Running(state) => self.engine.candidates(state),
@@ -504,8 +506,9 @@ impl<E: Engine> Run<E> {
         let mut evaluator = Evaluator::new(self.options.parallelism);
         while !self.is_finished() {
             let results = evaluator.evaluate(problem, self.ask());
-            // The results were made for exactly the rows asked for.
-            self.tell_owned(results);
+            // Cannot fail: the results are those of the rows just asked for.
+            let told = self.tell(results);
+            debug_assert!(told.is_ok());
             if observer.observe(&self.progress()) == Control::Stop {
                 self.stop();
             }
@@ -513,12 +516,6 @@ impl<E: Engine> Run<E> {
             after(self)?;
         }
         Ok(())
-    }
-
-    fn tell_owned(&mut self, results: &[EvaluationResult]) {
-        // Cannot fail: the rows are those of the pending ask.
-        let told = self.tell(results);
-        debug_assert!(told.is_ok());
     }
 
     fn check_problem(&self, problem: &dyn Problem) -> Result<()> {
