@@ -27,7 +27,7 @@ use crate::problem::{Bounds, Problem};
 use crate::run::{Run, RunOptions};
 
 const MAGIC: &[u8; 8] = b"HPSOGA-C";
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -162,8 +162,8 @@ where
     /// [`Error::Checkpoint`] for bytes that are not a checkpoint, are
     /// truncated or corrupt, come from another crate version or format, or
     /// from another engine, engine settings, problem bounds, seed, ranking,
-    /// termination or initial population; the reason names which. Parallelism
-    /// may differ: it never changes a result.
+    /// termination, initial population or local search; the reason names
+    /// which. Parallelism may differ: it never changes a result.
     pub fn from_checkpoint_bytes(
         engine: E,
         bounds: &Bounds,
@@ -287,6 +287,13 @@ where
         if a.initial() != b.initial() {
             return Err(refuse(path, "initial populations differ"));
         }
+        if a.local() != b.local() {
+            return Err(mismatch(
+                "local searches",
+                format!("{:?}", a.local()),
+                format!("{:?}", b.local()),
+            ));
+        }
         // Parallelism never changes a result: the resumed run takes the
         // caller's.
         run.options = options.clone();
@@ -340,6 +347,13 @@ where
             }
             Ok(())
         })?;
+        if self.options.local().is_some() && self.local_report().is_none() {
+            // The local stage runs in one piece: its checkpoint is the one
+            // before it (resuming repeats it, to the same bits) and the one
+            // after.
+            self.refine_after(problem, observer)?;
+            self.save(&checkpointing.path)?;
+        }
         Ok(self.report())
     }
 }

@@ -273,4 +273,17 @@ impl<P: ConstrainedProblem> Problem for VectorConstrained<P> {
             .objective_and_constraints(x, inequality, equality)
             .map(|_| ())
     }
+
+    /// One call of the wrapped problem for both.
+    fn evaluate_with_constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        equality: &mut [f64],
+    ) -> EvaluationResult {
+        let f = self
+            .problem
+            .objective_and_constraints(x, inequality, equality)?;
+        Ok(Evaluation::new(f, self.measure.total(inequality, equality)))
+    }
 }

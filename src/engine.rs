@@ -192,4 +192,11 @@ pub trait Engine {
     /// The current population and its evaluations, for observers and for
     /// starting another run from it.
     fn population<'s>(&self, state: &'s Self::State) -> PopulationView<'s>;
+
+    /// The best points the engine remembers, with their evaluations: where
+    /// a [`LocalSearch`](crate::LocalSearch) may start. A swarm's personal
+    /// bests; by default the population.
+    fn memory<'s>(&self, state: &'s Self::State) -> PopulationView<'s> {
+        self.population(state)
+    }
 }

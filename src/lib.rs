@@ -87,6 +87,7 @@ pub mod engines;
 mod error;
 pub mod formation;
 pub mod integrate;
+mod local;
 pub mod operators;
 mod optimizer;
 mod parallel;
@@ -103,6 +104,7 @@ pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, VelocityAfterGa};
 pub use error::{Error, Result};
+pub use local::{LocalReport, LocalSearch, LocalSolver, LocalStart, LocalStop};
 pub use optimizer::{
     Control, IterationRecord, NoObserver, Observer, Optimizer, Progress, Report, StopReason,
     Termination,

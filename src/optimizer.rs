@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use crate::engine::Engine;
 use crate::error::{Error, Result};
+use crate::local::LocalReport;
 use crate::population::{Population, PopulationView};
 use crate::problem::{Evaluation, Problem};
 use crate::run::{Run, RunOptions};
@@ -240,6 +241,9 @@ pub struct Report {
     /// The engine's population at the end, with its evaluations: a warm
     /// start for another run.
     pub population: Population,
+    /// What the local stage did, if the run had one
+    /// ([`RunOptions::local_search`](crate::RunOptions::local_search)).
+    pub local: Option<LocalReport>,
 }
 
 impl Report {
@@ -272,6 +276,7 @@ impl Report {
                 .evaluations()
                 .iter()
                 .map(ev_bits))
+            && self.local == other.local
     }
 }
 
@@ -293,6 +298,14 @@ impl fmt::Display for Report {
         )?;
         if self.invalid_evaluations > 0 {
             write!(f, " ({} invalid)", self.invalid_evaluations)?;
+        }
+        if let Some(local) = &self.local {
+            write!(
+                f,
+                ", {} of them by {} local start(s)",
+                local.evaluations,
+                local.starts.len()
+            )?;
         }
         match self.stop_reason {
             Some(reason) => write!(f, ", stopped by {reason:?}"),

@@ -9,7 +9,7 @@ use crate::problem::{EvaluationResult, Problem};
 /// Under [`Parallelism::Auto`], batches that take less than this on one
 /// thread stay on one thread: waking rayon's workers and joining them costs
 /// tens of microseconds a batch on this kind of machine.
-const AUTO_PARALLEL_BATCH_TIME: Duration = Duration::from_micros(500);
+pub(crate) const AUTO_PARALLEL_BATCH_TIME: Duration = Duration::from_micros(500);
 
 /// Where a population is evaluated. Results are identical under every
 /// choice: only the speed differs.
@@ -113,4 +113,31 @@ fn evaluate_rows(
     }
     let _ = parallel;
     problem.evaluate_batch(points, results);
+}
+
+/// Evaluates each row of `points` with its constraint vector (`counts`
+/// entries, inequalities first), through
+/// [`Problem::evaluate_with_constraints`], on rayon's pool when `parallel`
+/// is set and the feature is on. Results come back in row order and do not
+/// depend on the threads.
+pub(crate) fn evaluate_rows_with_constraints(
+    problem: &dyn Problem,
+    points: &[f64],
+    counts: crate::ConstraintCounts,
+    parallel: bool,
+) -> Vec<(EvaluationResult, Vec<f64>)> {
+    let dim = problem.dimension().max(1);
+    let one = |x: &[f64]| {
+        let mut c = vec![0.0; counts.total()];
+        let (g, h) = c.split_at_mut(counts.inequality);
+        let result = problem.evaluate_with_constraints(x, g, h);
+        (result, c)
+    };
+    #[cfg(feature = "parallel")]
+    if parallel && points.len() > dim && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        return points.par_chunks(dim).map(one).collect();
+    }
+    let _ = parallel;
+    points.chunks(dim).map(one).collect()
 }

@@ -297,6 +297,25 @@ pub trait Problem: Sync {
         Ok(())
     }
 
+    /// Evaluates one point and writes its constraints, as
+    /// [`evaluate`](Problem::evaluate) and
+    /// [`constraints`](Problem::constraints) would, in one call: what a
+    /// local solver ([`LocalSearch`](crate::LocalSearch)) asks for at every
+    /// point it visits. The default calls the two in turn; a problem whose
+    /// evaluation is a simulation overrides it to simulate once.
+    ///
+    /// # Errors
+    /// The failure of either.
+    fn evaluate_with_constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        equality: &mut [f64],
+    ) -> EvaluationResult {
+        self.constraints(x, inequality, equality)?;
+        self.evaluate(x)
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -335,6 +354,14 @@ impl<P: Problem + ?Sized> Problem for &P {
         equality: &mut [f64],
     ) -> std::result::Result<(), EvaluationFailure> {
         (**self).constraints(x, inequality, equality)
+    }
+    fn evaluate_with_constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        equality: &mut [f64],
+    ) -> EvaluationResult {
+        (**self).evaluate_with_constraints(x, inequality, equality)
     }
 }
 

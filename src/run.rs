@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use crate::engine::{Context, Engine, SearchRng};
 use crate::error::{Error, Result};
+use crate::local::{LocalReport, LocalSearch, Sink, Stage, run_stage};
 use crate::optimizer::{
     Control, IterationRecord, Observer, Progress, Report, StopReason, Termination,
 };
@@ -40,6 +41,7 @@ pub struct RunOptions {
     ranking: Ranking,
     parallelism: Parallelism,
     initial_population: Option<Population>,
+    local_search: Option<LocalSearch>,
 }
 
 impl RunOptions {
@@ -51,6 +53,7 @@ impl RunOptions {
             ranking: Ranking::default(),
             parallelism: Parallelism::default(),
             initial_population: None,
+            local_search: None,
         }
     }
 
@@ -73,6 +76,36 @@ impl RunOptions {
     pub fn initial_population(mut self, population: Population) -> Self {
         self.initial_population = Some(population);
         self
+    }
+
+    /// Follow the engine by a local refinement (a memetic stage): the
+    /// engine stops at its share of the evaluation budget and
+    /// [`Run::minimize`] spends the rest on [`LocalSearch`]'s solver. The
+    /// termination needs an evaluation limit.
+    ///
+    /// ```
+    /// use hpsoga::{De, LocalSearch, NoObserver, Problem, Run, RunOptions, Termination};
+    /// use hpsoga::testfns::Rosenbrock;
+    ///
+    /// let problem = Rosenbrock::new(10)?;
+    /// let budget = Termination::new().max_evaluations(20_000);
+    /// let options = RunOptions::new(budget, 3).local_search(LocalSearch::new());
+    /// let report = Run::new(De::new(), problem.bounds(), options)?
+    ///     .minimize(&problem, &mut NoObserver)?;
+    /// let local = report.local.as_ref().unwrap();
+    /// assert_eq!(local.engine_evaluations, 12_000);
+    /// assert!(report.evaluations <= 20_000);
+    /// assert!(report.best.objective < 1e-6);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn local_search(mut self, local: LocalSearch) -> Self {
+        self.local_search = Some(local);
+        self
+    }
+
+    /// The local stage's settings, if there is one.
+    pub fn local(&self) -> Option<&LocalSearch> {
+        self.local_search.as_ref()
     }
 
     /// The termination rule.
@@ -168,6 +201,7 @@ pub struct Run<E: Engine> {
     improved: bool,
     stop: Option<StopReason>,
     elapsed: Duration,
+    local: Option<LocalReport>,
     #[cfg_attr(feature = "serde", serde(skip))]
     evals: Vec<Evaluation>,
 }
@@ -192,6 +226,16 @@ impl<E: Engine> Run<E> {
             ));
         }
         engine.validate(&termination)?;
+        if let Some(local) = &options.local_search {
+            local.validate()?;
+            if termination.evaluation_limit().is_none() {
+                return Err(Error::setting(
+                    "local_search",
+                    "a local stage without an evaluation limit",
+                    "Termination::max_evaluations, which the stage takes its share of",
+                ));
+            }
+        }
         let size = engine.population_size();
         let dim = bounds.dimension();
         let mut rng = SearchRng::from_seed(options.seed);
@@ -229,6 +273,7 @@ impl<E: Engine> Run<E> {
             improved: false,
             stop: None,
             elapsed: Duration::ZERO,
+            local: None,
             evals: Vec::new(),
         })
     }
@@ -304,7 +349,7 @@ impl<E: Engine> Run<E> {
                 self.engine.ask(state, &mut context);
             }
             let rows = self.all_candidates().len() / dim;
-            let affordable = match self.options.termination.evaluation_limit() {
+            let affordable = match self.engine_limit() {
                 Some(limit) => usize::try_from(limit.saturating_sub(self.evaluations))
                     .unwrap_or(usize::MAX)
                     .min(rows),
@@ -418,6 +463,16 @@ impl<E: Engine> Run<E> {
         self.stop = self.limit_reached();
     }
 
+    /// The evaluations the engine may spend: the limit, less the local
+    /// stage's share (rounded down) when there is one.
+    fn engine_limit(&self) -> Option<u64> {
+        let limit = self.options.termination.evaluation_limit()?;
+        Some(match &self.options.local_search {
+            Some(local) => limit - (limit as f64 * local.share()) as u64,
+            None => limit,
+        })
+    }
+
     fn limit_reached(&self) -> Option<StopReason> {
         let t = &self.options.termination;
         if let Some(target) = t.target_value() {
@@ -432,7 +487,7 @@ impl<E: Engine> Run<E> {
                 return Some(StopReason::TargetReached);
             }
         }
-        if t.evaluation_limit().is_some_and(|n| self.evaluations >= n) {
+        if self.engine_limit().is_some_and(|n| self.evaluations >= n) {
             return Some(StopReason::MaxEvaluations);
         }
         if t.iteration_limit().is_some_and(|n| self.iterations >= n) {
@@ -489,7 +544,120 @@ impl<E: Engine> Run<E> {
         observer: &mut dyn Observer,
     ) -> Result<Report> {
         self.minimize_until(problem, observer, &mut |_| Ok(()))?;
+        self.refine_after(problem, observer)?;
         Ok(self.report())
+    }
+
+    /// The local stage at the end of [`minimize`](Self::minimize): unless
+    /// the observer stopped the run or its target was reached, it refines,
+    /// and the observer sees the run once more.
+    pub(crate) fn refine_after(
+        &mut self,
+        problem: &dyn Problem,
+        observer: &mut dyn Observer,
+    ) -> Result<()> {
+        let wanted = !matches!(
+            self.stop,
+            Some(StopReason::ObserverStop | StopReason::TargetReached)
+        );
+        if wanted && self.options.local_search.is_some() && self.local.is_none() {
+            let clock = Instant::now();
+            let before = self.elapsed;
+            self.refine(problem)?;
+            self.elapsed = before + clock.elapsed();
+            // The run has ended either way; what the observer answers does
+            // not matter any more.
+            let _ = observer.observe(&self.progress());
+        }
+        Ok(())
+    }
+
+    /// Runs the options' [`LocalSearch`] now, once the engine has ended
+    /// (what [`minimize`](Self::minimize) does by itself; call it after an
+    /// [`ask`](Self::ask)/[`tell`](Self::tell) loop of your own), and
+    /// returns what it did. It spends what is left of the evaluation
+    /// budget; every point it evaluates counts in the run's evaluations and
+    /// history, and may become its best. A second call returns the first
+    /// call's report.
+    ///
+    /// # Errors
+    /// [`Error::OutOfOrder`] while the engine is still running,
+    /// [`Error::InvalidSetting`] when the options have no local search or
+    /// the problem is not the run's.
+    pub fn refine(&mut self, problem: &dyn Problem) -> Result<&LocalReport> {
+        self.check_problem(problem)?;
+        let Some(settings) = self.options.local_search.clone() else {
+            return Err(Error::setting(
+                "local_search",
+                "none",
+                "RunOptions::local_search before the run starts",
+            ));
+        };
+        if self.stop.is_none() {
+            return Err(Error::OutOfOrder("refine before the engine has ended"));
+        }
+        if self.local.is_none() {
+            let limit = self.options.termination.evaluation_limit().unwrap_or(0);
+            let memory = match &self.phase {
+                Phase::Initial(_) => PopulationView::new(self.bounds.dimension(), &[], &[]),
+                Phase::Running(state) => self.engine.memory(state),
+            };
+            let starts = crate::local::choose_starts(
+                &self.bounds,
+                self.options.ranking,
+                (&self.best_point, self.best),
+                memory,
+                settings.start_count(),
+                settings.min_separation,
+            );
+            let engine_evaluations = self.evaluations;
+            let stage = Stage {
+                problem,
+                settings: &settings,
+                ranking: self.options.ranking,
+                parallelism: self.options.parallelism,
+                budget: limit.saturating_sub(self.evaluations),
+                starts,
+            };
+            let starts = run_stage(stage, &mut RunSink(self));
+            self.local = Some(LocalReport {
+                evaluations: self.evaluations - engine_evaluations,
+                engine_evaluations,
+                starts,
+            });
+        }
+        Ok(self.local.get_or_insert_with(LocalReport::default))
+    }
+
+    /// What the local stage did, once it has run.
+    pub fn local_report(&self) -> Option<&LocalReport> {
+        self.local.as_ref()
+    }
+
+    /// Counts, ranks and records one evaluation of the local stage.
+    fn record_local(&mut self, x: &[f64], result: &EvaluationResult) {
+        self.evaluations += 1;
+        let e = match result {
+            Ok(e) if e.is_valid() => *e,
+            _ => {
+                self.invalid += 1;
+                Evaluation::WORST
+            }
+        };
+        if self.best_point.is_empty() || self.options.ranking.is_better(&e, &self.best) {
+            self.best = e;
+            self.best_point.clear();
+            self.best_point.extend_from_slice(x);
+        }
+    }
+
+    /// One step of the local stage in the history.
+    fn close_local_step(&mut self) {
+        self.iterations += 1;
+        self.history.push(IterationRecord {
+            evaluations: self.evaluations,
+            best: self.best,
+        });
     }
 
     /// The loop of [`minimize`](Self::minimize), with `after` called after
@@ -549,6 +717,7 @@ impl<E: Engine> Run<E> {
             stop_reason: self.stop,
             elapsed: self.elapsed,
             population: self.population().to_population(),
+            local: self.local.clone(),
         }
     }
 
@@ -605,5 +774,17 @@ pub(crate) fn uniform_points(bounds: &Bounds, points: &mut [f64], rng: &mut Sear
         for ((x, &lo), &hi) in row.iter_mut().zip(bounds.lower()).zip(bounds.upper()) {
             *x = (lo + (hi - lo) * rng.random::<f64>()).clamp(lo, hi);
         }
+    }
+}
+
+/// The run as the local stage's sink.
+struct RunSink<'r, E: Engine>(&'r mut Run<E>);
+
+impl<E: Engine> Sink for RunSink<'_, E> {
+    fn record(&mut self, x: &[f64], result: &EvaluationResult) {
+        self.0.record_local(x, result);
+    }
+    fn step(&mut self) {
+        self.0.close_local_step();
     }
 }

@@ -176,3 +176,41 @@ fn checkpoint_files_are_written_atomically_and_resume_a_finished_run_to_its_repo
     assert!(refusal(missing).contains("cannot read"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_run_with_a_local_stage_resumes_to_the_same_bits() {
+    let p = hpsoga::testfns::Rosenbrock::new(4).unwrap();
+    let options = RunOptions::new(Termination::new().max_evaluations(3_000), 8)
+        .local_search(hpsoga::LocalSearch::new());
+    let whole = Run::new(Pso::new().population(10), p.bounds(), options.clone())
+        .unwrap()
+        .minimize(&p, &mut NoObserver)
+        .unwrap();
+    assert!(whole.local.as_ref().is_some_and(|l| l.evaluations > 0));
+
+    // Stopped in the engine stage, resumed: the local stage follows.
+    let mut run = Run::new(Pso::new().population(10), p.bounds(), options.clone()).unwrap();
+    for _ in 0..30 {
+        let results = evaluate(&p, run.ask());
+        run.tell(&results).unwrap();
+    }
+    let bytes = run.to_checkpoint_bytes().unwrap();
+    let mut resumed =
+        Run::from_checkpoint_bytes(Pso::new().population(10), p.bounds(), &options, &bytes)
+            .unwrap();
+    let report = resumed.minimize(&p, &mut NoObserver).unwrap();
+    assert!(report.same_outcome(&whole));
+
+    // A finished run's checkpoint holds the local stage's report.
+    let bytes = resumed.to_checkpoint_bytes().unwrap();
+    let done = Run::from_checkpoint_bytes(Pso::new().population(10), p.bounds(), &options, &bytes)
+        .unwrap();
+    assert!(done.report().same_outcome(&whole));
+
+    // Another local search is another run.
+    let other = options
+        .clone()
+        .local_search(hpsoga::LocalSearch::new().starts(1));
+    let refused = Run::from_checkpoint_bytes(Pso::new().population(10), p.bounds(), &other, &bytes);
+    assert!(refusal(refused).contains("local searches differ"));
+}

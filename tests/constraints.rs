@@ -192,8 +192,18 @@ fn the_formation_constraint_vector_agrees_with_the_total_violation() {
                 })
                 .sum()
         };
-        let safety = worst(&|p, k| layout.safety(p, k));
-        let communication = worst(&|p, k| layout.communication(p, k));
+        // Entries are relative to their distance: back to metres.
+        let scenario = problem.scenario();
+        let safety = worst(&|p, k| layout.safety(p, k)) * scenario.safety_distance();
+        let communication =
+            worst(&|p, k| layout.communication(p, k)) * scenario.communication_distance();
+        // One simulation for both gives what the two calls give apart.
+        let mut g2 = vec![0.0; g.len()];
+        let e = problem
+            .evaluate_with_constraints(&x, &mut g2, &mut [])
+            .unwrap();
+        assert_eq!(Ok(e), problem.evaluate(&x));
+        assert!(g.iter().zip(&g2).all(|(a, b)| a.to_bits() == b.to_bits()));
         assert!(
             (safety - v.safety).abs() <= 1e-9 * (1.0 + v.safety),
             "{safety} vs {}",

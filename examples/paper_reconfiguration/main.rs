@@ -61,12 +61,18 @@ struct Args {
     /// Folder for the results.
     #[arg(long, default_value = "results")]
     out: PathBuf,
-    /// How evaluations compare.
-    #[arg(long, value_enum, default_value_t = RankingArg::Penalty)]
-    ranking: RankingArg,
-    /// Settings: the paper's, or those tuned to solve the scenario.
-    #[arg(long, default_value = "paper", value_parser = ["paper", "tuned"])]
+    /// How evaluations compare (default: the preset's; the penalised sum
+    /// for `paper` and `tuned`, Deb's rules for `memetic`).
+    #[arg(long, value_enum)]
+    ranking: Option<RankingArg>,
+    /// Settings: `memetic` (tuned, then a local refinement: the settings
+    /// that solve best), `tuned` (the same without refinement) or `paper`
+    /// (Section VI's, literally).
+    #[arg(long, default_value = "memetic", value_parser = ["memetic", "tuned", "paper"])]
     preset: String,
+    /// Replace the preset's local stage: none, slsqp or cobyla.
+    #[arg(long, value_parser = ["none", "slsqp", "cobyla"])]
+    local: Option<String>,
     /// A scenario from a TOML file (docs/scenario-format.md) instead of the
     /// reference one.
     #[arg(long)]
@@ -197,9 +203,15 @@ fn run(args: &Args) -> Result<(), Failure> {
     if let Some(m) = args.population {
         preset.population = m;
     }
+    if let Some(solver) = &args.local {
+        preset = preset
+            .with_local(solver)
+            .ok_or_else(|| Failure::Input(format!("--local: unknown solver {solver}")))?;
+    }
     let ranking = match args.ranking {
-        RankingArg::Penalty => Ranking::Penalty,
-        RankingArg::Feasibility => Ranking::Feasibility,
+        Some(RankingArg::Penalty) => Ranking::Penalty,
+        Some(RankingArg::Feasibility) => Ranking::Feasibility,
+        None => preset.ranking,
     };
     let (scenario_name, scenario) = load_scenario(args)?;
     let problem = FormationProblem::new(scenario)
@@ -225,6 +237,17 @@ fn run(args: &Args) -> Result<(), Failure> {
 
 fn termination(preset: &Preset) -> Termination {
     Termination::new().max_evaluations(preset.budget())
+}
+
+/// The run's options: the preset's budget and local stage.
+fn options(preset: &Preset, seed: u64, ranking: Ranking, parallelism: Parallelism) -> RunOptions {
+    let options = RunOptions::new(termination(preset), seed)
+        .ranking(ranking)
+        .parallelism(parallelism);
+    match &preset.local {
+        Some(local) => options.local_search(local.clone()),
+        None => options,
+    }
 }
 
 fn single(
@@ -255,9 +278,7 @@ fn single(
             ));
             Control::Continue
         };
-        let options = RunOptions::new(termination(preset), args.seed)
-            .ranking(ranking)
-            .parallelism(Parallelism::Auto);
+        let options = options(preset, args.seed, ranking, Parallelism::Auto);
         let dir = args.out.join(name.to_lowercase());
         std::fs::create_dir_all(&dir).map_err(io)?;
         let path = dir.join("checkpoint.bin");
@@ -283,6 +304,7 @@ fn single(
         });
     }
     print!("{}", output::table(&runs));
+    print!("{}", output::local_summary(&runs));
 
     let curves: Vec<(String, Vec<f64>)> = runs
         .iter()
@@ -345,9 +367,7 @@ fn seeds(
         .par_iter()
         .map(|&(name, seed)| {
             let engine = engine(name, preset);
-            let options = RunOptions::new(termination(preset), seed)
-                .ranking(ranking)
-                .parallelism(Parallelism::Serial);
+            let options = options(preset, seed, ranking, Parallelism::Serial);
             let report = engine
                 .minimize_with(problem, &options, &mut NoObserver)
                 .map_err(|e| e.to_string())?;

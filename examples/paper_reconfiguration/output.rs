@@ -48,6 +48,46 @@ pub fn table(runs: &[Run]) -> String {
     s
 }
 
+/// One line per local start: where it began and ended, what it spent and
+/// why it stopped.
+pub fn local_summary(runs: &[Run]) -> String {
+    let mut s = String::new();
+    for r in runs {
+        let Some(local) = &r.report.local else {
+            continue;
+        };
+        let _ = writeln!(
+            s,
+            "{}: engine {} evaluations, local stage {} in {} start(s)",
+            r.algorithm,
+            local.engine_evaluations,
+            local.evaluations,
+            local.starts.len()
+        );
+        for (i, start) in local.starts.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "  start {}: {} -> {} ({} evaluations, {} steps, {})",
+                i + 1,
+                describe(&start.from),
+                describe(&start.to),
+                start.evaluations,
+                start.steps,
+                start.stop
+            );
+        }
+    }
+    s
+}
+
+fn describe(e: &hpsoga::Evaluation) -> String {
+    if e.is_feasible() {
+        format!("T = {:.2} s", e.objective)
+    } else {
+        format!("T = {:.2} s, violation {:.3e}", e.objective, e.violation)
+    }
+}
+
 pub fn write_solution(
     dir: &Path,
     scenario: &str,

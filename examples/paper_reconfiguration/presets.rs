@@ -1,9 +1,12 @@
-//! The settings each algorithm runs with: the paper's, and a second set
-//! found to make HPSOGA solve the reference scenario in most seeds.
+//! The settings each algorithm runs with: the paper's; a second set found
+//! to make HPSOGA solve the reference scenario in most seeds; and that set
+//! followed by a local refinement, the default.
 
 use hpsoga::formation::Penalties;
 use hpsoga::operators::{AccelerationMutation, Selection};
-use hpsoga::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, Ranking, SwarmMove};
+use hpsoga::{
+    De, Ga, GeneticStep, Hpsoga, Inertia, LocalSearch, LocalSolver, Pso, Ranking, SwarmMove,
+};
 use serde_json::{Value, json};
 
 /// A named set of settings for the three algorithms and the problem.
@@ -23,6 +26,10 @@ pub struct Preset {
     /// RMS slot error up to which the terminal constraint counts as met
     /// during the search, m (a solution needs at most 100).
     pub terminal_tolerance: f64,
+    /// The local stage that follows each engine, if any.
+    pub local: Option<LocalSearch>,
+    /// How evaluations compare unless `--ranking` says otherwise.
+    pub ranking: Ranking,
 }
 
 impl Preset {
@@ -48,6 +55,8 @@ impl Preset {
             selection: Selection::paper(),
             penalties: Penalties::default(),
             terminal_tolerance: 100.0,
+            local: None,
+            ranking: Ranking::Penalty,
         }
     }
 
@@ -78,6 +87,24 @@ impl Preset {
                 ..Penalties::default()
             },
             terminal_tolerance: 50.0,
+            local: None,
+            ranking: Ranking::Penalty,
+        }
+    }
+
+    /// The default: the tuned settings, each engine followed by SLSQP on
+    /// the last 40 % of the same budget, from up to three distinct good
+    /// points (`docs/local-search.md`). The local stage holds the
+    /// constraints to the margin, so the search aims at the solution
+    /// tolerance itself (100 m), and Deb's rules rank, so that a feasible
+    /// point always beats a nearly feasible one.
+    pub fn memetic() -> Self {
+        Preset {
+            name: "memetic",
+            local: Some(LocalSearch::new()),
+            terminal_tolerance: 100.0,
+            ranking: Ranking::Feasibility,
+            ..Preset::tuned()
         }
     }
 
@@ -85,8 +112,22 @@ impl Preset {
         match name {
             "paper" => Some(Preset::paper()),
             "tuned" => Some(Preset::tuned()),
+            "memetic" => Some(Preset::memetic()),
             _ => None,
         }
+    }
+
+    /// The preset with its local stage replaced: `none`, `slsqp` or
+    /// `cobyla` (the default stage's other settings).
+    pub fn with_local(mut self, solver: &str) -> Option<Self> {
+        let base = self.local.clone().unwrap_or_default();
+        self.local = match solver {
+            "none" => None,
+            "slsqp" => Some(base.solver_kind(LocalSolver::Slsqp)),
+            "cobyla" => Some(base.solver_kind(LocalSolver::Cobyla { initial_step: 0.02 })),
+            _ => return None,
+        };
+        Some(self)
     }
 
     /// Evaluations every algorithm may spend: the initial population and
@@ -160,6 +201,7 @@ impl Preset {
             "selection": format!("{:?}", self.selection),
             "ga_genetic_step": format!("{:?}", self.ga().genetic),
             "terminal_tolerance_m": self.terminal_tolerance,
+            "local_search": self.local.as_ref().map(|l| format!("{l:?}")),
             "penalties": {
                 "terminal_per_m2": p.terminal,
                 "safety_per_m": p.safety,

@@ -309,4 +309,8 @@ impl Engine for Hpsoga {
     fn population<'s>(&self, s: &'s HpsogaState) -> PopulationView<'s> {
         s.swarm.view()
     }
+
+    fn memory<'s>(&self, s: &'s HpsogaState) -> PopulationView<'s> {
+        s.swarm.memory()
+    }
 }

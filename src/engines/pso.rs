@@ -149,4 +149,8 @@ impl Engine for Pso {
     fn population<'s>(&self, s: &'s PsoState) -> PopulationView<'s> {
         s.swarm.view()
     }
+
+    fn memory<'s>(&self, s: &'s PsoState) -> PopulationView<'s> {
+        s.swarm.memory()
+    }
 }

@@ -341,6 +341,11 @@ impl Swarm {
     pub(crate) fn view(&self) -> PopulationView<'_> {
         PopulationView::new(self.vmax.len(), &self.x, &self.evals)
     }
+
+    /// The personal bests and their evaluations.
+    pub(crate) fn memory(&self) -> PopulationView<'_> {
+        PopulationView::new(self.vmax.len(), &self.pbest, &self.pbest_eval)
+    }
 }
 
 const TWO_POW_M32: f64 = 1.0 / 4_294_967_296.0;

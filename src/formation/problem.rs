@@ -191,16 +191,22 @@ impl<const S: usize, const C: usize> Trajectory<S, C> {
 /// In this order:
 ///
 /// 1. the terminal constraint: RMS slot error minus the terminal
-///    tolerance, m (eq. 19);
+///    tolerance, relative to the scenario's solution tolerance (eq. 19);
 /// 2. if the scenario asks for a terminal alignment, its error beyond the
 ///    tolerances (each relative to its tolerance, summed; 0 when met);
 /// 3. for each pair and interval, the safety distance minus the pair's
-///    smallest distance over the interval's sub-step nodes, m (eq. 20);
+///    smallest distance over the interval's sub-step nodes, relative to the
+///    safety distance (eq. 20);
 /// 4. for each pair and interval, the pair's largest distance minus the
-///    communication distance, m;
+///    communication distance, relative to the communication distance;
 /// 5. for each vehicle, interval and envelope limit, the largest value of
 ///    that limit over the interval's nodes
 ///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)).
+///
+/// Every entry is thus relative to a scale of its own, so that a
+/// [`LocalSearch`](crate::LocalSearch) margin of 1e-3 means 0.1 m of slot
+/// error, 5 m of safety distance or 0.35 m/s of speed in the reference
+/// scenario, and a local solver weighs the entries alike.
 ///
 /// Pairs are numbered (0, 1), (0, 2), ..., (1, 2), ...; the first interval
 /// also holds the initial node. Path constraints are aggregated per
@@ -471,12 +477,14 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
     }
 
-    /// Fills the constraint vector of [`ConstraintLayout`].
+    /// Fills the constraint vector of [`ConstraintLayout`] and returns what
+    /// the same simulation measured; a simulation that stopped early fills
+    /// it with NaN.
     fn write_constraints(
         &self,
         x: &[f64],
         g: &mut [f64],
-    ) -> std::result::Result<(), EvaluationFailure> {
+    ) -> std::result::Result<Outcome, EvaluationFailure> {
         self.check_decision(x)
             .map_err(|e| EvaluationFailure::new(e.to_string()))?;
         let layout = self.constraint_layout();
@@ -520,26 +528,28 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 }
             }
         });
-        if let Some(t) = o.aborted_at {
-            return Err(EvaluationFailure::new(format!(
-                "the simulation stopped at t = {t} s: the model went singular"
-            )));
+        if o.aborted_at.is_some() {
+            // Nothing is known of the intervals not flown.
+            g.fill(f64::NAN);
+            return Ok(o);
         }
-        g[layout.terminal()] = (o.g1 / n as f64).sqrt() - self.terminal_tolerance;
+        g[layout.terminal()] =
+            ((o.g1 / n as f64).sqrt() - self.terminal_tolerance) / sc.solution_tolerance;
         if let Some(a) = layout.alignment() {
             g[a] = o.alignment;
         }
         for p in 0..pairs {
             for interval in 0..k {
                 let at = p * k + interval;
-                g[layout.safety(p, interval)] = sc.safety_distance - pair_min[at].sqrt();
+                g[layout.safety(p, interval)] =
+                    (sc.safety_distance - pair_min[at].sqrt()) / sc.safety_distance;
                 g[layout.communication(p, interval)] =
-                    pair_max[at].sqrt() - sc.communication_distance;
+                    (pair_max[at].sqrt() - sc.communication_distance) / sc.communication_distance;
             }
         }
         let first = layout.envelope(0, 0, 0);
         g[first..].copy_from_slice(&envelope);
-        Ok(())
+        Ok(o)
     }
 
     /// Checks a decision vector: its length, finite values, within bounds.
@@ -895,6 +905,25 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         inequality: &mut [f64],
         _equality: &mut [f64],
     ) -> std::result::Result<(), EvaluationFailure> {
-        self.write_constraints(x, inequality)
+        let o = self.write_constraints(x, inequality)?;
+        match o.aborted_at {
+            Some(t) => Err(EvaluationFailure::new(format!(
+                "the simulation stopped at t = {t} s: the model went singular"
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    /// One simulation for both. A simulation that stops early gives the
+    /// evaluation [`evaluate`](Problem::evaluate) gives it and NaN
+    /// constraints.
+    fn evaluate_with_constraints(
+        &self,
+        x: &[f64],
+        inequality: &mut [f64],
+        _equality: &mut [f64],
+    ) -> EvaluationResult {
+        let o = self.write_constraints(x, inequality)?;
+        Ok(self.evaluation(&o))
     }
 }

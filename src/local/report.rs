@@ -1,0 +1,86 @@
+//! What the local stage did, start by start.
+
+use crate::problem::Evaluation;
+
+/// Why one local start ended.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum LocalStop {
+    /// The solver's own convergence test held.
+    Converged,
+    /// The start's best did not improve significantly for the stall limit.
+    Stalled,
+    /// The start's share of the budget was used up.
+    BudgetExhausted,
+    /// The point the solver asked for could not be evaluated (a failed
+    /// simulation, a NaN or infinite value).
+    EvaluationFailed,
+    /// A finite-difference neighbour failed or gave a non-finite value, so
+    /// the gradient could not be formed.
+    NonFiniteGradient,
+    /// The solver gave up, with its own status.
+    SolverFailed(String),
+}
+
+impl std::fmt::Display for LocalStop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocalStop::Converged => f.write_str("converged"),
+            LocalStop::Stalled => f.write_str("stalled"),
+            LocalStop::BudgetExhausted => f.write_str("budget used up"),
+            LocalStop::EvaluationFailed => f.write_str("an evaluation failed"),
+            LocalStop::NonFiniteGradient => f.write_str("a difference was not finite"),
+            LocalStop::SolverFailed(status) => write!(f, "the solver stopped: {status}"),
+        }
+    }
+}
+
+/// One start of the local stage.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LocalStart {
+    /// The evaluation of the point it started from.
+    pub from: Evaluation,
+    /// The best evaluation it found (under the run's ranking), `from` if
+    /// it found none better.
+    pub to: Evaluation,
+    /// The point of `to`.
+    pub point: Vec<f64>,
+    /// Evaluations it spent, finite-difference neighbours included.
+    pub evaluations: u64,
+    /// Points at which the solver asked for values (each a step of the
+    /// run's history).
+    pub steps: usize,
+    /// Why it ended.
+    pub stop: LocalStop,
+}
+
+/// What the local stage of a run did.
+///
+/// ```
+/// use hpsoga::{LocalSearch, Optimizer, Pso, RunOptions, Run, Termination, Problem, NoObserver};
+/// use hpsoga::testfns::Rosenbrock;
+///
+/// let problem = Rosenbrock::new(4)?;
+/// let options = RunOptions::new(Termination::new().max_evaluations(6_000), 1)
+///     .local_search(LocalSearch::new().starts(2));
+/// let report = Run::new(Pso::new().population(20), problem.bounds(), options)?
+///     .minimize(&problem, &mut NoObserver)?;
+/// let local = report.local.as_ref().expect("the stage ran");
+/// assert!(local.starts.len() >= 1);
+/// assert!(report.evaluations <= 6_000);
+/// // Rosenbrock's minimum is 0 at (1, 1, 1, 1): the gradient solver finds it.
+/// assert!(report.best.objective < 1e-6);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LocalReport {
+    /// Each start, in the order they ran.
+    pub starts: Vec<LocalStart>,
+    /// Evaluations the stage spent in all.
+    pub evaluations: u64,
+    /// The run's evaluations when the stage began (what the engine spent).
+    pub engine_evaluations: u64,
+}

@@ -1,0 +1,244 @@
+//! The settings of the local stage.
+
+use crate::error::{Error, Result};
+
+/// Which local solver refines.
+///
+/// Both are NLopt's algorithms as pure-Rust translations, so that the crate
+/// needs no C library: SLSQP (the `slsqp` crate) uses gradients, here by
+/// forward differences; COBYLA (the `cobyla` crate) needs none.
+/// `docs/local-search.md` compares them on the formation problem: SLSQP
+/// reaches the optimal manoeuvre's neighbourhood in tens of thousands of
+/// evaluations, COBYLA does not move far in as many, hence the default.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum LocalSolver {
+    /// Sequential quadratic programming (Kraft's SLSQP), with a gradient
+    /// and a constraint Jacobian by forward differences, each costing one
+    /// batch of `dimension + 1` evaluations spread over the run's threads.
+    #[default]
+    Slsqp,
+    /// Powell's COBYLA: linear models from simplex points, one evaluation
+    /// at a time. `initial_step` is the first trust-region radius, as a
+    /// fraction of each coordinate's range.
+    Cobyla {
+        /// First trust-region radius, a fraction of each coordinate's range.
+        initial_step: f64,
+    },
+}
+
+/// A local, constraint-aware refinement that follows an engine: a
+/// memetic stage.
+///
+/// Set it on a run with [`RunOptions::local_search`](crate::RunOptions::local_search):
+/// the engine then stops when it has used its share of the evaluation
+/// budget, and [`Run::minimize`](crate::Run::minimize) hands the rest to a
+/// local solver, started from the best point and from a few other good,
+/// distinct points the engine remembers (multi-start). Every point the
+/// solver visits, finite-difference neighbours included, is an evaluation
+/// of the run: counted against its budget, ranked for its best point, and
+/// evaluated on its threads with the same results on any number of them.
+///
+/// The solver works in the unit box (each coordinate scaled to [0, 1]),
+/// on the problem's objective and its constraint vector
+/// ([`Problem::constraints`](crate::Problem::constraints)); a problem
+/// without one is refined on its penalised value. A solver's iterates
+/// approach the constraints' boundary from either side, so the solver is
+/// asked for a margin (`g + margin <= 0`): its nearly converged iterates
+/// then hold the problem's own constraints exactly. Equality constraints
+/// become `|h| <= equality_tolerance`. Constraint entries should be of
+/// order one near their limits, as [`FormationProblem`](crate::formation::FormationProblem)'s are.
+///
+/// A solver that makes no progress, meets a failed evaluation or a
+/// non-finite difference ends that start with the best point it found and
+/// a reason ([`LocalStop`](crate::LocalStop)); it never loses the run.
+///
+/// ```
+/// use hpsoga::{LocalSearch, LocalSolver};
+///
+/// let local = LocalSearch::new().budget_share(0.3).starts(2);
+/// assert_eq!(local.solver(), LocalSolver::Slsqp);
+/// assert!(local.validate().is_ok());
+/// assert!(LocalSearch::new().budget_share(1.5).validate().is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[must_use]
+pub struct LocalSearch {
+    pub(crate) solver: LocalSolver,
+    pub(crate) budget_share: f64,
+    pub(crate) starts: usize,
+    pub(crate) min_separation: f64,
+    pub(crate) margin: f64,
+    pub(crate) equality_tolerance: f64,
+    pub(crate) step: f64,
+    pub(crate) stall: usize,
+    pub(crate) tolerance: f64,
+}
+
+impl Default for LocalSearch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl LocalSearch {
+    /// SLSQP on 40 % of the budget from up to 3 starts at least 0.05 apart
+    /// (RMS, in the unit box), with a margin of 1e-3, equality tolerance
+    /// 1e-4, difference step 1e-7, ending a start after 30 steps that
+    /// improved its best by less than 1e-6 (relative).
+    pub fn new() -> Self {
+        LocalSearch {
+            solver: LocalSolver::Slsqp,
+            budget_share: 0.4,
+            starts: 3,
+            min_separation: 0.01,
+            margin: 1e-3,
+            equality_tolerance: 1e-4,
+            step: 1e-7,
+            stall: 30,
+            tolerance: 1e-6,
+        }
+    }
+
+    /// The solver.
+    pub fn solver_kind(mut self, solver: LocalSolver) -> Self {
+        self.solver = solver;
+        self
+    }
+
+    /// The share of the run's evaluation budget kept for the local stage,
+    /// in (0, 1). The engine stops at the rest; if it stops earlier (an
+    /// iteration limit, a stall), the local stage gets all that is left.
+    pub fn budget_share(mut self, share: f64) -> Self {
+        self.budget_share = share;
+        self
+    }
+
+    /// Most starts: the best point, then the engine's best remembered
+    /// points that lie at least [`min_separation`](Self::min_separation)
+    /// from every start already chosen. Each start gets an equal part of
+    /// what is left when it begins.
+    pub fn starts(mut self, n: usize) -> Self {
+        self.starts = n;
+        self
+    }
+
+    /// Least RMS distance, in the unit box, between two starts.
+    pub fn min_separation(mut self, distance: f64) -> Self {
+        self.min_separation = distance;
+        self
+    }
+
+    /// How far inside each inequality constraint the solver aims, in the
+    /// constraint's own units.
+    pub fn margin(mut self, margin: f64) -> Self {
+        self.margin = margin;
+        self
+    }
+
+    /// Tolerance of equality constraints, `|h| <= tolerance`.
+    pub fn equality_tolerance(mut self, tolerance: f64) -> Self {
+        self.equality_tolerance = tolerance;
+        self
+    }
+
+    /// Forward-difference step in the unit box (backward at an upper
+    /// bound).
+    pub fn step(mut self, step: f64) -> Self {
+        self.step = step;
+        self
+    }
+
+    /// A start ends after this many solver steps without a significant
+    /// improvement of its best point.
+    pub fn stall(mut self, steps: usize) -> Self {
+        self.stall = steps;
+        self
+    }
+
+    /// What counts as significant: a relative decrease of the objective
+    /// (or of the violation, while infeasible) by more than this.
+    pub fn tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// The solver.
+    pub fn solver(&self) -> LocalSolver {
+        self.solver
+    }
+
+    /// The share of the budget.
+    pub fn share(&self) -> f64 {
+        self.budget_share
+    }
+
+    /// Most starts.
+    pub fn start_count(&self) -> usize {
+        self.starts
+    }
+
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the first bad value.
+    pub fn validate(&self) -> Result<()> {
+        let open_unit = |v: f64| v > 0.0 && v < 1.0;
+        if !open_unit(self.budget_share) {
+            return Err(Error::setting(
+                "budget_share",
+                self.budget_share,
+                "a share in (0, 1)",
+            ));
+        }
+        if self.starts == 0 {
+            return Err(Error::setting("starts", 0, "at least 1 start"));
+        }
+        if !(self.min_separation.is_finite() && self.min_separation >= 0.0) {
+            return Err(Error::setting(
+                "min_separation",
+                self.min_separation,
+                "a finite distance >= 0",
+            ));
+        }
+        if !(self.margin.is_finite() && self.margin >= 0.0) {
+            return Err(Error::setting(
+                "margin",
+                self.margin,
+                "a finite margin >= 0",
+            ));
+        }
+        if !(self.equality_tolerance.is_finite() && self.equality_tolerance > 0.0) {
+            return Err(Error::setting(
+                "equality_tolerance",
+                self.equality_tolerance,
+                "a finite tolerance > 0",
+            ));
+        }
+        if !(self.step > 0.0 && self.step <= 0.1) {
+            return Err(Error::setting("step", self.step, "a step in (0, 0.1]"));
+        }
+        if self.stall == 0 {
+            return Err(Error::setting("stall", 0, "at least 1 step"));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            return Err(Error::setting(
+                "tolerance",
+                self.tolerance,
+                "a finite tolerance >= 0",
+            ));
+        }
+        if let LocalSolver::Cobyla { initial_step } = self.solver
+            && !(initial_step > 0.0 && initial_step <= 1.0)
+        {
+            return Err(Error::setting(
+                "initial_step",
+                initial_step,
+                "a fraction in (0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,435 @@
+//! The problem as a local solver sees it: in the unit box, with the
+//! constraints shifted by the margin, each visited point evaluated once
+//! (with its finite-difference neighbours, as one batch) and recorded in
+//! the run.
+
+use std::time::Instant;
+
+use crate::parallel::{AUTO_PARALLEL_BATCH_TIME, Parallelism, evaluate_rows_with_constraints};
+use crate::problem::{Bounds, ConstraintCounts, Evaluation, EvaluationResult, Problem};
+use crate::ranking::Ranking;
+
+use super::{LocalSearch, LocalStop};
+
+/// Where the local stage hands each evaluation: the run, which counts it,
+/// ranks it for its best point and records a history step.
+pub(crate) trait Sink {
+    /// One evaluation of the point `x`.
+    fn record(&mut self, x: &[f64], result: &EvaluationResult);
+    /// The end of one solver step (a point and its neighbours).
+    fn step(&mut self);
+}
+
+/// Failed points in a row after which a start ends.
+const MAX_FAILURES: usize = 10;
+
+/// What each constraint reads at a failed point, beyond its value at the
+/// last good one.
+const FAILED_VIOLATION: f64 = 1e3;
+
+/// One start's view of the problem.
+pub(crate) struct Tracker<'a> {
+    problem: &'a dyn Problem,
+    settings: &'a LocalSearch,
+    ranking: Ranking,
+    /// Whether to evaluate on threads; `None` until the first batch has
+    /// been timed, under [`Parallelism::Auto`].
+    use_threads: Option<bool>,
+    gradients: bool,
+    counts: ConstraintCounts,
+    budget: u64,
+    pub(crate) spent: u64,
+    sink: &'a mut dyn Sink,
+    objective_scale: f64,
+    /// The last point evaluated, in the unit box, and the solver's values
+    /// there: objective, gradient, constraints (`<= 0` holds), Jacobian
+    /// (row after row).
+    at: Vec<f64>,
+    have: bool,
+    f: f64,
+    gradient: Vec<f64>,
+    c: Vec<f64>,
+    jacobian: Vec<f64>,
+    pub(crate) stop: Option<LocalStop>,
+    /// Failed points in a row (a simulation that stopped, a NaN).
+    failures: usize,
+    pub(crate) best: (Vec<f64>, Evaluation),
+    since_progress: usize,
+    pub(crate) steps: usize,
+    points: Vec<f64>,
+}
+
+impl<'a> Tracker<'a> {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        problem: &'a dyn Problem,
+        settings: &'a LocalSearch,
+        ranking: Ranking,
+        parallelism: Parallelism,
+        gradients: bool,
+        budget: u64,
+        start: (&[f64], Evaluation),
+        sink: &'a mut dyn Sink,
+    ) -> Self {
+        let n = problem.dimension();
+        let counts = problem.constraint_counts();
+        let columns = counts.inequality + 2 * counts.equality;
+        let f0 = Self::value(counts, &start.1);
+        Tracker {
+            problem,
+            settings,
+            ranking,
+            use_threads: match parallelism {
+                Parallelism::Serial => Some(false),
+                Parallelism::Parallel => Some(true),
+                Parallelism::Auto => None,
+            },
+            gradients,
+            counts,
+            budget,
+            spent: 0,
+            sink,
+            objective_scale: if f0.is_finite() {
+                f0.abs().max(1.0)
+            } else {
+                1.0
+            },
+            at: Vec::new(),
+            have: false,
+            f: 0.0,
+            gradient: vec![0.0; n],
+            c: vec![1.0; columns],
+            jacobian: vec![0.0; columns * n],
+            stop: None,
+            failures: 0,
+            best: (start.0.to_vec(), start.1),
+            since_progress: 0,
+            steps: 0,
+            points: Vec::new(),
+        }
+    }
+
+    /// Number of constraints the solver sees (each equality as two).
+    pub(crate) fn columns(&self) -> usize {
+        self.c.len()
+    }
+
+    /// Evaluations this start may still spend.
+    pub(crate) fn budget_left(&self) -> u64 {
+        self.budget.saturating_sub(self.spent)
+    }
+
+    /// The relative tolerance the solver's own convergence test uses.
+    pub(crate) fn tolerance(&self) -> f64 {
+        self.settings.tolerance
+    }
+
+    /// Evaluations one solver step costs.
+    pub(crate) fn step_cost(&self) -> u64 {
+        if self.gradients {
+            self.problem.dimension() as u64 + 1
+        } else {
+            1
+        }
+    }
+
+    /// What the solver minimises: the objective when the problem reports
+    /// its constraints one by one, else the penalised value.
+    fn value(counts: ConstraintCounts, e: &Evaluation) -> f64 {
+        if counts.total() > 0 {
+            e.objective
+        } else {
+            e.penalized()
+        }
+    }
+
+    /// The unit-box point `u` in the problem's coordinates.
+    pub(crate) fn to_problem(&self, u: &[f64], x: &mut Vec<f64>) {
+        from_unit(self.problem.bounds(), u, x);
+    }
+
+    /// `x` in the unit box.
+    pub(crate) fn to_unit(&self, x: &[f64]) -> Vec<f64> {
+        to_unit(self.problem.bounds(), x)
+    }
+
+    /// The solver's objective at `u`, writing its gradient when asked.
+    pub(crate) fn objective(&mut self, u: &[f64], gradient: Option<&mut [f64]>) -> f64 {
+        self.update(u);
+        if let Some(g) = gradient {
+            g.copy_from_slice(&self.gradient);
+        }
+        self.f
+    }
+
+    /// The solver's constraint `i` at `u` (holds when `<= 0`), writing its
+    /// gradient when asked.
+    pub(crate) fn constraint(&mut self, u: &[f64], i: usize, gradient: Option<&mut [f64]>) -> f64 {
+        self.update(u);
+        if let Some(g) = gradient {
+            let n = g.len();
+            g.copy_from_slice(&self.jacobian[i * n..(i + 1) * n]);
+        }
+        self.c[i]
+    }
+
+    /// Ends the start: the values stay those of the last point and every
+    /// gradient becomes zero, so that the solver sees no way to go and
+    /// stops without spending another evaluation.
+    fn freeze(&mut self, reason: LocalStop) {
+        if self.stop.is_none() {
+            self.stop = Some(reason);
+        }
+        self.gradient.fill(0.0);
+        self.jacobian.fill(0.0);
+    }
+
+    /// Evaluates `u` (and its neighbours) unless it is the last point, the
+    /// start has ended or the budget cannot pay for it.
+    fn update(&mut self, u: &[f64]) {
+        if self.stop.is_some() || (self.have && self.at.as_slice() == u) {
+            return;
+        }
+        let cost = self.step_cost();
+        if self.budget.saturating_sub(self.spent) < cost {
+            self.freeze(LocalStop::BudgetExhausted);
+            return;
+        }
+        let n = self.problem.dimension();
+        let mut x = Vec::with_capacity(n);
+        self.to_problem(u, &mut x);
+        self.points.clear();
+        self.points.extend_from_slice(&x);
+        // Each neighbour's actual step in the unit box, after the map back
+        // to the problem's coordinates rounded it.
+        let mut du = vec![0.0; if self.gradients { n } else { 0 }];
+        if self.gradients {
+            let b = self.problem.bounds();
+            for j in 0..n {
+                let h = self.settings.step;
+                let uj = u[j].clamp(0.0, 1.0);
+                let target = if uj + h <= 1.0 { uj + h } else { uj - h };
+                let (lo, hi) = (b.lower()[j], b.upper()[j]);
+                let xj = (lo + target * (hi - lo)).clamp(lo, hi);
+                du[j] = (xj - x[j]) / (hi - lo);
+                self.points.extend_from_slice(&x);
+                let row = self.points.len() - n;
+                self.points[row + j] = xj;
+            }
+        }
+        // The point first, on its own: a point the solver cannot use (a
+        // line-search step too far) then costs one evaluation, not a
+        // gradient's worth.
+        let mut rows = self.evaluate(0, 1);
+        let usable = self.solver_values(&rows[0]).is_some();
+        if usable && self.gradients {
+            rows.extend(self.evaluate(1, n + 1));
+        }
+        for (x, (result, _)) in self.points.chunks(n).zip(&rows) {
+            self.sink.record(x, result);
+        }
+        self.sink.step();
+        self.spent += rows.len() as u64;
+        self.steps += 1;
+
+        let improved = self.rank(&rows);
+        self.since_progress = if improved { 0 } else { self.since_progress + 1 };
+
+        self.at.clear();
+        self.at.extend_from_slice(u);
+        let Some(base) = self.solver_values(&rows[0]) else {
+            // Tell the solver the point is much worse than the last good
+            // one, so that its line search steps back; the gradients stay
+            // those of the last good point.
+            self.failures += 1;
+            if self.failures >= MAX_FAILURES || !self.have {
+                self.freeze(LocalStop::EvaluationFailed);
+            }
+            self.f += 1.0;
+            self.c
+                .iter_mut()
+                .for_each(|c| *c = c.max(0.0) + FAILED_VIOLATION);
+            self.have = true;
+            return;
+        };
+        self.failures = 0;
+        self.have = true;
+        (self.f, self.c) = base;
+        if self.gradients {
+            for j in 0..n {
+                let Some((fj, cj)) = self.solver_values(&rows[j + 1]) else {
+                    self.freeze(LocalStop::NonFiniteGradient);
+                    return;
+                };
+                let d = du[j];
+                if d == 0.0 {
+                    self.freeze(LocalStop::NonFiniteGradient);
+                    return;
+                }
+                self.gradient[j] = (fj - self.f) / d;
+                for (i, (a, b)) in cj.iter().zip(&self.c).enumerate() {
+                    self.jacobian[i * n + j] = (a - b) / d;
+                }
+            }
+            let finite = self
+                .gradient
+                .iter()
+                .chain(&self.jacobian)
+                .all(|v| v.is_finite());
+            if !finite {
+                self.freeze(LocalStop::NonFiniteGradient);
+                return;
+            }
+        }
+        if self.since_progress >= self.settings.stall {
+            self.freeze(LocalStop::Stalled);
+        }
+    }
+
+    /// Evaluates rows `from..to` of the points, on threads when it pays
+    /// (timed on the first batch of neighbours under
+    /// [`Parallelism::Auto`]).
+    fn evaluate(&mut self, from: usize, to: usize) -> Vec<(EvaluationResult, Vec<f64>)> {
+        let n = self.problem.dimension();
+        let points = &self.points[from * n..to * n];
+        if to - from == 1 {
+            return evaluate_rows_with_constraints(self.problem, points, self.counts, false);
+        }
+        let clock = Instant::now();
+        let threads = self.use_threads.unwrap_or(false);
+        let rows = evaluate_rows_with_constraints(self.problem, points, self.counts, threads);
+        if self.use_threads.is_none() {
+            self.use_threads = Some(clock.elapsed() >= AUTO_PARALLEL_BATCH_TIME);
+        }
+        rows
+    }
+
+    /// The solver's objective and constraints from one evaluation, `None`
+    /// when it failed or is not finite.
+    fn solver_values(&self, row: &(EvaluationResult, Vec<f64>)) -> Option<(f64, Vec<f64>)> {
+        let (Ok(e), raw) = row else { return None };
+        if !e.is_valid() {
+            return None;
+        }
+        let f = Self::value(self.counts, e) / self.objective_scale;
+        let (g, h) = raw.split_at(self.counts.inequality);
+        let margin = self.settings.margin;
+        let tol = self.settings.equality_tolerance;
+        let mut c = Vec::with_capacity(self.c.len());
+        c.extend(g.iter().map(|g| g + margin));
+        for h in h {
+            c.push(h - tol);
+            c.push(-h - tol);
+        }
+        (f.is_finite() && c.iter().all(|v| v.is_finite())).then_some((f, c))
+    }
+
+    /// Keeps the best of `rows` under the ranking; whether it improved on
+    /// the start's best by more than the tolerance.
+    fn rank(&mut self, rows: &[(EvaluationResult, Vec<f64>)]) -> bool {
+        let n = self.problem.dimension();
+        let before = self.best.1;
+        for (x, (result, _)) in self.points.chunks(n).zip(rows) {
+            if let Ok(e) = result
+                && e.is_valid()
+                && self.ranking.is_better(e, &self.best.1)
+            {
+                self.best = (x.to_vec(), *e);
+            }
+        }
+        significant(self.ranking, &self.best.1, &before, self.settings.tolerance)
+    }
+}
+
+/// The unit-box point `u` in `bounds`' coordinates, each inside its
+/// interval whatever the rounding.
+pub(crate) fn from_unit(bounds: &Bounds, u: &[f64], x: &mut Vec<f64>) {
+    x.clear();
+    x.extend(
+        u.iter()
+            .zip(bounds.lower().iter().zip(bounds.upper()))
+            .map(|(&u, (&lo, &hi))| (lo + u.clamp(0.0, 1.0) * (hi - lo)).clamp(lo, hi)),
+    );
+}
+
+/// `x` in the unit box of `bounds`.
+pub(crate) fn to_unit(bounds: &Bounds, x: &[f64]) -> Vec<f64> {
+    x.iter()
+        .zip(bounds.lower().iter().zip(bounds.upper()))
+        .map(|(&x, (&lo, &hi))| ((x - lo) / (hi - lo)).clamp(0.0, 1.0))
+        .collect()
+}
+
+/// Whether `new` beats `old` by more than `tolerance`, relative: a first
+/// valid or feasible point always does; otherwise the decrease of the
+/// ranked quantity (objective, violation or penalised value).
+fn significant(ranking: Ranking, new: &Evaluation, old: &Evaluation, tolerance: f64) -> bool {
+    if !ranking.is_better(new, old) {
+        return false;
+    }
+    if !old.is_valid() {
+        return true;
+    }
+    let drop = |a: f64, b: f64| b - a > tolerance * b.abs().max(f64::MIN_POSITIVE);
+    match ranking {
+        Ranking::Penalty => drop(new.penalized(), old.penalized()),
+        Ranking::Feasibility => match (new.is_feasible(), old.is_feasible()) {
+            (true, false) => true,
+            (true, true) => drop(new.objective, old.objective),
+            _ => drop(new.violation, old.violation),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The map to the problem's box keeps every point inside it, and
+        /// the round trip through the unit box moves a point by rounding
+        /// only.
+        #[test]
+        fn unit_box_round_trips(
+            corners in proptest::collection::vec((-1e6f64..1e6, 1e-6f64..1e6), 1..8),
+            seed in proptest::collection::vec(0.0f64..=1.0, 8),
+        ) {
+            let lower: Vec<f64> = corners.iter().map(|c| c.0).collect();
+            let upper: Vec<f64> = corners.iter().map(|c| c.0 + c.1).collect();
+            let bounds = Bounds::new(lower.clone(), upper.clone()).unwrap();
+            let u = &seed[..corners.len()];
+            let mut x = Vec::new();
+            from_unit(&bounds, u, &mut x);
+            prop_assert!(bounds.contains(&x));
+            let back = to_unit(&bounds, &x);
+            for ((a, b), (lo, hi)) in back.iter().zip(u).zip(lower.iter().zip(&upper)) {
+                prop_assert!((0.0..=1.0).contains(a));
+                // One rounding of lo + u (hi - lo), relative to the range.
+                let ulp = f64::EPSILON * (lo.abs().max(hi.abs())) / (hi - lo);
+                prop_assert!((a - b).abs() <= 4.0 * ulp + 4.0 * f64::EPSILON, "{a} vs {b}");
+            }
+            // Out-of-range unit values are the box's faces, never outside.
+            let wild: Vec<f64> = u.iter().map(|v| 3.0 * v - 1.0).collect();
+            from_unit(&bounds, &wild, &mut x);
+            prop_assert!(bounds.contains(&x));
+        }
+    }
+
+    #[test]
+    fn significance_is_relative_and_respects_the_ranking() {
+        let r = Ranking::Feasibility;
+        let f = Evaluation::feasible;
+        assert!(significant(r, &f(0.9), &f(1.0), 1e-6));
+        assert!(!significant(r, &f(1.0 - 1e-9), &f(1.0), 1e-6));
+        assert!(!significant(r, &f(1.1), &f(1.0), 0.0));
+        assert!(significant(r, &f(5.0), &Evaluation::new(0.0, 1.0), 1e-6));
+        assert!(significant(r, &f(5.0), &Evaluation::WORST, 1e-6));
+        assert!(significant(
+            Ranking::Penalty,
+            &Evaluation::new(1.0, 0.5),
+            &f(2.0),
+            1e-6
+        ));
+    }
+}

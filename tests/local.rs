@@ -1,0 +1,300 @@
+//! The local stage: analytic optima reached, the budget and history kept,
+//! the same bits on one thread or many, failures survived, bad settings
+//! refused, and the formation problem refined into a solution.
+
+use hpsoga::formation::{FormationProblem, Scenario};
+use hpsoga::testfns::Rosenbrock;
+use hpsoga::{
+    Bounds, ConstrainedProblem, ConstraintCounts, De, Error, Evaluation, EvaluationFailure,
+    EvaluationResult, Hpsoga, LocalSearch, LocalSolver, LocalStop, NoObserver, Optimizer,
+    Parallelism, Problem, Pso, Ranking, Report, Run, RunOptions, Termination, VectorConstrained,
+};
+
+/// Minimise x0 + x1 subject to x0 x1 >= 1 and x0 = 2 x1: the optimum is
+/// x = (sqrt 2, 1 / sqrt 2), f = 3 / sqrt 2.
+struct Hyperbola(Bounds);
+
+impl ConstrainedProblem for Hyperbola {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(1, 1)
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        h: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        g[0] = 1.0 - x[0] * x[1];
+        h[0] = x[0] - 2.0 * x[1];
+        Ok(x[0] + x[1])
+    }
+}
+
+fn hyperbola() -> VectorConstrained<Hyperbola> {
+    VectorConstrained::new(Hyperbola(Bounds::uniform(2, 0.0, 4.0).unwrap()))
+}
+
+fn with_local(limit: u64, seed: u64, local: LocalSearch) -> RunOptions {
+    RunOptions::new(Termination::new().max_evaluations(limit), seed).local_search(local)
+}
+
+fn minimize<E: hpsoga::Engine>(engine: E, problem: &dyn Problem, options: RunOptions) -> Report {
+    Run::new(engine, problem.bounds(), options)
+        .unwrap()
+        .minimize(problem, &mut NoObserver)
+        .unwrap()
+}
+
+#[test]
+fn reaches_the_analytic_optimum_of_a_problem_with_an_equality() {
+    let problem = hyperbola();
+    // A short engine stage, so that the answer is the local solver's.
+    let local = LocalSearch::new().budget_share(0.8).margin(1e-9);
+    let report = minimize(
+        De::new().population(10),
+        &problem,
+        with_local(1_000, 4, local),
+    );
+    let optimum = 1.5 * 2f64.sqrt();
+    assert!(report.best.is_feasible(), "{report}");
+    assert!(
+        (report.best.objective - optimum).abs() < 1e-4,
+        "{} against {optimum}",
+        report.best.objective
+    );
+    assert!((report.best_point[0] - 2f64.sqrt()).abs() < 1e-3);
+}
+
+#[test]
+fn solves_rosenbrock_from_an_engine_that_has_not() {
+    // Rosenbrock's minimum is 0 at (1, ..., 1).
+    let problem = Rosenbrock::new(10).unwrap();
+    let budget = Termination::new().max_evaluations(20_000);
+    let alone = Pso::new()
+        .minimize(&problem, &budget, 9)
+        .unwrap()
+        .best
+        .objective;
+    let options = RunOptions::new(budget, 9).local_search(LocalSearch::new());
+    let report = minimize(Pso::new(), &problem, options);
+    // Forward differences limit how close to 0 it gets: about 1e-7.
+    assert!(report.best.objective < 1e-5, "{report}");
+    assert!(
+        alone > 100.0 * report.best.objective,
+        "PSO alone reached {alone}"
+    );
+}
+
+#[test]
+fn spends_the_same_budget_and_records_every_step() {
+    let problem = Rosenbrock::new(6).unwrap();
+    let report = minimize(
+        Hpsoga::new().population(20),
+        &problem,
+        with_local(5_000, 2, LocalSearch::new().budget_share(0.5).starts(3)),
+    );
+    let local = report.local.as_ref().unwrap();
+    assert!(report.evaluations <= 5_000);
+    assert_eq!(local.engine_evaluations, 2_500);
+    assert_eq!(
+        local.engine_evaluations + local.evaluations,
+        report.evaluations
+    );
+    assert_eq!(
+        local.starts.iter().map(|s| s.evaluations).sum::<u64>(),
+        local.evaluations
+    );
+    assert_eq!(report.history.len(), report.iterations + 1);
+    assert_eq!(
+        report.history.last().unwrap().evaluations,
+        report.evaluations
+    );
+    // The best never gets worse, through the engine and the local stage.
+    let ranking = Ranking::default();
+    for w in report.history.windows(2) {
+        assert!(!ranking.is_better(&w[0].best, &w[1].best));
+        assert!(w[0].evaluations <= w[1].evaluations);
+    }
+    for start in &local.starts {
+        assert!(!ranking.is_better(&start.from, &start.to));
+        assert_eq!(problem.evaluate(&start.point), Ok(start.to));
+    }
+    // The run's best is the best of every start.
+    assert!(
+        local
+            .starts
+            .iter()
+            .all(|s| !ranking.is_better(&s.to, &report.best))
+    );
+}
+
+#[test]
+fn same_bits_on_one_thread_or_many() {
+    let problem = hyperbola();
+    let run = |parallelism| {
+        let options = with_local(3_000, 11, LocalSearch::new()).parallelism(parallelism);
+        minimize(Pso::new().population(20), &problem, options)
+    };
+    let serial = run(Parallelism::Serial);
+    assert!(serial.same_outcome(&run(Parallelism::Parallel)));
+    assert!(serial.same_outcome(&run(Parallelism::Auto)));
+    assert!(serial.local.as_ref().is_some_and(|l| l.evaluations > 0));
+}
+
+#[test]
+fn cobyla_refines_without_gradients() {
+    let problem = hyperbola();
+    let local = LocalSearch::new()
+        .solver_kind(LocalSolver::Cobyla { initial_step: 0.05 })
+        .budget_share(0.8)
+        .margin(1e-9);
+    let report = minimize(
+        De::new().population(10),
+        &problem,
+        with_local(1_500, 4, local),
+    );
+    assert!(report.best.is_feasible());
+    assert!((report.best.objective - 1.5 * 2f64.sqrt()).abs() < 1e-3);
+}
+
+/// Minimise -x0 - x1 in [0, 1]^2: the evaluation fails beyond x0 = 0.6 and
+/// is NaN beyond x1 = 0.7, so every step towards the corner meets one.
+struct Cliff(Bounds);
+
+impl Problem for Cliff {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        if x[0] > 0.6 {
+            return Err(EvaluationFailure::new("beyond the cliff"));
+        }
+        if x[1] > 0.7 {
+            return Ok(Evaluation::feasible(f64::NAN));
+        }
+        Ok(Evaluation::feasible(-x[0] - x[1]))
+    }
+}
+
+#[test]
+fn failures_end_a_start_with_its_best_never_the_run() {
+    let problem = Cliff(Bounds::uniform(2, 0.0, 1.0).unwrap());
+    let report = minimize(
+        Pso::new().population(10),
+        &problem,
+        with_local(2_000, 5, LocalSearch::new().budget_share(0.5)),
+    );
+    assert!(report.best.is_valid());
+    assert!(report.best_point[0] <= 0.6 && report.best_point[1] <= 0.7);
+    assert!(report.invalid_evaluations > 0);
+    let local = report.local.unwrap();
+    assert!(!local.starts.is_empty());
+    for s in &local.starts {
+        assert!(s.to.is_valid());
+        assert!(s.point[0] <= 0.6 && s.point[1] <= 0.7);
+    }
+    // The corner of the feasible part is -1.3.
+    assert!(report.best.objective >= -1.3);
+}
+
+#[test]
+fn bad_settings_are_refused_by_name() {
+    let bounds = Bounds::uniform(2, 0.0, 1.0).unwrap();
+    let name_of =
+        |local: LocalSearch| match Run::new(Pso::new(), &bounds, with_local(1_000, 1, local)) {
+            Err(Error::InvalidSetting { name, .. }) => name,
+            other => panic!("expected a refusal, got {:?}", other.map(|_| ())),
+        };
+    assert_eq!(
+        name_of(LocalSearch::new().budget_share(0.0)),
+        "budget_share"
+    );
+    assert_eq!(
+        name_of(LocalSearch::new().budget_share(1.0)),
+        "budget_share"
+    );
+    assert_eq!(
+        name_of(LocalSearch::new().budget_share(f64::NAN)),
+        "budget_share"
+    );
+    assert_eq!(name_of(LocalSearch::new().starts(0)), "starts");
+    assert_eq!(name_of(LocalSearch::new().margin(-1.0)), "margin");
+    assert_eq!(name_of(LocalSearch::new().step(0.0)), "step");
+    assert_eq!(name_of(LocalSearch::new().stall(0)), "stall");
+    assert_eq!(
+        name_of(LocalSearch::new().min_separation(f64::INFINITY)),
+        "min_separation"
+    );
+    assert_eq!(
+        name_of(LocalSearch::new().equality_tolerance(0.0)),
+        "equality_tolerance"
+    );
+    assert_eq!(
+        name_of(LocalSearch::new().solver_kind(LocalSolver::Cobyla { initial_step: 2.0 })),
+        "initial_step"
+    );
+    // A local stage takes a share of an evaluation limit: it needs one.
+    let by_iterations =
+        RunOptions::new(Termination::new().max_iterations(10), 1).local_search(LocalSearch::new());
+    assert!(matches!(
+        Run::new(Pso::new(), &bounds, by_iterations),
+        Err(Error::InvalidSetting {
+            name: "local_search",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn refine_by_hand_after_an_ask_tell_loop() {
+    let problem = hyperbola();
+    let options = with_local(2_000, 3, LocalSearch::new());
+    let mut run = Run::new(De::new().population(10), problem.bounds(), options).unwrap();
+    let early = run.refine(&problem).map(|_| ());
+    assert!(matches!(early, Err(Error::OutOfOrder(_))));
+    while !run.is_finished() {
+        let results: Vec<_> = run.ask().chunks(2).map(|x| problem.evaluate(x)).collect();
+        run.tell(&results).unwrap();
+    }
+    assert_eq!(run.evaluations(), 1_200);
+    let spent = run.refine(&problem).unwrap().evaluations;
+    assert_eq!(run.evaluations(), 1_200 + spent);
+    // Once only.
+    assert_eq!(run.refine(&problem).unwrap().evaluations, spent);
+    assert_eq!(run.evaluations(), 1_200 + spent);
+
+    let plain = RunOptions::new(Termination::new().max_evaluations(100), 1);
+    let mut run = Run::new(De::new().population(10), problem.bounds(), plain).unwrap();
+    assert!(matches!(
+        run.refine(&problem).map(|_| ()),
+        Err(Error::InvalidSetting {
+            name: "local_search",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn turns_the_reference_scenario_into_a_solution() {
+    // An engine stage far too short to find a solution alone, then SLSQP.
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let options = with_local(
+        40_000,
+        2013,
+        LocalSearch::new().budget_share(0.75).starts(1),
+    )
+    .parallelism(Parallelism::Parallel);
+    let report = minimize(Hpsoga::new().population(100), &problem, options);
+    let local = report.local.as_ref().unwrap();
+    let engine_best = local.starts[0].from;
+    assert!(!engine_best.is_feasible(), "the engine alone solved it");
+    let a = problem.assess(&report.best_point).unwrap();
+    assert!(a.is_solution, "{report}");
+    // No manoeuvre of this discretisation beats the optimum a gradient
+    // optimal-control solver finds for it, 104.8 s.
+    assert!(a.terminal_time_s > 104.0);
+    assert_ne!(local.starts[0].stop, LocalStop::EvaluationFailed);
+}
