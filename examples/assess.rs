@@ -8,13 +8,20 @@
 //! eq. 21: for UAV 1..5, for interval 1..10, thrust in N, load factor, bank
 //! in rad; then dt_p in s) or an object with such an array under the key
 //! `decision` (a `solution.json` written by the `paper_reconfiguration`
-//! example is one). Prints one JSON object on stdout. A file that is not
-//! such a vector is refused on stderr, naming the entry, with exit status 2.
+//! example is one). Prints one JSON object on stdout: the crate's
+//! assessment (RK4 at the scenario's sub-steps), and under `dopri5` the same
+//! measures from an independent re-simulation with the adaptive
+//! Dormand-Prince integrator at tolerances near machine precision, sampled
+//! ten times as finely, so that a solution can be confirmed without trusting
+//! the simulation that found it. A file that is not such a vector is
+//! refused on stderr, naming the entry, with exit status 2.
 
 use std::process::ExitCode;
 
-use hpsoga::formation::{FormationProblem, Scenario};
-use serde_json::Value;
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Vehicle};
+use hpsoga::integrate::Dopri5;
+use nalgebra::{SVector, Vector3};
+use serde_json::{Value, json};
 
 #[path = "shared/assessment_json.rs"]
 mod assessment_json;
@@ -71,7 +78,84 @@ fn main() -> ExitCode {
         Ok(a) => a,
         Err(e) => return refuse(e),
     };
-    let out = assessment_json(&a);
+    let mut out = assessment_json(&a);
+    match resimulate(&problem, &x) {
+        Ok(check) => out["dopri5"] = check,
+        Err(e) => return refuse(format!("the Dopri5 re-simulation failed: {e}")),
+    }
     println!("{out}");
     ExitCode::SUCCESS
+}
+
+/// Samples per control interval in the re-simulation (RK4 has 20 nodes).
+const SAMPLES: usize = 200;
+
+/// Every vehicle flown again with Dopri5 (rtol 1e-11), sampled `SAMPLES`
+/// times per interval by its continuous extension: the terminal slot error,
+/// the pair distances, the envelope at every sample, and whether that makes
+/// a solution under the scenario's own limits.
+fn resimulate(
+    problem: &FormationProblem<PointMassAircraft, 6, 3>,
+    x: &[f64],
+) -> Result<Value, hpsoga::Error> {
+    let sc = problem.scenario();
+    let layout = problem.layout();
+    let dt = x[layout.interval_length_index()];
+    let times: Vec<f64> = (1..=SAMPLES)
+        .map(|k| dt * k as f64 / SAMPLES as f64)
+        .collect();
+    let dp = Dopri5::with_tolerances(vec![1e-11], vec![1e-9, 1e-11, 1e-11, 1e-7, 1e-7, 1e-7])?;
+    // positions[sample][vehicle], the initial one first.
+    let n = sc.vehicle_count();
+    let mut positions = vec![Vec::with_capacity(n); layout.intervals() * SAMPLES + 1];
+    let (mut min_speed, mut max_speed, mut max_gamma) = (f64::INFINITY, 0.0f64, 0.0f64);
+    let mut envelope_ok = true;
+    for (i, aircraft) in sc.vehicles().iter().enumerate() {
+        let mut s: SVector<f64, 6> = sc.initial_states()[i];
+        positions[0].push(aircraft.position(&s));
+        for k in 0..layout.intervals() {
+            let j = layout.index(i, k, 0);
+            let u = SVector::<f64, 3>::new(x[j], x[j + 1], x[j + 2]);
+            let rhs = |_t: f64, s: &SVector<f64, 6>| aircraft.derivative(s, &u);
+            let (samples, _) = dp.integrate_dense(&rhs, 0.0, &s, &times)?;
+            for (m, state) in samples.iter().enumerate() {
+                positions[1 + k * SAMPLES + m].push(aircraft.position(state));
+                min_speed = min_speed.min(state[0]);
+                max_speed = max_speed.max(state[0]);
+                max_gamma = max_gamma.max(state[1].abs());
+                envelope_ok &= aircraft.envelope_violation(state) == 0.0;
+            }
+            s = samples[SAMPLES - 1];
+        }
+    }
+    let (mut min_pair, mut max_pair) = (f64::INFINITY, 0.0f64);
+    for p in &positions {
+        for a in 0..n {
+            for b in a + 1..n {
+                let d = (p[a] - p[b]).norm();
+                min_pair = min_pair.min(d);
+                max_pair = max_pair.max(d);
+            }
+        }
+    }
+    let end = &positions[positions.len() - 1];
+    let centre: Vector3<f64> = end[sc.centre()];
+    let squared: f64 = (0..n)
+        .map(|i| ((end[i] - centre) - sc.slots()[i]).norm_squared())
+        .sum();
+    let rms = (squared / n as f64).sqrt();
+    let is_solution = rms <= sc.solution_tolerance()
+        && min_pair >= sc.safety_distance()
+        && max_pair <= sc.communication_distance()
+        && envelope_ok;
+    Ok(json!({
+        "samples_per_interval": SAMPLES,
+        "rms_slot_error_m": rms,
+        "min_pair_distance_m": min_pair,
+        "max_pair_distance_m": max_pair,
+        "min_speed_mps": min_speed,
+        "max_speed_mps": max_speed,
+        "max_abs_flight_path_rad": max_gamma,
+        "is_solution": is_solution,
+    }))
 }

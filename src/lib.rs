@@ -102,7 +102,9 @@ pub mod testfns;
 pub use checkpoint::Checkpointing;
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
-pub use engines::{De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, VelocityAfterGa};
+pub use engines::{
+    De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, Topology, VelocityAfterGa,
+};
 pub use error::{Error, Result};
 pub use local::{LocalReport, LocalSearch, LocalSolver, LocalStart, LocalStop};
 pub use optimizer::{

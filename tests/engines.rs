@@ -589,9 +589,15 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
                 .minimize_with(&p, &RunOptions::new(t, 4).ranking(ranking), &mut NoObserver)
                 .unwrap()
         };
-        let pso = run(&Pso::new());
-        let hybrid = run(&Hpsoga::new().hybrid_probability(1.0));
-        assert!(pso.same_outcome(&hybrid));
+        // The same move, on either topology.
+        for swarm in [
+            hpsoga::SwarmMove::new(),
+            hpsoga::SwarmMove::new().topology(hpsoga::Topology::Ring { neighbours: 2 }),
+        ] {
+            let pso = run(&Pso::new().swarm(swarm));
+            let hybrid = run(&Hpsoga::new().swarm(swarm).hybrid_probability(1.0));
+            assert!(pso.same_outcome(&hybrid));
+        }
 
         let step = GeneticStep::new()
             .selection(hpsoga::operators::Selection::paper())

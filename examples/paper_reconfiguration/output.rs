@@ -20,15 +20,28 @@ pub struct Run {
 
 pub fn table(runs: &[Run]) -> String {
     let mut s = String::new();
-    s.push_str("| algorithm | T (s) | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | best point | solution | evaluations | wall (s) |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    // T against the best T among this run's solutions.
+    let best_t = runs
+        .iter()
+        .filter(|r| r.assessment.is_solution)
+        .map(|r| r.assessment.terminal_time_s)
+        .fold(f64::INFINITY, f64::min);
+    s.push_str("| algorithm | solution | T (s) | T / best T | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | best point | evaluations | wall (s) |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in runs {
         let a = &r.assessment;
+        let ratio = if a.is_solution {
+            format!("{:.3}", a.terminal_time_s / best_t)
+        } else {
+            "-".to_string()
+        };
         let _ = writeln!(
             s,
-            "| {} | {:.2} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {} | {:.1} |",
+            "| {} | {} | {:.2} | {} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {:.1} |",
             r.algorithm,
+            if a.is_solution { "yes" } else { "no" },
             a.terminal_time_s,
+            ratio,
             a.rms_slot_error_m,
             a.min_pair_distance_m / 1e3,
             a.max_pair_distance_m / 1e3,
@@ -40,7 +53,6 @@ pub fn table(runs: &[Run]) -> String {
             } else {
                 "INFEASIBLE"
             },
-            if a.is_solution { "yes" } else { "no" },
             r.report.evaluations,
             r.report.elapsed.as_secs_f64()
         );

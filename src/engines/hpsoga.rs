@@ -268,6 +268,8 @@ impl Engine for Hpsoga {
 
         // Step 4: the swarm side moves.
         let coef = self.swarm.coefficients(ctx.progress.unwrap_or(0.0));
+        let mut leaders = Vec::new();
+        sw.leaders(self.swarm.topology, ctx.ranking, &mut leaders);
         for &i in &s.swarm_side {
             let r = i * dim..(i + 1) * dim;
             self.swarm.step(
@@ -275,7 +277,7 @@ impl Engine for Hpsoga {
                 &mut sw.x[r.clone()],
                 &mut sw.v[r.clone()],
                 &sw.pbest[r],
-                gbest,
+                Swarm::leader(&sw.pbest, dim, leaders[i], gbest),
                 ctx.bounds,
                 &sw.vmax,
                 ctx.rng,

@@ -19,7 +19,7 @@ pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;
 pub use hpsoga::{Hpsoga, HpsogaState, VelocityAfterGa};
 pub use pso::{Pso, PsoState};
-pub use swarm::{Inertia, SwarmMove};
+pub use swarm::{Inertia, SwarmMove, Topology};
 
 use crate::error::{Error, Result};
 

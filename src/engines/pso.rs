@@ -5,18 +5,21 @@ use crate::population::{Population, PopulationView};
 use crate::problem::Evaluation;
 
 use super::check_population;
-use super::swarm::{Swarm, SwarmMove};
+use super::swarm::{Swarm, SwarmMove, Topology};
 
-/// Global-best particle swarm optimisation, the paper's eqs. (1)-(2) and
-/// (23)-(24).
+/// Particle swarm optimisation, the paper's eqs. (1)-(2) and (23)-(24).
 ///
 /// Each particle moves by the [`SwarmMove`]: `r1`, `r2` uniform in [0, 1)
-/// drawn per coordinate, `p` its personal best and `g` the swarm's best,
-/// both under the run's [`Ranking`](crate::Ranking). Moves are synchronous:
-/// the whole swarm moves, then is evaluated as one batch.
+/// drawn per coordinate, `p` its personal best and `g` the best it follows
+/// (the swarm's, or its ring neighbours', by the move's [`Topology`]), both
+/// under the run's [`Ranking`](crate::Ranking). Moves are synchronous: the
+/// whole swarm moves, then is evaluated as one batch.
 ///
-/// Defaults: 40 particles and [`SwarmMove::default`] (Clerc and Kennedy's
-/// constriction).
+/// Defaults: 40 particles, Clerc and Kennedy's constriction, and a ring of
+/// one neighbour on each side: at 30 dimensions and 200,000 evaluations it
+/// solves Ackley's and Griewank's functions, which the global-best swarm
+/// does not, and does better on Rosenbrock's and Rastrigin's
+/// (`docs/benchmarks.md`). [`Pso::paper`] is the paper's global-best swarm.
 ///
 /// ```
 /// use hpsoga::{Optimizer, Pso, Termination, testfns::Rastrigin};
@@ -42,7 +45,7 @@ impl Default for Pso {
     fn default() -> Self {
         Pso {
             population: 40,
-            swarm: SwarmMove::default(),
+            swarm: SwarmMove::default().topology(Topology::Ring { neighbours: 1 }),
         }
     }
 }
@@ -118,19 +121,22 @@ impl Engine for Pso {
         let dim = ctx.bounds.dimension();
         let coef = self.swarm.coefficients(ctx.progress.unwrap_or(0.0));
         let sw = &mut s.swarm;
+        let mut leaders = Vec::new();
+        sw.leaders(self.swarm.topology, ctx.ranking, &mut leaders);
         // The run's best is the best personal best: both are updated with
         // the same ranking from the same evaluations.
-        for ((xi, vi), pi) in
+        for (((xi, vi), pi), &leader) in
             sw.x.chunks_exact_mut(dim)
                 .zip(sw.v.chunks_exact_mut(dim))
                 .zip(sw.pbest.chunks_exact(dim))
+                .zip(&leaders)
         {
             self.swarm.step(
                 coef,
                 xi,
                 vi,
                 pi,
-                ctx.best_point,
+                Swarm::leader(&sw.pbest, dim, leader, ctx.best_point),
                 ctx.bounds,
                 &sw.vmax,
                 ctx.rng,

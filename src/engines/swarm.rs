@@ -55,6 +55,35 @@ impl Inertia {
     }
 }
 
+/// Whose best a particle follows: the whole swarm's (the paper's `g` of
+/// eq. 1), or its neighbours' on a ring (Kennedy and Mendes' "lbest").
+///
+/// A ring keeps the swarm from converging on the first good basin: news of
+/// a better point travels one neighbourhood per iteration, so different
+/// parts of the ring explore different basins for longer. The swarm's best
+/// is still the run's best.
+///
+/// ```
+/// use hpsoga::{SwarmMove, Topology};
+/// let ring = SwarmMove::new().topology(Topology::Ring { neighbours: 1 });
+/// assert!(ring.validate().is_ok());
+/// assert!(SwarmMove::new().topology(Topology::Ring { neighbours: 0 }).validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Topology {
+    /// Every particle follows the best point found by any (the paper's).
+    #[default]
+    Global,
+    /// Particle `i` follows the best personal best among particles
+    /// `i - neighbours ..= i + neighbours` (indices around the ring).
+    Ring {
+        /// Neighbours on each side (>= 1).
+        neighbours: usize,
+    },
+}
+
 /// The settings of the particle-swarm move, eqs. (1)-(2) and (23)-(24):
 /// each particle moves by `v <- k (w v + c1 r1 (p - x) + c2 r2 (g - x))`,
 /// `x <- x + v`, with `k` and `w` from the [`Inertia`] rule.
@@ -88,6 +117,8 @@ pub struct SwarmMove {
     pub velocity_clamp: f64,
     /// What happens at the bounds.
     pub repair: Repair,
+    /// Whose best each particle follows.
+    pub topology: Topology,
 }
 
 impl SwarmMove {
@@ -138,6 +169,12 @@ impl SwarmMove {
         self.repair = repair;
         self
     }
+
+    /// Whose best each particle follows.
+    pub fn topology(mut self, topology: Topology) -> Self {
+        self.topology = topology;
+        self
+    }
 }
 
 impl Default for SwarmMove {
@@ -148,6 +185,7 @@ impl Default for SwarmMove {
             inertia: Inertia::Constriction,
             velocity_clamp: 0.5,
             repair: Repair::Clamp,
+            topology: Topology::Global,
         }
     }
 }
@@ -191,6 +229,13 @@ impl SwarmMove {
                 ));
             }
             _ => {}
+        }
+        if self.topology == (Topology::Ring { neighbours: 0 }) {
+            return Err(Error::setting(
+                "topology",
+                "Ring { neighbours: 0 }",
+                "at least 1 neighbour on each side",
+            ));
         }
         crate::error::check_positive("velocity_clamp", self.velocity_clamp)
     }
@@ -337,6 +382,52 @@ impl Swarm {
         }
     }
 
+    /// For each particle, the personal best it follows under `topology`
+    /// (`None`: the run's best), chosen under the ranking; ties go to the
+    /// lowest index, so that the choice is deterministic.
+    pub(crate) fn leaders(
+        &self,
+        topology: Topology,
+        ranking: Ranking,
+        out: &mut Vec<Option<usize>>,
+    ) {
+        let m = self.pbest_eval.len();
+        out.clear();
+        match topology {
+            Topology::Global => out.resize(m, None),
+            Topology::Ring { neighbours } => {
+                let k = neighbours.min(m / 2);
+                for i in 0..m {
+                    let mut best = (i + m - k) % m;
+                    for d in 0..=2 * k {
+                        let j = (i + m - k + d) % m;
+                        let better = ranking.is_better(&self.pbest_eval[j], &self.pbest_eval[best]);
+                        let tie = ranking.compare(&self.pbest_eval[j], &self.pbest_eval[best])
+                            == std::cmp::Ordering::Equal;
+                        if better || (tie && j < best) {
+                            best = j;
+                        }
+                    }
+                    out.push(Some(best));
+                }
+            }
+        }
+    }
+
+    /// The point a particle follows, from [`leaders`](Self::leaders): row
+    /// `leader` of the personal bests `pbest`, or the run's best.
+    pub(crate) fn leader<'a>(
+        pbest: &'a [f64],
+        dim: usize,
+        leader: Option<usize>,
+        global: &'a [f64],
+    ) -> &'a [f64] {
+        match leader {
+            Some(j) => &pbest[j * dim..(j + 1) * dim],
+            None => global,
+        }
+    }
+
     /// The current positions and their evaluations.
     pub(crate) fn view(&self) -> PopulationView<'_> {
         PopulationView::new(self.vmax.len(), &self.x, &self.evals)
@@ -349,3 +440,56 @@ impl Swarm {
 }
 
 const TWO_POW_M32: f64 = 1.0 / 4_294_967_296.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn swarm_of(evals: Vec<Evaluation>) -> Swarm {
+        let m = evals.len();
+        Swarm {
+            x: vec![0.0; m],
+            v: vec![0.0; m],
+            evals: evals.clone(),
+            pbest: (0..m).map(|i| i as f64).collect(),
+            pbest_eval: evals,
+            vmax: vec![1.0],
+        }
+    }
+
+    proptest! {
+        /// On a ring, each particle follows the best personal best within
+        /// `neighbours` places of it on either side, itself included, the
+        /// lowest index among equals; the whole swarm follows the run's
+        /// best under the global topology.
+        #[test]
+        fn ring_leaders_are_the_best_of_each_neighbourhood(
+            values in proptest::collection::vec(0u8..6, 1..30),
+            neighbours in 1usize..5,
+        ) {
+            let evals: Vec<Evaluation> =
+                values.iter().map(|&v| Evaluation::feasible(f64::from(v))).collect();
+            let m = evals.len();
+            let swarm = swarm_of(evals.clone());
+            let mut leaders = Vec::new();
+            swarm.leaders(Topology::Global, Ranking::Feasibility, &mut leaders);
+            prop_assert!(leaders.len() == m && leaders.iter().all(Option::is_none));
+
+            swarm.leaders(Topology::Ring { neighbours }, Ranking::Feasibility, &mut leaders);
+            let k = neighbours.min(m / 2);
+            for (i, leader) in leaders.iter().enumerate() {
+                let j = leader.unwrap();
+                let ring = |a: usize, b: usize| (a + m - b) % m;
+                prop_assert!(ring(i, j).min(ring(j, i)) <= k);
+                let around: Vec<usize> = (0..=2 * k).map(|d| (i + m - k + d) % m).collect();
+                let best = around.iter().map(|&a| values[a]).min().unwrap();
+                prop_assert_eq!(values[j], best);
+                let first = around.iter().filter(|&&a| values[a] == best).min().unwrap();
+                prop_assert_eq!(j, *first);
+                let dim = 1;
+                prop_assert_eq!(Swarm::leader(&swarm.pbest, dim, Some(j), &[99.0])[0], j as f64);
+            }
+        }
+    }
+}
