@@ -222,7 +222,9 @@ pub struct Report {
     pub best: Evaluation,
     /// Points evaluated.
     pub evaluations: u64,
-    /// Iterations completed (the initial population does not count).
+    /// Iterations completed (the initial population does not count), and
+    /// one per point a local stage's solver visited
+    /// ([`LocalStart::steps`](crate::LocalStart::steps)).
     pub iterations: usize,
     /// The best after the initial population (`history[0]`) and after each
     /// iteration, with the evaluations used by then:

@@ -221,8 +221,8 @@ impl<'a> Tracker<'a> {
         // line-search step too far) then costs one evaluation, not a
         // gradient's worth.
         let mut rows = self.evaluate(0, 1);
-        let usable = self.solver_values(&rows[0]).is_some();
-        if usable && self.gradients {
+        let base = self.solver_values(&rows[0]);
+        if base.is_some() && self.gradients {
             rows.extend(self.evaluate(1, n + 1));
         }
         for (x, (result, _)) in self.points.chunks(n).zip(&rows) {
@@ -237,7 +237,7 @@ impl<'a> Tracker<'a> {
 
         self.at.clear();
         self.at.extend_from_slice(u);
-        let Some(base) = self.solver_values(&rows[0]) else {
+        let Some(base) = base else {
             // Tell the solver the point is much worse than the last good
             // one, so that its line search steps back; the gradients stay
             // those of the last good point.
