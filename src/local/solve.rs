@@ -22,12 +22,14 @@ pub(crate) struct Stage<'a> {
     pub(crate) starts: Vec<(Vec<f64>, Evaluation)>,
 }
 
-/// Runs every start in turn; each gets an equal part of what is left when
-/// it begins, so that a start that converges early leaves more to the
-/// next.
+/// Runs the starts in turn, as many as the budget gives `dimension + 1`
+/// solver steps each; each gets an equal part of what is left when it
+/// begins, so that a start that ends early leaves more to the next.
+/// Budget left after the last start goes to restarts from the best point
+/// found (a fresh quasi-Newton model often moves on where the old one had
+/// stalled), for as long as each restart improves it.
 pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart> {
     let s = stage.settings;
-    let chosen = stage.starts;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
     let step = if gradients {
         stage.problem.dimension() as u64 + 1
@@ -35,13 +37,25 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
         1
     };
     let mut left = stage.budget;
-    let mut out = Vec::new();
-    let count = chosen.len();
-    for (k, (x0, e0)) in chosen.into_iter().enumerate() {
-        let share = left / (count - k) as u64;
-        if share < step {
-            break;
+    let mut out: Vec<LocalStart> = Vec::new();
+    // A quasi-Newton model needs about one step per coordinate to form:
+    // no more starts than the budget gives that many steps each.
+    let per_start = step.saturating_mul(stage.problem.dimension() as u64 + 1);
+    let affordable = usize::try_from(stage.budget / per_start.max(1)).unwrap_or(usize::MAX);
+    let count = stage.starts.len().min(affordable.max(1));
+    let mut best: Option<(Vec<f64>, Evaluation)> = None;
+    let keep = |best: &mut Option<(Vec<f64>, Evaluation)>, x: &[f64], e: Evaluation| {
+        if best
+            .as_ref()
+            .is_none_or(|(_, b)| stage.ranking.is_better(&e, b))
+        {
+            *best = Some((x.to_vec(), e));
         }
+    };
+    for (x, e) in &stage.starts {
+        keep(&mut best, x, *e);
+    }
+    let one = |x0: &[f64], e0: Evaluation, share: u64, sink: &mut dyn Sink| {
         let mut tracker = Tracker::new(
             stage.problem,
             s,
@@ -49,25 +63,50 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
             stage.parallelism,
             gradients,
             share,
-            (&x0, e0),
+            (x0, e0),
             sink,
         );
         let solver_stop = match s.solver {
-            LocalSolver::Slsqp => slsqp(&mut tracker, &x0),
-            LocalSolver::Cobyla { initial_step } => cobyla(&mut tracker, &x0, initial_step),
+            LocalSolver::Slsqp => slsqp(&mut tracker, x0),
+            LocalSolver::Cobyla { initial_step } => cobyla(&mut tracker, x0, initial_step),
         };
-        left -= tracker.spent;
-        out.push(LocalStart {
+        LocalStart {
             from: e0,
             to: tracker.best.1,
             point: tracker.best.0.clone(),
             evaluations: tracker.spent,
             steps: tracker.steps,
             stop: tracker.stop.clone().unwrap_or(solver_stop),
-        });
+        }
+    };
+    for (k, (x0, e0)) in stage.starts.iter().take(count).enumerate() {
+        let share = left / (count - k) as u64;
+        if share < step {
+            break;
+        }
+        let start = one(x0, *e0, share, sink);
+        left -= start.evaluations;
+        keep(&mut best, &start.point, start.to);
+        out.push(start);
+    }
+    // Restarts need room for a few steps, and end when one fails to
+    // improve.
+    while left >= RESTART_STEPS * step {
+        let Some((x0, e0)) = best.clone() else { break };
+        let start = one(&x0, e0, left, sink);
+        left -= start.evaluations;
+        let improved = stage.ranking.is_better(&start.to, &e0);
+        keep(&mut best, &start.point, start.to);
+        out.push(start);
+        if !improved {
+            break;
+        }
     }
     out
 }
+
+/// Fewest solver steps the budget must still pay for to restart.
+const RESTART_STEPS: u64 = 10;
 
 /// What SLSQP's own status means, when the tracker did not end the start
 /// first.

@@ -55,6 +55,11 @@ pub(crate) struct Tracker<'a> {
     failures: usize,
     pub(crate) best: (Vec<f64>, Evaluation),
     since_progress: usize,
+    /// The solver's points not dominated in (objective, largest violation)
+    /// by another: its progress while its iterates are still infeasible,
+    /// which the best point does not show (a filter, as filter SQP methods
+    /// keep).
+    front: Vec<(f64, f64)>,
     pub(crate) steps: usize,
     points: Vec<f64>,
 }
@@ -104,6 +109,7 @@ impl<'a> Tracker<'a> {
             failures: 0,
             best: (start.0.to_vec(), start.1),
             since_progress: 0,
+            front: Vec::new(),
             steps: 0,
             points: Vec::new(),
         }
@@ -232,7 +238,10 @@ impl<'a> Tracker<'a> {
         self.spent += rows.len() as u64;
         self.steps += 1;
 
-        let improved = self.rank(&rows);
+        let mut improved = self.rank(&rows);
+        if let Some((f, c)) = &base {
+            improved |= self.solver_progress(*f, c);
+        }
         self.since_progress = if improved { 0 } else { self.since_progress + 1 };
 
         self.at.clear();
@@ -322,6 +331,24 @@ impl<'a> Tracker<'a> {
             c.push(-h - tol);
         }
         (f.is_finite() && c.iter().all(|v| v.is_finite())).then_some((f, c))
+    }
+
+    /// Whether the solver's point is new on its front: no earlier point
+    /// has both an objective and a largest violation at most this one's
+    /// (each within the tolerance, relative). Records it.
+    fn solver_progress(&mut self, f: f64, c: &[f64]) -> bool {
+        let tolerance = self.settings.tolerance;
+        let violation = c.iter().fold(0.0f64, |m, &v| m.max(v));
+        let slack = |v: f64| tolerance * v.abs().max(f64::MIN_POSITIVE);
+        let dominated = self
+            .front
+            .iter()
+            .any(|&(g, w)| g <= f + slack(f) && w <= violation + slack(violation));
+        if !dominated {
+            self.front.retain(|&(g, w)| !(f <= g && violation <= w));
+            self.front.push((f, violation));
+        }
+        !dominated
     }
 
     /// Keeps the best of `rows` under the ranking; whether it improved on
