@@ -120,6 +120,17 @@ pub fn write_solution(
         },
         "evaluations": run.report.evaluations,
         "iterations": run.report.iterations,
+        "local_stage": run.report.local.as_ref().map(|local| json!({
+            "engine_evaluations": local.engine_evaluations,
+            "evaluations": local.evaluations,
+            "starts": local.starts.iter().map(|s| json!({
+                "from": { "objective": s.from.objective, "violation": s.from.violation },
+                "to": { "objective": s.to.objective, "violation": s.to.violation },
+                "evaluations": s.evaluations,
+                "steps": s.steps,
+                "stop": s.stop.to_string(),
+            })).collect::<Vec<_>>(),
+        })),
         "wall_time_s": run.report.elapsed.as_secs_f64(),
     });
     let text = serde_json::to_string_pretty(&value).map_err(std::io::Error::other)?;
