@@ -192,6 +192,8 @@ fn failures_end_a_start_with_its_best_never_the_run() {
     assert!(report.invalid_evaluations > 0);
     let local = report.local.unwrap();
     assert!(!local.starts.is_empty());
+    // Three starts and at most ten restarts, however little each gains.
+    assert!(local.starts.len() <= 13, "{} starts", local.starts.len());
     for s in &local.starts {
         assert!(s.to.is_valid());
         assert!(s.point[0] <= 0.6 && s.point[1] <= 0.7);

@@ -7,7 +7,7 @@ use crate::parallel::Parallelism;
 use crate::problem::{Evaluation, Problem};
 use crate::ranking::Ranking;
 
-use super::tracker::{Sink, Tracker};
+use super::tracker::{Sink, Tracker, significant};
 use super::{LocalSearch, LocalSolver, LocalStart, LocalStop};
 
 /// What the stage needs from the run.
@@ -90,12 +90,16 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
         out.push(start);
     }
     // Restarts need room for a few steps, and end when one fails to
-    // improve.
-    while left >= RESTART_STEPS * step {
+    // improve significantly (a neighbour a difference step away that is
+    // better by rounding does not count), or after `MAX_RESTARTS`.
+    for _ in 0..MAX_RESTARTS {
+        if left < RESTART_STEPS * step {
+            break;
+        }
         let Some((x0, e0)) = best.clone() else { break };
         let start = one(&x0, e0, left, sink);
         left -= start.evaluations;
-        let improved = stage.ranking.is_better(&start.to, &e0);
+        let improved = significant(stage.ranking, &start.to, &e0, s.tolerance);
         keep(&mut best, &start.point, start.to);
         out.push(start);
         if !improved {
@@ -107,6 +111,9 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
 
 /// Fewest solver steps the budget must still pay for to restart.
 const RESTART_STEPS: u64 = 10;
+
+/// Most restarts after the chosen starts.
+const MAX_RESTARTS: usize = 10;
 
 /// What SLSQP's own status means, when the tracker did not end the start
 /// first.
