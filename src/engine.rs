@@ -195,7 +195,8 @@ pub trait Engine {
 
     /// The best points the engine remembers, with their evaluations: where
     /// a [`LocalSearch`](crate::LocalSearch) may start. A swarm's personal
-    /// bests; by default the population.
+    /// bests; by default the population. The run reads it; an engine of
+    /// one's own overrides it when its population is not its memory.
     fn memory<'s>(&self, state: &'s Self::State) -> PopulationView<'s> {
         self.population(state)
     }

@@ -580,6 +580,25 @@ impl<E: Engine> Run<E> {
     /// history, and may become its best. A second call returns the first
     /// call's report.
     ///
+    /// ```
+    /// use hpsoga::{De, LocalSearch, Problem, Run, RunOptions, Termination};
+    /// use hpsoga::testfns::Sphere;
+    ///
+    /// let sphere = Sphere::new(3)?;
+    /// let options = RunOptions::new(Termination::new().max_evaluations(1_000), 1)
+    ///     .local_search(LocalSearch::new().budget_share(0.5));
+    /// let mut run = Run::new(De::new().population(10), sphere.bounds(), options)?;
+    /// while !run.is_finished() {
+    ///     let results: Vec<_> = run.ask().chunks(3).map(|x| sphere.evaluate(x)).collect();
+    ///     run.tell(&results)?;
+    /// }
+    /// assert_eq!(run.evaluations(), 500);
+    /// let local = run.refine(&sphere)?;
+    /// assert!(local.evaluations > 0 && local.evaluations <= 500);
+    /// assert!(run.best().objective < 1e-8);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
     /// # Errors
     /// [`Error::OutOfOrder`] while the engine is still running,
     /// [`Error::InvalidSetting`] when the options have no local search or

@@ -3,6 +3,15 @@
 use crate::problem::Evaluation;
 
 /// Why one local start ended.
+///
+/// ```
+/// use hpsoga::LocalStop;
+/// assert_eq!(LocalStop::Stalled.to_string(), "stalled");
+/// assert_eq!(
+///     LocalStop::SolverFailed("RoundoffLimited".into()).to_string(),
+///     "the solver stopped: RoundoffLimited"
+/// );
+/// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
@@ -36,7 +45,7 @@ impl std::fmt::Display for LocalStop {
     }
 }
 
-/// One start of the local stage.
+/// One start of the local stage: see [`LocalReport`] for an example.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LocalStart {

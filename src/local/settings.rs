@@ -10,6 +10,14 @@ use crate::error::{Error, Result};
 /// `docs/local-search.md` compares them on the formation problem: SLSQP
 /// reaches the optimal manoeuvre's neighbourhood in tens of thousands of
 /// evaluations, COBYLA does not move far in as many, hence the default.
+///
+/// ```
+/// use hpsoga::{LocalSearch, LocalSolver};
+/// // For an objective whose forward differences mislead (noise, kinks).
+/// let derivative_free = LocalSearch::new().solver_kind(LocalSolver::Cobyla { initial_step: 0.05 });
+/// assert!(derivative_free.validate().is_ok());
+/// assert_eq!(LocalSolver::default(), LocalSolver::Slsqp);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]

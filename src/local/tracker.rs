@@ -390,7 +390,12 @@ pub(crate) fn to_unit(bounds: &Bounds, x: &[f64]) -> Vec<f64> {
 /// Whether `new` beats `old` by more than `tolerance`, relative: a first
 /// valid or feasible point always does; otherwise the decrease of the
 /// ranked quantity (objective, violation or penalised value).
-pub(crate) fn significant(ranking: Ranking, new: &Evaluation, old: &Evaluation, tolerance: f64) -> bool {
+pub(crate) fn significant(
+    ranking: Ranking,
+    new: &Evaluation,
+    old: &Evaluation,
+    tolerance: f64,
+) -> bool {
     if !ranking.is_better(new, old) {
         return false;
     }
