@@ -463,3 +463,33 @@ fn bad_decision_vectors_are_refused_with_their_index() {
     ));
     assert!(problem.evaluate(&x[..3]).is_err());
 }
+
+/// An objective of one's own sees the decision it scores: here the mean
+/// thrust, which is the decision's own average over its thrust entries.
+#[test]
+fn an_objective_sees_the_decision() {
+    struct MeanThrust(DecisionLayout);
+    impl hpsoga::formation::Objective for MeanThrust {
+        fn value(&self, inputs: &hpsoga::formation::ObjectiveInputs<'_>) -> f64 {
+            let l = self.0;
+            let thrusts: Vec<f64> = (0..l.vehicles())
+                .flat_map(|v| (0..l.intervals()).map(move |k| inputs.decision[l.index(v, k, 0)]))
+                .collect();
+            thrusts.iter().sum::<f64>() / thrusts.len() as f64
+        }
+        fn name(&self) -> &str {
+            "mean thrust"
+        }
+    }
+    let base = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let layout = base.layout();
+    let problem = FormationProblem::new(Scenario::duan2013())
+        .unwrap()
+        .with_objective(MeanThrust(layout));
+    let a = PointMassAircraft::default();
+    let x = uniform_decision(layout, [a.level_flight_drag(200.0), 1.0, 0.0], 10.0);
+    let e = problem.evaluate(&x).unwrap();
+    let drag = a.level_flight_drag(200.0);
+    assert!((e.objective - drag).abs() <= 1e-12 * drag, "{}", e.objective);
+    assert_eq!(problem.assess(&x).unwrap().evaluation.objective, e.objective);
+}

@@ -599,7 +599,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     pub fn assess(&self, x: &[f64]) -> Result<Assessment> {
         self.check_decision(x)?;
         let o = self.simulate_with::<true, _>(x, |_, _, _| {});
-        Ok(self.assessment(&o))
+        Ok(self.assessment(x, &o))
     }
 
     /// The trajectory of one decision at every sub-step node: times, states
@@ -627,7 +627,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         Ok(traj)
     }
 
-    fn assessment(&self, o: &Outcome) -> Assessment {
+    fn assessment(&self, x: &[f64], o: &Outcome) -> Assessment {
         let n = self.scenario.vehicles.len() as f64;
         let violations = self.violations(o);
         Assessment {
@@ -640,7 +640,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             max_abs_flight_path_rad: o.max_abs_gamma,
             control_effort: o.effort,
             violations,
-            evaluation: self.evaluation(o),
+            evaluation: self.evaluation(x, o),
             is_solution: o.g1 <= n * self.scenario.solution_tolerance.powi(2)
                 && violations.safety == 0.0
                 && violations.communication == 0.0
@@ -662,7 +662,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
     }
 
-    fn evaluation(&self, o: &Outcome) -> Evaluation {
+    fn evaluation(&self, x: &[f64], o: &Outcome) -> Evaluation {
         let v = self.violations(o);
         let p = &self.penalties;
         let mut violation = p.terminal * v.terminal
@@ -681,7 +681,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let objective = self.objective.value(&ObjectiveInputs {
             terminal_time: o.terminal_time,
             control_effort: o.effort,
-            decision: &[],
+            decision: x,
         });
         Evaluation::new(objective, violation)
     }
@@ -889,7 +889,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
             ));
         }
         let o = self.simulate_with::<false, _>(x, |_, _, _| {});
-        Ok(self.evaluation(&o))
+        Ok(self.evaluation(x, &o))
     }
 
     /// The constraints one by one, as [`ConstraintLayout`] orders them.
@@ -924,6 +924,6 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         _equality: &mut [f64],
     ) -> EvaluationResult {
         let o = self.write_constraints(x, inequality)?;
-        Ok(self.evaluation(&o))
+        Ok(self.evaluation(x, &o))
     }
 }
