@@ -220,6 +220,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         .map_err(|e| Failure::Input(e.to_string()))?;
     std::fs::create_dir_all(&args.out).map_err(io)?;
     let settings = preset.to_json(ranking);
+    println!("{}", preset.describe());
     match args.seeds {
         Some(0) => Err(Failure::Input("--seeds must be at least 1".into())),
         Some(k) => seeds(

@@ -108,6 +108,28 @@ impl Preset {
         }
     }
 
+    /// One line on what the preset is, printed before the results.
+    pub fn describe(&self) -> String {
+        let what = match self.name {
+            "paper" => "Section VI's settings, literally".to_string(),
+            "tuned" => "settings tuned to solve the scenario, no local stage".to_string(),
+            _ => "the settings that solve best: tuned engines, then a local solver".to_string(),
+        };
+        let local = match &self.local {
+            Some(l) => format!(
+                "; {:?} on the last {:.0} % of the budget",
+                l.solver(),
+                100.0 * l.share()
+            ),
+            None => String::new(),
+        };
+        format!(
+            "preset {}: {what} ({} evaluations per algorithm{local}; --preset paper|tuned|memetic)",
+            self.name,
+            self.budget()
+        )
+    }
+
     pub fn by_name(name: &str) -> Option<Self> {
         match name {
             "paper" => Some(Preset::paper()),
