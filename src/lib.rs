@@ -103,7 +103,8 @@ pub use checkpoint::Checkpointing;
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
-    De, Ga, GeneticStep, Hpsoga, Inertia, Pso, SwarmMove, Topology, VelocityAfterGa,
+    BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove, Topology,
+    VelocityAfterGa,
 };
 pub use error::{Error, Result};
 pub use local::{LocalReport, LocalSearch, LocalSolver, LocalStart, LocalStop};

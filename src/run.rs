@@ -466,11 +466,7 @@ impl<E: Engine> Run<E> {
     /// The evaluations the engine may spend: the limit, less the local
     /// stage's share (rounded down) when there is one.
     fn engine_limit(&self) -> Option<u64> {
-        let limit = self.options.termination.evaluation_limit()?;
-        Some(match &self.options.local_search {
-            Some(local) => limit - (limit as f64 * local.share()) as u64,
-            None => limit,
-        })
+        engine_limit(&self.options)
     }
 
     fn limit_reached(&self) -> Option<StopReason> {
@@ -762,13 +758,25 @@ fn context<'a>(
         best_point,
         best,
         iteration: iterations,
-        progress: progress_of(&options.termination, iterations, evaluations),
+        progress: progress_of(options, iterations, evaluations),
     }
 }
 
-/// How far a run has gone, in [0, 1], by the tighter of the iteration and
-/// evaluation limits; `None` when neither is set.
-fn progress_of(termination: &Termination, iterations: usize, evaluations: u64) -> Option<f64> {
+/// The evaluations the engine may spend under `options`: the limit, less
+/// the local stage's share (rounded down) when there is one.
+fn engine_limit(options: &RunOptions) -> Option<u64> {
+    let limit = options.termination.evaluation_limit()?;
+    Some(match &options.local_search {
+        Some(local) => limit - (limit as f64 * local.share()) as u64,
+        None => limit,
+    })
+}
+
+/// How far the engine has gone, in [0, 1], by the tighter of the iteration
+/// limit and its evaluation limit ([`engine_limit`]: a schedule ends where
+/// the engine does, before a local stage); `None` when neither is set.
+fn progress_of(options: &RunOptions, iterations: usize, evaluations: u64) -> Option<f64> {
+    let termination = &options.termination;
     let by_iter = termination.iteration_limit().map(|n| {
         if n == 0 {
             1.0
@@ -776,9 +784,7 @@ fn progress_of(termination: &Termination, iterations: usize, evaluations: u64) -
             iterations as f64 / n as f64
         }
     });
-    let by_eval = termination
-        .evaluation_limit()
-        .map(|n| evaluations as f64 / n as f64);
+    let by_eval = engine_limit(options).map(|n| evaluations as f64 / n.max(1) as f64);
     match (by_iter, by_eval) {
         (Some(a), Some(b)) => Some(a.max(b).min(1.0)),
         (Some(a), None) | (None, Some(a)) => Some(a.min(1.0)),

@@ -604,7 +604,44 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
             .mutation(hpsoga::operators::AccelerationMutation::section_vi())
             .mutation_probability(0.3);
         let ga = run(&Ga::new().elites(0).genetic(step));
-        let hybrid = run(&Hpsoga::new().hybrid_probability(0.0).genetic(step));
+        // The GA breeds from its population, which is the particles'
+        // positions; with P held at 0 the hybrid is that GA.
+        let hybrid = run(&Hpsoga::new()
+            .hybrid_probability(0.0)
+            .genetic(step)
+            .breed_from(hpsoga::BreedFrom::Positions)
+            .schedule(hpsoga::HybridSchedule::Constant));
         assert!(ga.same_outcome(&hybrid));
     }
+}
+
+/// The default hybrid (a ring, Deb's operators on the personal bests, P
+/// rising to 1 by half the run) reaches the global minimum 0 of a
+/// multimodal function that the paper's hybrid does not.
+#[test]
+fn the_default_hybrid_reaches_rastrigins_global_minimum() {
+    let p = Rastrigin::new(10).unwrap();
+    let t = Termination::new().max_evaluations(60_000);
+    let default = Hpsoga::new().minimize(&p, &t, 1).unwrap();
+    let paper_like = Hpsoga::new()
+        .swarm(hpsoga::SwarmMove::new())
+        .genetic(GeneticStep::new())
+        .breed_from(hpsoga::BreedFrom::Positions)
+        .schedule(hpsoga::HybridSchedule::Constant)
+        .minimize(&p, &t, 1)
+        .unwrap();
+    assert!(default.best.objective < 1e-9, "{default}");
+    assert!(paper_like.best.objective > 0.5, "{paper_like}");
+}
+
+#[test]
+fn a_rising_hybrid_probability_needs_a_run_length() {
+    let p = Rastrigin::new(2).unwrap();
+    let no_length = Termination::new().stall_iterations(10);
+    match Hpsoga::new().minimize(&p, &no_length, 1) {
+        Err(Error::InvalidSetting { name, .. }) => assert_eq!(name, "schedule"),
+        other => panic!("expected a refusal, got {:?}", other.map(|r| r.best)),
+    }
+    let constant = Hpsoga::new().schedule(hpsoga::HybridSchedule::Constant);
+    assert!(constant.minimize(&p, &no_length, 1).is_ok());
 }

@@ -490,6 +490,13 @@ fn an_objective_sees_the_decision() {
     let x = uniform_decision(layout, [a.level_flight_drag(200.0), 1.0, 0.0], 10.0);
     let e = problem.evaluate(&x).unwrap();
     let drag = a.level_flight_drag(200.0);
-    assert!((e.objective - drag).abs() <= 1e-12 * drag, "{}", e.objective);
-    assert_eq!(problem.assess(&x).unwrap().evaluation.objective, e.objective);
+    assert!(
+        (e.objective - drag).abs() <= 1e-12 * drag,
+        "{}",
+        e.objective
+    );
+    assert_eq!(
+        problem.assess(&x).unwrap().evaluation.objective,
+        e.objective
+    );
 }

@@ -5,7 +5,8 @@
 use hpsoga::formation::Penalties;
 use hpsoga::operators::{AccelerationMutation, Selection};
 use hpsoga::{
-    De, Ga, GeneticStep, Hpsoga, Inertia, LocalSearch, LocalSolver, Pso, Ranking, SwarmMove,
+    BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, LocalSearch, LocalSolver, Pso,
+    Ranking, SwarmMove,
 };
 use serde_json::{Value, json};
 
@@ -172,12 +173,17 @@ impl Preset {
             .mutation(self.mutation)
     }
 
+    /// The paper's hybrid (breeding from the positions, a constant P) with
+    /// the preset's settings: the presets keep the hybrid that their
+    /// statistics were measured with, not the library's default.
     pub fn hpsoga(&self) -> Hpsoga {
         Hpsoga::new()
             .population(self.population)
             .hybrid_probability(self.hybrid_probability)
             .swarm(self.swarm())
             .genetic(self.genetic())
+            .breed_from(BreedFrom::Positions)
+            .schedule(HybridSchedule::Constant)
     }
 
     /// The paper's comparison: a basic PSO with the hybrid's swarm settings.

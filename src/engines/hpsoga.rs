@@ -8,7 +8,7 @@ use crate::problem::Evaluation;
 
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
-use super::swarm::{Swarm, SwarmMove};
+use super::swarm::{Swarm, SwarmMove, Topology};
 
 /// What velocity a particle carries after the genetic step has replaced
 /// its position. The paper does not say; see `docs/paper-notes.md`.
@@ -60,6 +60,73 @@ impl VelocityAfterGa {
     }
 }
 
+/// What the genetic side of [`Hpsoga`] breeds from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum BreedFrom {
+    /// The genetic side's current positions (the paper's step 5).
+    Positions,
+    /// The genetic side's personal bests: the children of the best points
+    /// the particles have found, not of where the swarm's move left them.
+    /// The default.
+    #[default]
+    PersonalBests,
+}
+
+/// How the hybrid probability P of [`Hpsoga`] changes over a run.
+///
+/// ```
+/// use hpsoga::{Hpsoga, HybridSchedule};
+/// let h = Hpsoga::new().schedule(HybridSchedule::RisingToSwarm { until: 0.5 });
+/// assert!(h.validate().is_ok());
+/// assert!(Hpsoga::new().schedule(HybridSchedule::RisingToSwarm { until: 0.0 }).validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum HybridSchedule {
+    /// P as set, all run long (the paper's).
+    Constant,
+    /// P rising linearly from its setting to 1 by the fraction `until` of
+    /// the run (measured like the inertia schedule, by the tighter of the
+    /// iteration and evaluation limits), then the swarm alone: the genetic
+    /// side explores early, the swarm converges late. The default, with
+    /// `until = 0.5`.
+    RisingToSwarm {
+        /// Fraction of the run, in (0, 1], by which P reaches 1.
+        until: f64,
+    },
+}
+
+impl Default for HybridSchedule {
+    fn default() -> Self {
+        HybridSchedule::RisingToSwarm { until: 0.5 }
+    }
+}
+
+impl HybridSchedule {
+    /// P at `progress` in [0, 1] of the run, for a set P of `p`.
+    ///
+    /// ```
+    /// use hpsoga::HybridSchedule;
+    /// let s = HybridSchedule::RisingToSwarm { until: 0.5 };
+    /// assert_eq!(s.probability(0.5, 0.0), 0.5);
+    /// assert_eq!(s.probability(0.5, 0.25), 0.75);
+    /// assert_eq!(s.probability(0.5, 0.9), 1.0);
+    /// assert_eq!(HybridSchedule::Constant.probability(0.5, 0.9), 0.5);
+    /// ```
+    pub fn probability(&self, p: f64, progress: f64) -> f64 {
+        match *self {
+            HybridSchedule::Constant => p,
+            HybridSchedule::RisingToSwarm { until } => {
+                let t = (progress / until).clamp(0.0, 1.0);
+                p + (1.0 - p) * t
+            }
+        }
+    }
+}
+
 /// The paper's hybrid of particle swarm and genetic algorithm (HPSOGA),
 /// Section V, steps 1-7 and Fig. 2.
 ///
@@ -77,9 +144,16 @@ impl VelocityAfterGa {
 /// [`SwarmMove`] and a [`GeneticStep`], the same values [`Pso`](super::Pso)
 /// and [`Ga`](super::Ga) take.
 ///
-/// Defaults: 40 particles, P = 0.5, [`SwarmMove::default`],
-/// [`GeneticStep::default`], [`VelocityAfterGa::Displacement`].
-/// [`Hpsoga::paper`] gives the settings of the paper's Section VI.
+/// Defaults: 40 particles; P = 0.5 rising to 1 by half the run
+/// ([`HybridSchedule::RisingToSwarm`]); the swarm move of
+/// [`SwarmMove::default`] on a ring of one neighbour per side
+/// ([`Topology::Ring`](crate::Topology::Ring)); Deb's genetic operators
+/// ([`GeneticStep::deb`]) breeding from the personal bests
+/// ([`BreedFrom::PersonalBests`]); [`VelocityAfterGa::Displacement`]. At
+/// 30 dimensions and 200,000 evaluations they solve Rastrigin's, Ackley's
+/// and Griewank's functions where the paper's hybrid ends at 42, 6.0 and
+/// 0.025 (`docs/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
+/// the paper's Section VI: its operators, its swarm, its constant P.
 ///
 /// ```
 /// use hpsoga::{Hpsoga, Optimizer, Termination, testfns::Sphere};
@@ -104,6 +178,10 @@ pub struct Hpsoga {
     pub genetic: GeneticStep,
     /// The velocity of a particle after the genetic step.
     pub velocity_after_ga: VelocityAfterGa,
+    /// What the genetic side breeds from.
+    pub breed_from: BreedFrom,
+    /// How P changes over the run.
+    pub schedule: HybridSchedule,
 }
 
 impl Default for Hpsoga {
@@ -111,9 +189,11 @@ impl Default for Hpsoga {
         Hpsoga {
             population: 40,
             hybrid_probability: 0.5,
-            swarm: SwarmMove::default(),
-            genetic: GeneticStep::default(),
+            swarm: SwarmMove::default().topology(Topology::Ring { neighbours: 1 }),
+            genetic: GeneticStep::deb(),
             velocity_after_ga: VelocityAfterGa::default(),
+            breed_from: BreedFrom::default(),
+            schedule: HybridSchedule::default(),
         }
     }
 }
@@ -128,14 +208,18 @@ impl Hpsoga {
     /// move of [`SwarmMove::paper`] (c1 = c2 = 2.01, inertia 0.8 falling to
     /// 0.4) and the genetic step of [`GeneticStep::paper`] (roulette with
     /// the reciprocal fitness, Pr = 0.9, Pm = 0.05, rho = 1, beta = 0.2).
-    /// Run it with [`Ranking::Penalty`](crate::Ranking::Penalty) for the
-    /// paper's eq. (22).
+    /// The genetic side breeds from the current positions and P stays
+    /// constant, as in the paper. Run it with
+    /// [`Ranking::Penalty`](crate::Ranking::Penalty) for the paper's
+    /// eq. (22).
     pub fn paper() -> Self {
         Hpsoga::new()
             .population(400)
             .hybrid_probability(0.5)
             .swarm(SwarmMove::paper())
             .genetic(GeneticStep::paper())
+            .breed_from(BreedFrom::Positions)
+            .schedule(HybridSchedule::Constant)
     }
 
     /// Number of particles (at least 2).
@@ -169,6 +253,18 @@ impl Hpsoga {
         self
     }
 
+    /// What the genetic side breeds from.
+    pub fn breed_from(mut self, from: BreedFrom) -> Self {
+        self.breed_from = from;
+        self
+    }
+
+    /// How P changes over the run.
+    pub fn schedule(mut self, schedule: HybridSchedule) -> Self {
+        self.schedule = schedule;
+        self
+    }
+
     /// Checks every setting.
     ///
     /// # Errors
@@ -177,6 +273,15 @@ impl Hpsoga {
     pub fn validate(&self) -> Result<()> {
         check_population(self.population, 2)?;
         check_probability("hybrid_probability", self.hybrid_probability)?;
+        if let HybridSchedule::RisingToSwarm { until } = self.schedule
+            && !(until > 0.0 && until <= 1.0)
+        {
+            return Err(crate::Error::setting(
+                "schedule",
+                format!("RisingToSwarm {{ until: {until} }}"),
+                "a fraction of the run in (0, 1]",
+            ));
+        }
         self.swarm.validate()?;
         self.genetic.validate()
     }
@@ -202,6 +307,15 @@ impl Engine for Hpsoga {
 
     fn validate(&self, termination: &Termination) -> Result<()> {
         Hpsoga::validate(self)?;
+        let has_length =
+            termination.iteration_limit().is_some() || termination.evaluation_limit().is_some();
+        if self.schedule != HybridSchedule::Constant && !has_length {
+            return Err(crate::Error::setting(
+                "schedule",
+                format!("{:?}", self.schedule),
+                "a termination with max_iterations or max_evaluations to schedule over",
+            ));
+        }
         self.swarm.check_schedule(termination)
     }
 
@@ -215,7 +329,8 @@ impl Engine for Hpsoga {
         let (m, dim) = (initial.len(), ctx.bounds.dimension());
         // With P = 0 no particle ever takes a swarm move: no velocity is
         // drawn, and the run is exactly the genetic algorithm's (tested).
-        let draw_velocities = self.hybrid_probability > 0.0;
+        let draw_velocities =
+            self.hybrid_probability > 0.0 || self.schedule != HybridSchedule::Constant;
         HpsogaState {
             swarm: Swarm::start(&self.swarm, ctx, initial, draw_velocities),
             genetic: GeneticState::new(m, dim),
@@ -233,8 +348,11 @@ impl Engine for Hpsoga {
         s.genetic_side.clear();
         // With P = 0 or 1 the split is certain and draws nothing, so that
         // the hybrid is then exactly its one half (tested).
+        let p = self
+            .schedule
+            .probability(self.hybrid_probability, ctx.progress.unwrap_or(0.0));
         for i in 0..m {
-            let swarm = match self.hybrid_probability {
+            let swarm = match p {
                 p if p >= 1.0 => true,
                 p if p <= 0.0 => false,
                 p => ctx.rng.random::<f64>() < p,
@@ -250,9 +368,13 @@ impl Engine for Hpsoga {
         // Step 5 reads the genetic side's current positions, which step 4
         // does not touch, so the order of the two is free; the genetic side
         // breeds first into a separate buffer.
+        let (positions, evaluations) = match self.breed_from {
+            BreedFrom::Positions => (&sw.x, &sw.evals),
+            BreedFrom::PersonalBests => (&sw.pbest, &sw.pbest_eval),
+        };
         let parents = Parents {
-            positions: &sw.x,
-            evaluations: &sw.evals,
+            positions,
+            evaluations,
             pool: &s.genetic_side,
             best: gbest,
         };

@@ -17,7 +17,7 @@ mod swarm;
 pub use de::{De, DeState};
 pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;
-pub use hpsoga::{Hpsoga, HpsogaState, VelocityAfterGa};
+pub use hpsoga::{BreedFrom, Hpsoga, HpsogaState, HybridSchedule, VelocityAfterGa};
 pub use pso::{Pso, PsoState};
 pub use swarm::{Inertia, SwarmMove, Topology};
 
