@@ -573,8 +573,9 @@ impl<E: Engine> Run<E> {
     /// [`ask`](Self::ask)/[`tell`](Self::tell) loop of your own), and
     /// returns what it did. It spends what is left of the evaluation
     /// budget; every point it evaluates counts in the run's evaluations and
-    /// history, and may become its best. A second call returns the first
-    /// call's report.
+    /// history, and may become its best; [`stop_reason`](Self::stop_reason)
+    /// stays why the engine stopped, and each start's reason is in the
+    /// report. A second call returns the first call's report.
     ///
     /// ```
     /// use hpsoga::{De, LocalSearch, Problem, Run, RunOptions, Termination};

@@ -148,10 +148,7 @@ fn slsqp(tracker: &mut Tracker<'_>, x0: &[f64]) -> LocalStop {
     let u0 = tracker.to_unit(x0);
     let n = u0.len();
     let columns = tracker.columns();
-    // The budget ends a start in the tracker; the solver's own limit only
-    // has to be beyond it (each of its evaluations costs one step).
-    let max_steps =
-        usize::try_from(tracker_budget_steps(tracker).saturating_mul(4)).unwrap_or(usize::MAX / 2);
+    let max_steps = solver_limit(tracker);
     let cell = RefCell::new(tracker);
     let objective =
         |u: &[f64], g: Option<&mut [f64]>, _: &mut ()| -> f64 { cell.borrow_mut().objective(u, g) };
@@ -186,8 +183,7 @@ fn cobyla(tracker: &mut Tracker<'_>, x0: &[f64], initial_step: f64) -> LocalStop
     let u0 = tracker.to_unit(x0);
     let n = u0.len();
     let columns = tracker.columns();
-    let max_steps =
-        usize::try_from(tracker_budget_steps(tracker).saturating_mul(4)).unwrap_or(usize::MAX / 2);
+    let max_steps = solver_limit(tracker);
     let cell = RefCell::new(tracker);
     let objective = |u: &[f64], _: &mut ()| -> f64 { cell.borrow_mut().objective(u, None) };
     // COBYLA's constraints hold when they are >= 0.
@@ -216,7 +212,12 @@ fn cobyla(tracker: &mut Tracker<'_>, x0: &[f64], initial_step: f64) -> LocalStop
     cobyla_reason(outcome.map(|(s, _, _)| s).map_err(|(s, _, _)| s))
 }
 
-/// How many steps the tracker's budget pays for.
-fn tracker_budget_steps(tracker: &Tracker<'_>) -> u64 {
-    tracker.budget_left() / tracker.step_cost()
+/// The solver's own evaluation limit. The budget ends a start in the
+/// tracker; this limit only has to lie beyond it: four times the steps the
+/// budget pays for, since points the solver revisits, failed points and a
+/// finished start's calls cost nothing. The solvers keep it in an `i32`,
+/// where a larger value would wrap.
+fn solver_limit(tracker: &Tracker<'_>) -> usize {
+    let steps = (tracker.budget_left() / tracker.step_cost()).saturating_mul(4);
+    usize::try_from(steps.min(i32::MAX as u64 - 2)).unwrap_or(0)
 }
