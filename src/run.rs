@@ -406,20 +406,16 @@ impl<E: Engine> Run<E> {
             Phase::Running(state) => self.engine.candidates(state),
         };
         for (i, (result, slot)) in results.iter().zip(self.evals.iter_mut()).enumerate() {
-            let e = match result {
-                Ok(e) if e.is_valid() => *e,
-                _ => {
-                    self.invalid += 1;
-                    Evaluation::WORST
-                }
-            };
+            let e = admit(result, &mut self.invalid);
             *slot = e;
-            if self.best_point.is_empty() || self.options.ranking.is_better(&e, &self.best) {
+            let x = &candidates[i * dim..(i + 1) * dim];
+            if offer(
+                self.options.ranking,
+                (&mut self.best, &mut self.best_point),
+                e,
+                x,
+            ) {
                 self.improved = true;
-                self.best = e;
-                self.best_point.clear();
-                self.best_point
-                    .extend_from_slice(&candidates[i * dim..(i + 1) * dim]);
             }
         }
 
@@ -653,18 +649,13 @@ impl<E: Engine> Run<E> {
     /// Counts, ranks and records one evaluation of the local stage.
     fn record_local(&mut self, x: &[f64], result: &EvaluationResult) {
         self.evaluations += 1;
-        let e = match result {
-            Ok(e) if e.is_valid() => *e,
-            _ => {
-                self.invalid += 1;
-                Evaluation::WORST
-            }
-        };
-        if self.best_point.is_empty() || self.options.ranking.is_better(&e, &self.best) {
-            self.best = e;
-            self.best_point.clear();
-            self.best_point.extend_from_slice(x);
-        }
+        let e = admit(result, &mut self.invalid);
+        offer(
+            self.options.ranking,
+            (&mut self.best, &mut self.best_point),
+            e,
+            x,
+        );
     }
 
     /// One step of the local stage in the history.
@@ -741,6 +732,35 @@ impl<E: Engine> Run<E> {
     pub fn into_report(self) -> Report {
         self.report()
     }
+}
+
+/// The evaluation a result counts as: itself when it is valid, else the
+/// worst, counted in `invalid`.
+fn admit(result: &EvaluationResult, invalid: &mut u64) -> Evaluation {
+    match result {
+        Ok(e) if e.is_valid() => *e,
+        _ => {
+            *invalid += 1;
+            Evaluation::WORST
+        }
+    }
+}
+
+/// Makes `(e, x)` the best if there is none yet or it is better under the
+/// ranking; whether it did.
+fn offer(
+    ranking: Ranking,
+    (best, best_point): (&mut Evaluation, &mut Vec<f64>),
+    e: Evaluation,
+    x: &[f64],
+) -> bool {
+    let better = best_point.is_empty() || ranking.is_better(&e, best);
+    if better {
+        *best = e;
+        best_point.clear();
+        best_point.extend_from_slice(x);
+    }
+    better
 }
 
 /// What an engine sees, from the run's parts (borrowed field by field, so
