@@ -155,6 +155,13 @@ proptest! {
         let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
         let traj = problem.simulate(&x).unwrap();
         prop_assume!(traj.aborted_at.is_none());
+        // Far from the singularity at cos gamma = 0, where the adaptive
+        // step collapses while the fixed one steps over it: some of these
+        // random decisions loop the aircraft within the 200 s.
+        let regular = (0..traj.len()).all(|k| {
+            (0..traj.vehicles()).all(|i| traj.state(k, i)[1].abs() < 1.2 && traj.state(k, i)[0] > 50.0)
+        });
+        prop_assume!(regular);
         let layout = problem.layout();
         let dt = x[150];
         let dp = Dopri5::with_tolerances(vec![1e-10], vec![1e-8, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6]).unwrap();
