@@ -73,6 +73,11 @@ struct Args {
     /// Replace the preset's local stage: none, slsqp or cobyla.
     #[arg(long, value_parser = ["none", "slsqp", "cobyla"])]
     local: Option<String>,
+    /// Which hybrid HPSOGA is: the paper's with the preset's settings, or
+    /// the library's default (`Hpsoga::new()`, a ring, Deb's operators on
+    /// the personal bests, P rising to 1) with the preset's population.
+    #[arg(long, default_value = "paper", value_parser = ["paper", "library"])]
+    hybrid: String,
     /// A scenario from a TOML file (docs/scenario-format.md) instead of the
     /// reference one.
     #[arg(long)]
@@ -203,6 +208,7 @@ fn run(args: &Args) -> Result<(), Failure> {
     if let Some(m) = args.population {
         preset.population = m;
     }
+    preset.library_hybrid = args.hybrid == "library";
     if let Some(solver) = &args.local {
         preset = preset
             .with_local(solver)

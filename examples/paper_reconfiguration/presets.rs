@@ -31,6 +31,9 @@ pub struct Preset {
     pub local: Option<LocalSearch>,
     /// How evaluations compare unless `--ranking` says otherwise.
     pub ranking: Ranking,
+    /// Run the library's default hybrid (`Hpsoga::new()` with the preset's
+    /// population) instead of the paper's with the preset's settings.
+    pub library_hybrid: bool,
 }
 
 impl Preset {
@@ -58,6 +61,7 @@ impl Preset {
             terminal_tolerance: 100.0,
             local: None,
             ranking: Ranking::Penalty,
+            library_hybrid: false,
         }
     }
 
@@ -90,6 +94,7 @@ impl Preset {
             terminal_tolerance: 50.0,
             local: None,
             ranking: Ranking::Penalty,
+            library_hybrid: false,
         }
     }
 
@@ -177,6 +182,9 @@ impl Preset {
     /// the preset's settings: the presets keep the hybrid that their
     /// statistics were measured with, not the library's default.
     pub fn hpsoga(&self) -> Hpsoga {
+        if self.library_hybrid {
+            return Hpsoga::new().population(self.population);
+        }
         Hpsoga::new()
             .population(self.population)
             .hybrid_probability(self.hybrid_probability)
@@ -230,6 +238,7 @@ impl Preset {
             "ga_genetic_step": format!("{:?}", self.ga().genetic),
             "terminal_tolerance_m": self.terminal_tolerance,
             "local_search": self.local.as_ref().map(|l| format!("{l:?}")),
+            "hpsoga": format!("{:?}", self.hpsoga()),
             "penalties": {
                 "terminal_per_m2": p.terminal,
                 "safety_per_m": p.safety,
