@@ -27,7 +27,7 @@ pub enum VelocityAfterGa {
     /// clamped to the speed limit), as if eq. (24) had made it. The default:
     /// the velocity stays the last displacement, as it is after a swarm
     /// move, and it beat the other two on sphere and Rosenbrock in 10
-    /// dimensions (`docs/paper-notes.md`).
+    /// dimensions with the paper's hybrid (`docs/paper-notes.md`).
     #[default]
     Displacement,
 }
