@@ -216,7 +216,7 @@ impl<'a> Tracker<'a> {
                 let uj = u[j].clamp(0.0, 1.0);
                 let target = if uj + h <= 1.0 { uj + h } else { uj - h };
                 let (lo, hi) = (b.lower()[j], b.upper()[j]);
-                let xj = (lo + target * (hi - lo)).clamp(lo, hi);
+                let xj = from_unit_coordinate(target, lo, hi);
                 du[j] = (xj - x[j]) / (hi - lo);
                 self.points.extend_from_slice(&x);
                 let row = self.points.len() - n;
@@ -375,8 +375,15 @@ pub(crate) fn from_unit(bounds: &Bounds, u: &[f64], x: &mut Vec<f64>) {
     x.extend(
         u.iter()
             .zip(bounds.lower().iter().zip(bounds.upper()))
-            .map(|(&u, (&lo, &hi))| (lo + u.clamp(0.0, 1.0) * (hi - lo)).clamp(lo, hi)),
+            .map(|(&u, (&lo, &hi))| from_unit_coordinate(u, lo, hi)),
     );
+}
+
+/// One coordinate of [`from_unit`]: the point and its difference
+/// neighbours go through the same rounding, so that the step actually
+/// taken is measured exactly.
+fn from_unit_coordinate(u: f64, lo: f64, hi: f64) -> f64 {
+    (lo + u.clamp(0.0, 1.0) * (hi - lo)).clamp(lo, hi)
 }
 
 /// `x` in the unit box of `bounds`.
