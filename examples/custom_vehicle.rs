@@ -11,6 +11,7 @@
 //! the engine.
 
 use hpsoga::formation::{FormationProblem, Scenario, Vehicle};
+use hpsoga::lanes::Real;
 use hpsoga::{Hpsoga, Optimizer, Termination};
 use nalgebra::{SVector, Vector3};
 
@@ -22,21 +23,34 @@ struct Quadrotor {
 }
 
 impl Vehicle<6, 3> for Quadrotor {
+    // Nothing to compute once per interval: the control is used as it is.
+    type Control<T: Real> = SVector<T, 3>;
+
     fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
         ([-self.max_accel; 3], [self.max_accel; 3])
     }
 
-    fn derivative(&self, s: &SVector<f64, 6>, u: &SVector<f64, 3>) -> SVector<f64, 6> {
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+        *u
+    }
+
+    // Written once over `T: Real`, the dynamics run on one decision (`f64`)
+    // or on eight in SIMD lanes (`Lanes<8>`) when the engines evaluate a
+    // population.
+    #[inline]
+    fn derivative<T: Real>(&self, s: &SVector<T, 6>, u: &SVector<T, 3>) -> SVector<T, 6> {
         SVector::from([s[3], s[4], s[5], u[0], u[1], u[2]])
     }
 
     /// Relative excess over the speed limit.
-    fn envelope_violation(&self, s: &SVector<f64, 6>) -> f64 {
+    #[inline]
+    fn envelope_violation<T: Real>(&self, s: &SVector<T, 6>) -> T {
         let speed = (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]).sqrt();
-        (speed - self.max_speed).max(0.0) / self.max_speed
+        (speed - self.max_speed).max(T::splat(0.0)) / self.max_speed
     }
 
-    fn position(&self, s: &SVector<f64, 6>) -> Vector3<f64> {
+    #[inline]
+    fn position<T: Real>(&self, s: &SVector<T, 6>) -> Vector3<T> {
         Vector3::new(s[0], s[1], s[2])
     }
 

@@ -87,6 +87,7 @@ pub mod engines;
 mod error;
 pub mod formation;
 pub mod integrate;
+pub mod lanes;
 mod local;
 pub mod operators;
 mod optimizer;

@@ -85,6 +85,16 @@ impl Evaluator {
     }
 }
 
+/// Rows per slice of a batch spread over `threads`: a few slices per
+/// thread balance uneven evaluation times without paying rayon's overhead
+/// once per point, and a multiple of eight rows keeps a problem that
+/// evaluates eight points at a time in SIMD lanes (the formation problem)
+/// from padding every slice.
+#[cfg(feature = "parallel")]
+fn slice_rows(rows: usize, threads: usize) -> usize {
+    rows.div_ceil(4 * threads).max(1).next_multiple_of(8)
+}
+
 /// Evaluates rows through the problem's batch evaluation, split into
 /// slices over rayon's pool when `parallel` is set and the feature is on.
 /// The split changes nothing but speed: each row gets what `evaluate`
@@ -99,12 +109,7 @@ fn evaluate_rows(
     if parallel && results.len() > 1 && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
         let dim = problem.dimension();
-        // A few slices per thread balance uneven evaluation times without
-        // paying rayon's overhead once per point.
-        let per_slice = results
-            .len()
-            .div_ceil(4 * rayon::current_num_threads())
-            .max(1);
+        let per_slice = slice_rows(results.len(), rayon::current_num_threads());
         points
             .par_chunks(per_slice * dim)
             .zip(results.par_chunks_mut(per_slice))
@@ -127,17 +132,30 @@ pub(crate) fn evaluate_rows_with_constraints(
     parallel: bool,
 ) -> Vec<(EvaluationResult, Vec<f64>)> {
     let dim = problem.dimension().max(1);
-    let one = |x: &[f64]| {
-        let mut c = vec![0.0; counts.total()];
-        let (g, h) = c.split_at_mut(counts.inequality);
-        let result = problem.evaluate_with_constraints(x, g, h);
-        (result, c)
-    };
+    let width = counts.total();
+    let rows = points.len() / dim;
+    let mut results = vec![Ok(crate::Evaluation::WORST); rows];
+    let mut constraints = vec![0.0; rows * width];
     #[cfg(feature = "parallel")]
-    if parallel && points.len() > dim && rayon::current_num_threads() > 1 {
+    if parallel && rows > 1 && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        return points.par_chunks(dim).map(one).collect();
+        let per_slice = slice_rows(rows, rayon::current_num_threads());
+        points
+            .par_chunks(per_slice * dim)
+            .zip(constraints.par_chunks_mut((per_slice * width).max(1)))
+            .zip(results.par_chunks_mut(per_slice))
+            .for_each(|((p, c), r)| problem.evaluate_batch_with_constraints(p, c, r));
+    } else {
+        problem.evaluate_batch_with_constraints(points, &mut constraints, &mut results);
     }
-    let _ = parallel;
-    points.chunks(dim).map(one).collect()
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = parallel;
+        problem.evaluate_batch_with_constraints(points, &mut constraints, &mut results);
+    }
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| (r, constraints[i * width..(i + 1) * width].to_vec()))
+        .collect()
 }

@@ -316,6 +316,39 @@ pub trait Problem: Sync {
         self.evaluate(x)
     }
 
+    /// Evaluates `out.len()` points stored row after row in `points`, as
+    /// [`evaluate_with_constraints`](Problem::evaluate_with_constraints)
+    /// would, writing each point's constraints row after row in
+    /// `constraints` ([`constraint_counts`](Problem::constraint_counts)'s
+    /// total a row: the inequalities, then the equalities). What a local
+    /// solver asks for when it takes finite differences.
+    ///
+    /// The default loops over `evaluate_with_constraints`. As with
+    /// [`evaluate_batch`](Problem::evaluate_batch), an override must give
+    /// each point what the one-point method gives it.
+    fn evaluate_batch_with_constraints(
+        &self,
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        let dim = self.dimension();
+        let counts = self.constraint_counts();
+        let width = counts.total();
+        for (i, (x, slot)) in points
+            .chunks_exact(dim.max(1))
+            .zip(out.iter_mut())
+            .enumerate()
+        {
+            let Some(row) = constraints.get_mut(i * width..(i + 1) * width) else {
+                *slot = Err(EvaluationFailure::new("constraint buffer too short"));
+                continue;
+            };
+            let (g, h) = row.split_at_mut(counts.inequality);
+            *slot = self.evaluate_with_constraints(x, g, h);
+        }
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -362,6 +395,14 @@ impl<P: Problem + ?Sized> Problem for &P {
         equality: &mut [f64],
     ) -> EvaluationResult {
         (**self).evaluate_with_constraints(x, inequality, equality)
+    }
+    fn evaluate_batch_with_constraints(
+        &self,
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        (**self).evaluate_batch_with_constraints(points, constraints, out)
     }
 }
 

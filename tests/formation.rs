@@ -41,7 +41,7 @@ fn uniform_decision(layout: DecisionLayout, u: [f64; 3], dt: f64) -> Vec<f64> {
 fn straight_and_level_flight_keeps_its_state_and_moves_by_v_t() {
     let a = PointMassAircraft::default();
     let v = 200.0;
-    let u = Control::new(a.level_flight_drag(v), 1.0, 0.0);
+    let u = a.prepare(&Control::new(a.level_flight_drag(v), 1.0, 0.0));
     let x0 = level_state(v, -12e3, 10e3, 2e3);
     let rhs = |_t: f64, s: &State| a.derivative(s, &u);
     let t = 300.0;
@@ -70,7 +70,7 @@ fn a_coordinated_level_turn_flies_a_circle_of_radius_v2_over_g_tan_phi() {
     let a = PointMassAircraft::default();
     let (v, phi): (f64, f64) = (200.0, 0.5);
     let n = 1.0 / phi.cos();
-    let u = Control::new(a.drag(v, n), n, phi);
+    let u = a.prepare(&Control::new(a.drag(v, n), n, phi));
     let radius = v * v / (G * phi.tan());
     let x0 = level_state(v, 0.0, 0.0, 3000.0);
     // Heading +x and banking right (chi grows towards +y): the centre is
@@ -170,7 +170,7 @@ proptest! {
             let mut s = problem.scenario().initial_states()[i];
             for k in 0..layout.intervals() {
                 let j = layout.index(i, k, 0);
-                let u = Control::new(x[j], x[j + 1], x[j + 2]);
+                let u = aircraft.prepare(&Control::new(x[j], x[j + 1], x[j + 2]));
                 let rhs = |_t: f64, s: &State| aircraft.derivative(s, &u);
                 s = dp.integrate(&rhs, 0.0, &s, dt).unwrap().state;
             }

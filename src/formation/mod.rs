@@ -31,6 +31,7 @@ mod cptd;
 mod objective;
 mod problem;
 mod scenario;
+mod simulate;
 mod vehicle;
 
 pub use cptd::{ControlSchedule, DecisionLayout};
@@ -40,4 +41,4 @@ pub use problem::{
     PathMeasure, Penalties, Trajectory, Violations,
 };
 pub use scenario::{Alignment, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder};
-pub use vehicle::{AircraftParams, PointMassAircraft, Vehicle};
+pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};

@@ -2,20 +2,19 @@
 //! decision vector, and weigh its terminal error and its path constraints
 //! into the penalised objective of eq. (22).
 
-use nalgebra::{SVector, Vector3};
+use nalgebra::SVector;
 
 use crate::error::{Error, Result, check_non_negative, check_positive};
-use crate::integrate::Rk4;
+use crate::lanes::Simd;
 use crate::problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
 };
 
 use super::cptd::DecisionLayout;
 use super::objective::{MinimumTime, Objective, ObjectiveInputs};
-use super::scenario::{MAX_VEHICLES, Scenario};
+use super::scenario::Scenario;
+use super::simulate::Quiet;
 use super::vehicle::{PointMassAircraft, Vehicle};
-
-const MAX_PAIRS: usize = MAX_VEHICLES * (MAX_VEHICLES - 1) / 2;
 
 /// The violation of a decision whose simulation stopped early (the model
 /// went singular or non-finite): large and finite, and larger the earlier
@@ -293,20 +292,20 @@ impl ConstraintLayout {
 
 /// What one simulation measures.
 #[derive(Debug, Clone, Copy, Default)]
-struct Outcome {
-    terminal_time: f64,
-    effort: f64,
-    g1: f64,
-    safety: f64,
-    communication: f64,
-    envelope: f64,
-    alignment: f64,
-    min_d2: f64,
-    max_d2: f64,
-    min_speed: f64,
-    max_speed: f64,
-    max_abs_gamma: f64,
-    aborted_at: Option<f64>,
+pub(super) struct Outcome {
+    pub(super) terminal_time: f64,
+    pub(super) effort: f64,
+    pub(super) g1: f64,
+    pub(super) safety: f64,
+    pub(super) communication: f64,
+    pub(super) envelope: f64,
+    pub(super) alignment: f64,
+    pub(super) min_d2: f64,
+    pub(super) max_d2: f64,
+    pub(super) min_speed: f64,
+    pub(super) max_speed: f64,
+    pub(super) max_abs_gamma: f64,
+    pub(super) aborted_at: Option<f64>,
 }
 
 /// The formation-reconfiguration problem of the paper, for any
@@ -347,14 +346,15 @@ struct Outcome {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 pub struct FormationProblem<V, const S: usize, const C: usize> {
-    scenario: Scenario<V, S, C>,
-    layout: DecisionLayout,
-    bounds: Bounds,
-    objective: Box<dyn Objective>,
-    penalties: Penalties,
-    path_measure: PathMeasure,
-    terminal_tolerance: f64,
-    control_scale: [f64; C],
+    pub(super) scenario: Scenario<V, S, C>,
+    pub(super) layout: DecisionLayout,
+    pub(super) bounds: Bounds,
+    pub(super) objective: Box<dyn Objective>,
+    pub(super) penalties: Penalties,
+    pub(super) path_measure: PathMeasure,
+    pub(super) terminal_tolerance: f64,
+    pub(super) control_scale: [f64; C],
+    pub(super) simd: Simd,
 }
 
 /// The reference problem's type: point-mass aircraft.
@@ -409,6 +409,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             path_measure: PathMeasure::default(),
             terminal_tolerance,
             control_scale,
+            simd: Simd::detected(),
         })
     }
 
@@ -445,6 +446,54 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         check_non_negative("terminal tolerance", metres)?;
         self.terminal_tolerance = metres;
         Ok(self)
+    }
+
+    /// Run batches ([`Problem::evaluate_batch`]) on this instruction set
+    /// instead of the fastest the CPU has ([`Simd::detected`], the
+    /// default). Every level gives the same bits; this is for measuring
+    /// them.
+    ///
+    /// ```
+    /// use hpsoga::formation::{FormationProblem, Scenario};
+    /// use hpsoga::lanes::Simd;
+    ///
+    /// let problem = FormationProblem::new(Scenario::duan2013())?.with_simd(Simd::Portable)?;
+    /// assert_eq!(problem.simd(), Simd::Portable);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] when this CPU lacks the level.
+    pub fn with_simd(mut self, simd: Simd) -> Result<Self> {
+        if !simd.is_available() {
+            return Err(Error::setting(
+                "simd",
+                simd,
+                "an instruction set this CPU has (Simd::available())",
+            ));
+        }
+        self.simd = simd;
+        Ok(self)
+    }
+
+    /// The instruction set batches run on.
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
+    /// Evaluates rows eight at a time on the instruction set of
+    /// [`simd`](FormationProblem::simd), with their constraint vectors.
+    fn batch(&self, points: &[f64], constraints: Option<&mut [f64]>, out: &mut [EvaluationResult]) {
+        match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `with_simd` and `Simd::detected` admit a level only
+            // when the CPU has its features.
+            Simd::Avx512 => unsafe { batch_avx512(self, points, constraints, out) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            Simd::Avx2 => unsafe { batch_avx2(self, points, constraints, out) },
+            _ => self.evaluate_lanes::<BATCH_LANES>(points, constraints, out),
+        }
     }
 
     /// The scenario.
@@ -495,61 +544,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 layout.len()
             )));
         }
-        let sc = &self.scenario;
-        let (n, k, limits) = (sc.vehicles.len(), sc.intervals, V::ENVELOPE_LIMITS);
-        let pairs = layout.pairs();
-        let mut pair_min = vec![f64::INFINITY; pairs * k];
-        let mut pair_max = vec![0.0f64; pairs * k];
-        let mut envelope = vec![f64::NEG_INFINITY; n * k * limits];
-        let mut positions = vec![Vector3::<f64>::zeros(); n];
-        let mut values = vec![0.0; limits];
-        let mut node = 0usize;
-        let o = self.simulate_with::<false, _>(x, |_, states, _| {
-            // Node 0 is the initial state; node m > 0 ends a sub-step of
-            // interval (m - 1) / substeps.
-            let interval = node.saturating_sub(1) / sc.substeps;
-            node += 1;
-            for (i, (state, vehicle)) in states.iter().zip(&sc.vehicles).enumerate() {
-                positions[i] = vehicle.position(state);
-                vehicle.envelope_limits(state, &mut values);
-                for (l, &v) in values.iter().enumerate() {
-                    let slot = &mut envelope[(i * k + interval) * limits + l];
-                    *slot = slot.max(v);
-                }
-            }
-            let mut p = 0;
-            for i in 0..n {
-                for j in i + 1..n {
-                    let d2 = (positions[i] - positions[j]).norm_squared();
-                    let at = p * k + interval;
-                    pair_min[at] = pair_min[at].min(d2);
-                    pair_max[at] = pair_max[at].max(d2);
-                    p += 1;
-                }
-            }
-        });
-        if o.aborted_at.is_some() {
-            // Nothing is known of the intervals not flown.
-            g.fill(f64::NAN);
-            return Ok(o);
-        }
-        g[layout.terminal()] =
-            ((o.g1 / n as f64).sqrt() - self.terminal_tolerance) / sc.solution_tolerance;
-        if let Some(a) = layout.alignment() {
-            g[a] = o.alignment;
-        }
-        for p in 0..pairs {
-            for interval in 0..k {
-                let at = p * k + interval;
-                g[layout.safety(p, interval)] =
-                    (sc.safety_distance - pair_min[at].sqrt()) / sc.safety_distance;
-                g[layout.communication(p, interval)] =
-                    (pair_max[at].sqrt() - sc.communication_distance) / sc.communication_distance;
-            }
-        }
-        let first = layout.envelope(0, 0, 0);
-        g[first..].copy_from_slice(&envelope);
-        Ok(o)
+        Ok(self.simulate_constraints(x, g))
     }
 
     /// Checks a decision vector: its length, finite values, within bounds.
@@ -598,7 +593,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// As [`check_decision`](Self::check_decision).
     pub fn assess(&self, x: &[f64]) -> Result<Assessment> {
         self.check_decision(x)?;
-        let o = self.simulate_with::<true, _>(x, |_, _, _| {});
+        let o = self.simulate_with::<true>(x, &mut Quiet);
         Ok(self.assessment(x, &o))
     }
 
@@ -618,11 +613,14 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             controls: Vec::with_capacity(nodes * n),
             aborted_at: None,
         };
-        let o = self.simulate_with::<false, _>(x, |t, states, controls| {
-            traj.times.push(t);
-            traj.states.extend_from_slice(states);
-            traj.controls.extend_from_slice(controls);
-        });
+        let o = self.simulate_with::<false>(
+            x,
+            &mut |t: f64, states: &[SVector<f64, S>], controls: &[SVector<f64, C>]| {
+                traj.times.push(t);
+                traj.states.extend_from_slice(states);
+                traj.controls.extend_from_slice(controls);
+            },
+        );
         traj.aborted_at = o.aborted_at;
         Ok(traj)
     }
@@ -662,7 +660,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
     }
 
-    fn evaluation(&self, x: &[f64], o: &Outcome) -> Evaluation {
+    pub(super) fn evaluation(&self, x: &[f64], o: &Outcome) -> Evaluation {
         let v = self.violations(o);
         let p = &self.penalties;
         let mut violation = p.terminal * v.terminal
@@ -686,155 +684,13 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         Evaluation::new(objective, violation)
     }
 
-    /// The simulation every public entry shares. `sink` sees each node's
-    /// time, states and controls; `DETAIL` adds the speed and flight-path
-    /// extremes, which cost a square root and an arcsine per vehicle and
-    /// node and which the engines do not need.
-    fn simulate_with<const DETAIL: bool, F>(&self, x: &[f64], mut sink: F) -> Outcome
-    where
-        F: FnMut(f64, &[SVector<f64, S>], &[SVector<f64, C>]),
-    {
-        let sc = &self.scenario;
-        let n = sc.vehicles.len();
-        let pairs = n * (n - 1) / 2;
-        let dt = x[self.layout.interval_length_index()];
-        let substeps = sc.substeps;
-        let h = dt / substeps as f64;
-        let terminal_time = sc.intervals as f64 * dt;
-        let d_safe = sc.safety_distance;
-        let d_comm = sc.communication_distance;
-        let (safe2, comm2) = (d_safe * d_safe, d_comm * d_comm);
-        let integral = self.path_measure == PathMeasure::Integral;
-
-        let mut states = [SVector::<f64, S>::zeros(); MAX_VEHICLES];
-        let mut controls = [SVector::<f64, C>::zeros(); MAX_VEHICLES];
-        let mut positions = [Vector3::<f64>::zeros(); MAX_VEHICLES];
-        let mut envelope = [0.0f64; MAX_VEHICLES];
-        // Per pair, the smallest and largest squared distance seen: the
-        // worst of each constraint without storing the trajectory.
-        let mut pair_min = [f64::INFINITY; MAX_PAIRS];
-        let mut pair_max = [0.0f64; MAX_PAIRS];
-        states[..n].copy_from_slice(&sc.initial);
-
-        let mut o = Outcome {
-            terminal_time,
-            min_d2: f64::INFINITY,
-            max_d2: 0.0,
-            min_speed: f64::INFINITY,
-            max_speed: 0.0,
-            ..Outcome::default()
-        };
-        let mut effort = 0.0;
-
-        let load_controls = |interval: usize, controls: &mut [SVector<f64, C>]| {
-            for (i, u) in controls.iter_mut().enumerate().take(n) {
-                let start = self.layout.index(i, interval, 0);
-                *u = SVector::from_column_slice(&x[start..start + C]);
-            }
-        };
-
-        // Checks one node: envelope, pair distances, extremes.
-        let mut check = |t_weight: f64,
-                         states: &[SVector<f64, S>],
-                         controls: &[SVector<f64, C>],
-                         o: &mut Outcome| {
-            for i in 0..n {
-                let vehicle = &sc.vehicles[i];
-                positions[i] = vehicle.position(&states[i]);
-                let e = vehicle.envelope_violation(&states[i]);
-                if integral {
-                    envelope[i] += e * t_weight;
-                } else if e > envelope[i] {
-                    envelope[i] = e;
-                }
-                if DETAIL {
-                    let vel = vehicle.velocity(&states[i], &controls[i]);
-                    let speed = vel.norm();
-                    o.min_speed = o.min_speed.min(speed);
-                    o.max_speed = o.max_speed.max(speed);
-                    if speed > 0.0 {
-                        let gamma = (-vel.z / speed).clamp(-1.0, 1.0).asin().abs();
-                        o.max_abs_gamma = o.max_abs_gamma.max(gamma);
-                    }
-                }
-            }
-            let mut p = 0;
-            for i in 0..n {
-                for j in i + 1..n {
-                    let d2 = (positions[i] - positions[j]).norm_squared();
-                    pair_min[p] = pair_min[p].min(d2);
-                    pair_max[p] = pair_max[p].max(d2);
-                    if integral && t_weight > 0.0 {
-                        if d2 < safe2 {
-                            o.safety += (d_safe - d2.sqrt()) * t_weight;
-                        }
-                        if d2 > comm2 {
-                            o.communication += (d2.sqrt() - d_comm) * t_weight;
-                        }
-                    }
-                    p += 1;
-                }
-            }
-        };
-
-        load_controls(0, &mut controls);
-        check(0.0, &states[..n], &controls[..n], &mut o);
-        sink(0.0, &states[..n], &controls[..n]);
-
-        'run: for interval in 0..sc.intervals {
-            load_controls(interval, &mut controls);
-            for u in &controls[..n] {
-                for (k, &scale) in self.control_scale.iter().enumerate() {
-                    let r = u[k] / scale;
-                    effort += r * r * dt;
-                }
-            }
-            for sub in 0..substeps {
-                for i in 0..n {
-                    let vehicle = &sc.vehicles[i];
-                    let u = controls[i];
-                    let rhs = |_t: f64, s: &SVector<f64, S>| vehicle.derivative(s, &u);
-                    states[i] = Rk4::step(&rhs, 0.0, &states[i], h);
-                    if !vehicle.is_integrable(&states[i]) {
-                        o.aborted_at = Some((interval * substeps + sub) as f64 * h);
-                        break 'run;
-                    }
-                }
-                let t = (interval * substeps + sub + 1) as f64 * h;
-                check(h, &states[..n], &controls[..n], &mut o);
-                sink(t, &states[..n], &controls[..n]);
-            }
-        }
-
-        for p in 0..pairs {
-            o.min_d2 = o.min_d2.min(pair_min[p]);
-            o.max_d2 = o.max_d2.max(pair_max[p]);
-            if !integral {
-                let (dmin, dmax) = (pair_min[p].sqrt(), pair_max[p].sqrt());
-                o.safety += (d_safe - dmin).max(0.0);
-                o.communication += (dmax - d_comm).max(0.0);
-            }
-        }
-        o.envelope = envelope[..n].iter().sum();
-        o.effort = effort;
-
-        // Terminal error, eq. (19).
-        let centre = positions[sc.centre];
-        o.g1 = (0..n)
-            .map(|i| ((positions[i] - centre) - sc.slots[i]).norm_squared())
-            .sum();
-        if o.aborted_at.is_some() {
-            // The positions are of the moment it stopped: the terminal error
-            // is what it was then, a fair measure of how far off it was.
-            return o;
-        }
-        o.alignment = self.alignment_error(&states[..n], &controls[..n]);
-        o
-    }
-
     /// The alignment errors at `t = T`, each beyond its tolerance and
     /// relative to it, summed.
-    fn alignment_error(&self, states: &[SVector<f64, S>], controls: &[SVector<f64, C>]) -> f64 {
+    pub(super) fn alignment_error(
+        &self,
+        states: &[SVector<f64, S>],
+        controls: &[SVector<f64, C>],
+    ) -> f64 {
         let sc = &self.scenario;
         let a = &sc.alignment;
         if a.is_off() {
@@ -888,8 +744,15 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
                 "decision vector of the wrong length",
             ));
         }
-        let o = self.simulate_with::<false, _>(x, |_, _, _| {});
+        let o = self.simulate_with::<false>(x, &mut Quiet);
         Ok(self.evaluation(x, &o))
+    }
+
+    /// Eight decisions at a time in SIMD lanes, on the instruction set of
+    /// [`simd`](FormationProblem::simd): each gets the bits
+    /// [`evaluate`](Problem::evaluate) gives it.
+    fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
+        self.batch(points, None, out);
     }
 
     /// The constraints one by one, as [`ConstraintLayout`] orders them.
@@ -914,6 +777,36 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         }
     }
 
+    /// Eight decisions at a time in SIMD lanes, as
+    /// [`evaluate_batch`](Problem::evaluate_batch); each gets the bits
+    /// [`evaluate_with_constraints`](Problem::evaluate_with_constraints)
+    /// gives it, a decision out of bounds its failure.
+    fn evaluate_batch_with_constraints(
+        &self,
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        let (dim, width) = (self.layout.len(), self.constraint_layout().len());
+        let rows = out
+            .len()
+            .min(points.len() / dim)
+            .min(constraints.len() / width);
+        self.batch(
+            &points[..rows * dim],
+            Some(&mut constraints[..rows * width]),
+            &mut out[..rows],
+        );
+        for (x, slot) in points.chunks_exact(dim).zip(out[..rows].iter_mut()) {
+            if let Err(e) = self.check_decision(x) {
+                *slot = Err(EvaluationFailure::new(e.to_string()));
+            }
+        }
+        for slot in &mut out[rows..] {
+            *slot = Err(EvaluationFailure::new("constraint buffer too short"));
+        }
+    }
+
     /// One simulation for both. A simulation that stops early gives the
     /// evaluation [`evaluate`](Problem::evaluate) gives it and NaN
     /// constraints.
@@ -926,4 +819,33 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         let o = self.write_constraints(x, inequality)?;
         Ok(self.evaluation(x, &o))
     }
+}
+
+/// Decisions per batch: eight lanes fill one AVX-512 register, two AVX2
+/// ones, four SSE2 ones (more independent work for the portable path too).
+const BATCH_LANES: usize = 8;
+
+/// The batch compiled for AVX-512: the simulation is inlined here, so the
+/// lane loops become 512-bit instructions whatever the build's target.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
+unsafe fn batch_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
+    problem: &FormationProblem<V, S, C>,
+    points: &[f64],
+    constraints: Option<&mut [f64]>,
+    out: &mut [EvaluationResult],
+) {
+    problem.evaluate_lanes::<BATCH_LANES>(points, constraints, out)
+}
+
+/// The batch compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn batch_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
+    problem: &FormationProblem<V, S, C>,
+    points: &[f64],
+    constraints: Option<&mut [f64]>,
+    out: &mut [EvaluationResult],
+) {
+    problem.evaluate_lanes::<BATCH_LANES>(points, constraints, out)
 }

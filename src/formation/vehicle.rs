@@ -4,6 +4,7 @@
 use nalgebra::{SVector, Vector3};
 
 use crate::error::{Error, Result, check_positive};
+use crate::lanes::{Mask, Real};
 
 /// A vehicle model with `S` states and `C` controls.
 ///
@@ -14,27 +15,50 @@ use crate::error::{Error, Result, check_positive};
 /// vehicle) and the scenario, the control parameterisation, the penalties
 /// and the engines come for free.
 ///
+/// The equations the simulation runs at every step ([`derivative`],
+/// [`envelope_violation`], [`is_integrable`], [`position`]) are written
+/// once over any [`Real`]: the problem runs them on `f64` for a single
+/// evaluation and on [`Lanes`](crate::lanes::Lanes) for a batch, eight
+/// decisions in SIMD lanes, with the same bits in each lane. Mark them
+/// `#[inline]` so that they compile into the batch's SIMD code.
+///
 /// The model is time-invariant: the control is held constant over each
-/// interval of the schedule, so the derivative takes no time argument.
+/// interval of the schedule, so the derivative takes no time argument, and
+/// what the derivative needs of a control can be computed once per interval
+/// ([`prepare`](Vehicle::prepare): the sine of a bank angle, a force that
+/// depends on the control only).
+///
+/// [`derivative`]: Vehicle::derivative
+/// [`envelope_violation`]: Vehicle::envelope_violation
+/// [`is_integrable`]: Vehicle::is_integrable
+/// [`position`]: Vehicle::position
 ///
 /// ```
 /// use hpsoga::formation::Vehicle;
+/// use hpsoga::lanes::Real;
 /// use nalgebra::{SVector, Vector3};
 ///
 /// /// A point that flies at a commanded velocity.
 /// struct Drone;
 ///
 /// impl Vehicle<3, 3> for Drone {
+///     type Control<T: Real> = SVector<T, 3>;
 ///     fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
 ///         ([-20.0; 3], [20.0; 3])
 ///     }
-///     fn derivative(&self, _x: &SVector<f64, 3>, u: &SVector<f64, 3>) -> SVector<f64, 3> {
+///     fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
 ///         *u
 ///     }
-///     fn envelope_violation(&self, _x: &SVector<f64, 3>) -> f64 {
-///         0.0
+///     #[inline]
+///     fn derivative<T: Real>(&self, _x: &SVector<T, 3>, u: &SVector<T, 3>) -> SVector<T, 3> {
+///         *u
 ///     }
-///     fn position(&self, x: &SVector<f64, 3>) -> Vector3<f64> {
+///     #[inline]
+///     fn envelope_violation<T: Real>(&self, _x: &SVector<T, 3>) -> T {
+///         T::splat(0.0)
+///     }
+///     #[inline]
+///     fn position<T: Real>(&self, x: &SVector<T, 3>) -> Vector3<T> {
 ///         *x
 ///     }
 ///     fn velocity(&self, _x: &SVector<f64, 3>, u: &SVector<f64, 3>) -> Vector3<f64> {
@@ -42,18 +66,33 @@ use crate::error::{Error, Result, check_positive};
 ///     }
 /// }
 /// assert_eq!(Drone.control_bounds().1, [20.0; 3]);
+/// let u = Drone.prepare(&SVector::from([1.0, 2.0, 3.0]));
+/// assert_eq!(Drone.derivative(&SVector::from([0.0; 3]), &u)[2], 3.0);
 /// ```
 pub trait Vehicle<const S: usize, const C: usize>: Sync {
+    /// What [`derivative`](Vehicle::derivative) needs of a control, from
+    /// [`prepare`](Vehicle::prepare). `SVector<T, C>` when nothing is
+    /// worth computing ahead.
+    type Control<T: Real>: Copy;
+
     /// Lower and upper bounds of each control.
     fn control_bounds(&self) -> ([f64; C], [f64; C]);
 
-    /// The state derivative under a constant control.
-    fn derivative(&self, state: &SVector<f64, S>, control: &SVector<f64, C>) -> SVector<f64, S>;
+    /// What the derivative needs of `control`, computed once per control
+    /// interval rather than at each of its right-hand-side evaluations.
+    fn prepare<T: Real>(&self, control: &SVector<T, C>) -> Self::Control<T>;
+
+    /// The state derivative under a constant (prepared) control.
+    fn derivative<T: Real>(
+        &self,
+        state: &SVector<T, S>,
+        control: &Self::Control<T>,
+    ) -> SVector<T, S>;
 
     /// How far `state` lies outside the vehicle's flight envelope: zero
     /// inside, positive outside, growing with the distance (in whatever
     /// dimensionless measure suits the model).
-    fn envelope_violation(&self, state: &SVector<f64, S>) -> f64;
+    fn envelope_violation<T: Real>(&self, state: &SVector<T, S>) -> T;
 
     /// How many limits [`envelope_limits`](Vehicle::envelope_limits)
     /// writes (1 by default).
@@ -67,21 +106,26 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// [`ENVELOPE_LIMITS`](Vehicle::ENVELOPE_LIMITS) entries. The default
     /// writes [`envelope_violation`](Vehicle::envelope_violation) alone
     /// (zero inside: correct, but blind to the margin).
-    fn envelope_limits(&self, state: &SVector<f64, S>, out: &mut [f64]) {
+    #[inline]
+    fn envelope_limits<T: Real>(&self, state: &SVector<T, S>, out: &mut [T]) {
         if let Some(first) = out.first_mut() {
             *first = self.envelope_violation(state);
         }
     }
 
-    /// Whether the model can still be integrated from `state`. A state
-    /// where it is singular (or not finite) ends the simulation with a
-    /// large, finite violation. Defaults to "every component is finite".
-    fn is_integrable(&self, state: &SVector<f64, S>) -> bool {
-        state.iter().all(|v| v.is_finite())
+    /// Whether the model can still be integrated from `state`, lane by
+    /// lane. A state where it is singular (or not finite) ends the
+    /// simulation with a large, finite violation. Defaults to "every
+    /// component is finite".
+    #[inline]
+    fn is_integrable<T: Real>(&self, state: &SVector<T, S>) -> T::Mask {
+        state
+            .iter()
+            .fold(<T::Mask as Mask>::splat(true), |ok, v| ok & v.is_finite())
     }
 
     /// Position in the scenario's axes, in metres.
-    fn position(&self, state: &SVector<f64, S>) -> Vector3<f64>;
+    fn position<T: Real>(&self, state: &SVector<T, S>) -> Vector3<T>;
 
     /// Velocity in the scenario's axes, in metres per second, under the
     /// control being applied.
@@ -169,7 +213,7 @@ impl Default for AircraftParams {
 /// let a = PointMassAircraft::default();
 /// let level = SVector::from([200.0, 0.0, 0.0, 0.0, 0.0, 2000.0]);
 /// // Thrust equal to the drag of level flight at n = 1 holds everything.
-/// let u = Vector3::new(a.level_flight_drag(200.0), 1.0, 0.0);
+/// let u = a.prepare(&Vector3::new(a.level_flight_drag(200.0), 1.0, 0.0));
 /// let d = a.derivative(&level, &u);
 /// assert!(d[0].abs() < 1e-12 && d[1].abs() < 1e-12 && d[2] == 0.0);
 /// assert_eq!(d[3], 200.0);
@@ -263,7 +307,26 @@ impl PointMassAircraft {
     }
 }
 
+/// A control of [`PointMassAircraft`] with what its equations need of it,
+/// computed once per interval ([`Vehicle::prepare`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AircraftControl<T> {
+    /// Thrust T, N.
+    pub thrust: T,
+    /// Load factor n.
+    pub load_factor: T,
+    /// `n cos(phi)`, in the flight-path equation (30).
+    pub n_cos_bank: T,
+    /// `g n sin(phi)`, in the heading equation (31), m/s^2.
+    pub g_n_sin_bank: T,
+    /// `K (n W)^2 / (rho S / 2)`: the induced drag is this over `v^2`,
+    /// N m^2/s^2.
+    pub induced_drag_v2: T,
+}
+
 impl Vehicle<6, 3> for PointMassAircraft {
+    type Control<T: Real> = AircraftControl<T>;
+
     fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
         let p = &self.params;
         (
@@ -276,21 +339,45 @@ impl Vehicle<6, 3> for PointMassAircraft {
         )
     }
 
-    #[inline]
-    fn derivative(&self, s: &SVector<f64, 6>, u: &SVector<f64, 3>) -> SVector<f64, 6> {
-        let g = self.params.gravity;
-        let (v, gamma, chi) = (s[0], s[1], s[2]);
+    #[inline(always)]
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> AircraftControl<T> {
         let (thrust, n, phi) = (u[0], u[1], u[2]);
+        let (sin_p, cos_p) = phi.sin_cos();
+        let lift = n * self.weight;
+        AircraftControl {
+            thrust,
+            load_factor: n,
+            n_cos_bank: n * cos_p,
+            g_n_sin_bank: T::splat(self.params.gravity) * n * sin_p,
+            induced_drag_v2: T::splat(self.params.induced_drag) * lift * lift
+                / (0.5 * self.params.air_density * self.params.wing_area),
+        }
+    }
+
+    /// Eqs. (29)-(34), with the drag of [`drag`](PointMassAircraft::drag).
+    ///
+    /// One division, `1 / (v cos gamma)`: `1 / v` and `1 / W` become
+    /// products with it and with a constant. That moves the last bit of
+    /// some derivatives, far below RK4's truncation error; a division costs
+    /// as much as the rest of the right-hand side in SIMD lanes.
+    #[inline(always)]
+    fn derivative<T: Real>(&self, s: &SVector<T, 6>, u: &AircraftControl<T>) -> SVector<T, 6> {
+        let p = &self.params;
+        let g = T::splat(p.gravity);
+        let (v, gamma, chi) = (s[0], s[1], s[2]);
         let (sin_g, cos_g) = gamma.sin_cos();
         let (sin_c, cos_c) = chi.sin_cos();
-        let (sin_p, cos_p) = phi.sin_cos();
-        let drag = self.drag(v, n);
+        let v_cos_g = v * cos_g;
+        let over_v_cos_g = T::splat(1.0) / v_cos_g;
+        let over_v = over_v_cos_g * cos_g;
+        let drag = v * v * (0.5 * p.air_density * p.wing_area * p.zero_lift_drag)
+            + u.induced_drag_v2 * (over_v * over_v);
         SVector::from([
-            g * ((thrust - drag) / self.weight - sin_g),
-            g / v * (n * cos_p - cos_g),
-            g * n * sin_p / (v * cos_g),
-            v * cos_g * cos_c,
-            v * cos_g * sin_c,
+            g * ((u.thrust - drag) * (1.0 / self.weight) - sin_g),
+            g * over_v * (u.n_cos_bank - cos_g),
+            u.g_n_sin_bank * over_v_cos_g,
+            v_cos_g * cos_c,
+            v_cos_g * sin_c,
             -v * sin_g,
         ])
     }
@@ -298,14 +385,15 @@ impl Vehicle<6, 3> for PointMassAircraft {
     /// Relative excess over the envelope: `(v_min - v) / v_min` below the
     /// speed range, `(v - v_max) / v_max` above it, and
     /// `(|gamma| - gamma_max) / gamma_max` beyond the flight-path limit.
-    #[inline]
-    fn envelope_violation(&self, s: &SVector<f64, 6>) -> f64 {
+    #[inline(always)]
+    fn envelope_violation<T: Real>(&self, s: &SVector<T, 6>) -> T {
         let p = &self.params;
         let (v, gamma) = (s[0], s[1].abs());
         let (lo, hi) = p.speed;
-        (lo - v).max(0.0) / lo
-            + (v - hi).max(0.0) / hi
-            + (gamma - p.max_flight_path).max(0.0) / p.max_flight_path
+        let zero = T::splat(0.0);
+        (T::splat(lo) - v).max(zero) / lo
+            + (v - hi).max(zero) / hi
+            + (gamma - p.max_flight_path).max(zero) / p.max_flight_path
     }
 
     /// Least speed, greatest speed and greatest flight-path angle, each
@@ -313,23 +401,28 @@ impl Vehicle<6, 3> for PointMassAircraft {
     /// positive parts.
     const ENVELOPE_LIMITS: usize = 3;
 
-    fn envelope_limits(&self, s: &SVector<f64, 6>, out: &mut [f64]) {
+    #[inline(always)]
+    fn envelope_limits<T: Real>(&self, s: &SVector<T, 6>, out: &mut [T]) {
         let p = &self.params;
         let (v, gamma) = (s[0], s[1].abs());
         let (lo, hi) = p.speed;
-        out[0] = (lo - v) / lo;
+        out[0] = (T::splat(lo) - v) / lo;
         out[1] = (v - hi) / hi;
         out[2] = (gamma - p.max_flight_path) / p.max_flight_path;
     }
 
     /// The model is singular at v = 0 and at cos gamma = 0: integration
     /// stops below 1 m/s or beyond |gamma| = 1.5 rad.
-    #[inline]
-    fn is_integrable(&self, s: &SVector<f64, 6>) -> bool {
-        s.iter().all(|v| v.is_finite()) && s[0] > 1.0 && s[1].abs() < 1.5
+    #[inline(always)]
+    fn is_integrable<T: Real>(&self, s: &SVector<T, 6>) -> T::Mask {
+        let finite = s
+            .iter()
+            .fold(<T::Mask as Mask>::splat(true), |ok, v| ok & v.is_finite());
+        finite & s[0].gt(T::splat(1.0)) & s[1].abs().lt(T::splat(1.5))
     }
 
-    fn position(&self, s: &SVector<f64, 6>) -> Vector3<f64> {
+    #[inline(always)]
+    fn position<T: Real>(&self, s: &SVector<T, 6>) -> Vector3<T> {
         Vector3::new(s[3], s[4], s[5])
     }
 

@@ -1,0 +1,660 @@
+//! The simulation every evaluation runs, written once over [`Real`]: on
+//! `f64` for one decision, on [`Lanes`] for a batch of decisions side by
+//! side in SIMD lanes, with the same bits in each lane as alone.
+//!
+//! A lane whose model goes singular stops counting (its measures freeze,
+//! as a single simulation's would when it stops) while the other lanes fly
+//! on; the batch ends when every lane has stopped or the flight is over.
+
+use nalgebra::{SVector, Vector3};
+
+use crate::lanes::{Lanes, Mask, Real};
+use crate::problem::EvaluationResult;
+
+use super::problem::{FormationProblem, Outcome, PathMeasure};
+use super::scenario::MAX_VEHICLES;
+use super::vehicle::Vehicle;
+
+const MAX_PAIRS: usize = MAX_VEHICLES * (MAX_VEHICLES - 1) / 2;
+
+/// What sees each node of a simulation: its time, states and controls.
+/// Closures are sinks; the constraint vector's sink is a type of its own so
+/// that it compiles into a batch's SIMD code (a closure's body may not be
+/// inlined there).
+pub(super) trait Sink<T, const S: usize, const C: usize> {
+    fn node(&mut self, t: T, states: &[SVector<T, S>], controls: &[SVector<T, C>]);
+}
+
+impl<T, F, const S: usize, const C: usize> Sink<T, S, C> for F
+where
+    F: FnMut(T, &[SVector<T, S>], &[SVector<T, C>]),
+{
+    #[inline(always)]
+    fn node(&mut self, t: T, states: &[SVector<T, S>], controls: &[SVector<T, C>]) {
+        self(t, states, controls)
+    }
+}
+
+/// The buffers of one simulation, `n` vehicles (and pairs) long.
+pub(super) struct Scratch<'a, T: Real, K, const S: usize, const C: usize> {
+    states: &'a mut [SVector<T, S>],
+    slope: &'a mut [SVector<T, S>],
+    sum: &'a mut [SVector<T, S>],
+    controls: &'a mut [SVector<T, C>],
+    prepared: &'a mut [K],
+    positions: &'a mut [Vector3<T>],
+    envelope: &'a mut [T],
+    pair_min: &'a mut [T],
+    pair_max: &'a mut [T],
+}
+
+/// What one simulation measures, lane by lane. `stopped` marks the lanes
+/// whose model went singular, at `stopped_at`.
+pub(super) struct Measures<T: Real> {
+    terminal_time: T,
+    effort: T,
+    g1: T,
+    safety: T,
+    communication: T,
+    envelope: T,
+    min_d2: T,
+    max_d2: T,
+    min_speed: T,
+    max_speed: T,
+    max_abs_gamma: T,
+    stopped: T::Mask,
+    stopped_at: T,
+}
+
+/// One classical RK4 step of size `h` (`half = h / 2`, `sixth = h / 6`)
+/// for every vehicle under its control held constant, stage by stage
+/// across the fleet: the vehicles' right-hand sides of one stage do not
+/// depend on each other, so the processor overlaps them, where a step
+/// vehicle after vehicle would wait on each stage's result in turn.
+/// `slope` and `sum` are work space.
+#[inline(always)]
+fn rk4_fleet<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
+    vehicles: &[V],
+    states: &mut [SVector<T, S>],
+    controls: &[V::Control<T>],
+    slope: &mut [SVector<T, S>],
+    sum: &mut [SVector<T, S>],
+    (h, half, sixth): (T, T, T),
+) {
+    let along = |s: &SVector<T, S>, k: &SVector<T, S>, a: T| {
+        let mut out = *s;
+        for j in 0..S {
+            out[j] = s[j] + k[j] * a;
+        }
+        out
+    };
+    for i in 0..vehicles.len() {
+        let k1 = vehicles[i].derivative(&states[i], &controls[i]);
+        (slope[i], sum[i]) = (k1, k1);
+    }
+    for i in 0..vehicles.len() {
+        let k2 = vehicles[i].derivative(&along(&states[i], &slope[i], half), &controls[i]);
+        slope[i] = k2;
+        sum[i] = along(&sum[i], &k2, T::splat(2.0));
+    }
+    for i in 0..vehicles.len() {
+        let k3 = vehicles[i].derivative(&along(&states[i], &slope[i], half), &controls[i]);
+        slope[i] = k3;
+        sum[i] = along(&sum[i], &k3, T::splat(2.0));
+    }
+    for i in 0..vehicles.len() {
+        let k4 = vehicles[i].derivative(&along(&states[i], &slope[i], h), &controls[i]);
+        for j in 0..S {
+            states[i][j] = states[i][j] + (sum[i][j] + k4[j]) * sixth;
+        }
+    }
+}
+
+#[inline(always)]
+fn squared_distance<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    let (dx, dy, dz) = (a.x - b.x, a.y - b.y, a.z - b.z);
+    dx * dx + dy * dy + dz * dz
+}
+
+/// What the check of a node needs: the constants, and the measures it
+/// keeps up to date in the lanes still flying.
+struct NodeCheck<'s, 'w, V, T> {
+    vehicles: &'s [V],
+    integral: bool,
+    d_safe: f64,
+    d_comm: f64,
+    positions: &'w mut [Vector3<T>],
+    envelope: &'w mut [T],
+    pair_min: &'w mut [T],
+    pair_max: &'w mut [T],
+}
+
+impl<V, T: Real> NodeCheck<'_, '_, V, T> {
+    /// Checks one node in the lanes still flying: envelope, pair
+    /// distances, extremes. `weight` is the node's share of the time
+    /// integral (none at the initial node).
+    #[inline(always)]
+    fn check<const DETAIL: bool, const S: usize, const C: usize>(
+        &mut self,
+        weight: Option<T>,
+        alive: T::Mask,
+        states: &[SVector<T, S>],
+        controls: &[SVector<T, C>],
+        m: &mut Measures<T>,
+    ) where
+        V: Vehicle<S, C>,
+    {
+        let n = self.vehicles.len();
+        for i in 0..n {
+            let vehicle = &self.vehicles[i];
+            let p = vehicle.position(&states[i]);
+            let at = &mut self.positions[i];
+            for a in 0..3 {
+                at[a] = T::select(alive, p[a], at[a]);
+            }
+            let e = vehicle.envelope_violation(&states[i]);
+            let old = self.envelope[i];
+            let updated = match (self.integral, weight) {
+                (true, Some(w)) => old + e * w,
+                (true, None) => old,
+                (false, _) => e.max(old),
+            };
+            self.envelope[i] = T::select(alive, updated, old);
+            if DETAIL {
+                note_speeds(vehicle, alive, &states[i], &controls[i], m);
+            }
+        }
+        let (safe2, comm2) = (
+            T::splat(self.d_safe * self.d_safe),
+            T::splat(self.d_comm * self.d_comm),
+        );
+        let mut p = 0;
+        for i in 0..n {
+            for j in i + 1..n {
+                let d2 = squared_distance(&self.positions[i], &self.positions[j]);
+                self.pair_min[p] = T::select(alive, d2.min(self.pair_min[p]), self.pair_min[p]);
+                self.pair_max[p] = T::select(alive, d2.max(self.pair_max[p]), self.pair_max[p]);
+                if let (true, Some(w)) = (self.integral, weight) {
+                    let d = d2.sqrt();
+                    let inside = alive & d2.lt(safe2);
+                    m.safety =
+                        T::select(inside, m.safety + (T::splat(self.d_safe) - d) * w, m.safety);
+                    let beyond = alive & d2.gt(comm2);
+                    m.communication = T::select(
+                        beyond,
+                        m.communication + (d - self.d_comm) * w,
+                        m.communication,
+                    );
+                }
+                p += 1;
+            }
+        }
+    }
+}
+
+/// The speed and flight-path extremes of one vehicle at one node, lane by
+/// lane, from the vehicle's own velocity.
+fn note_speeds<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
+    vehicle: &V,
+    alive: T::Mask,
+    state: &SVector<T, S>,
+    control: &SVector<T, C>,
+    m: &mut Measures<T>,
+) {
+    let velocity =
+        |l: usize| vehicle.velocity(&state.map(|v| v.lane(l)), &control.map(|v| v.lane(l)));
+    let speeds = T::from_lanes(|l| velocity(l).norm());
+    let climbs = T::from_lanes(|l| {
+        let vel = velocity(l);
+        let speed = vel.norm();
+        if speed > 0.0 {
+            (-vel.z / speed).clamp(-1.0, 1.0).asin().abs()
+        } else {
+            0.0
+        }
+    });
+    m.min_speed = T::select(alive, speeds.min(m.min_speed), m.min_speed);
+    m.max_speed = T::select(alive, speeds.max(m.max_speed), m.max_speed);
+    m.max_abs_gamma = T::select(alive, climbs.max(m.max_abs_gamma), m.max_abs_gamma);
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
+    /// Simulates the decisions `rows` (one per lane of `T`), calling `sink`
+    /// with each node's time, states and controls while any lane flies.
+    /// `DETAIL` adds the speed and flight-path extremes, which cost a
+    /// square root and an arcsine per vehicle and node and which the
+    /// engines do not need.
+    #[inline(always)]
+    pub(super) fn run<T: Real, const DETAIL: bool>(
+        &self,
+        rows: &[&[f64]],
+        w: &mut Scratch<'_, T, V::Control<T>, S, C>,
+        sink: &mut impl Sink<T, S, C>,
+    ) -> Measures<T> {
+        let sc = &self.scenario;
+        let n = sc.vehicles.len();
+        let pairs = n * (n - 1) / 2;
+        let substeps = sc.substeps;
+        let length_at = self.layout.interval_length_index();
+        let dt = T::from_lanes(|l| rows[l][length_at]);
+        let h = dt / substeps as f64;
+        let steps = (h, h * 0.5, h / 6.0);
+        let (d_safe, d_comm) = (sc.safety_distance, sc.communication_distance);
+        let integral = self.path_measure == PathMeasure::Integral;
+        let zero = T::splat(0.0);
+
+        let Scratch {
+            states,
+            slope,
+            sum,
+            controls,
+            prepared,
+            positions,
+            envelope,
+            pair_min,
+            pair_max,
+        } = w;
+        for (state, initial) in states.iter_mut().zip(&sc.initial) {
+            *state = initial.map(T::splat);
+        }
+        envelope.fill(zero);
+        pair_min.fill(T::splat(f64::INFINITY));
+        pair_max.fill(zero);
+
+        let mut m = Measures {
+            terminal_time: dt * sc.intervals as f64,
+            effort: zero,
+            g1: zero,
+            safety: zero,
+            communication: zero,
+            envelope: zero,
+            min_d2: T::splat(f64::INFINITY),
+            max_d2: zero,
+            min_speed: T::splat(f64::INFINITY),
+            max_speed: zero,
+            max_abs_gamma: zero,
+            stopped: <T::Mask as Mask>::splat(false),
+            stopped_at: zero,
+        };
+        let mut alive = <T::Mask as Mask>::splat(true);
+
+        let mut nodes = NodeCheck {
+            vehicles: &sc.vehicles,
+            integral,
+            d_safe,
+            d_comm,
+            positions,
+            envelope,
+            pair_min,
+            pair_max,
+        };
+        self.load(rows, 0, controls, prepared);
+        nodes.check::<DETAIL, S, C>(None, alive, states, controls, &mut m);
+        sink.node(zero, states, controls);
+
+        'run: for interval in 0..sc.intervals {
+            self.load(rows, interval, controls, prepared);
+            for u in controls.iter() {
+                for (k, &scale) in self.control_scale.iter().enumerate() {
+                    let r = u[k] / scale;
+                    m.effort = T::select(alive, m.effort + r * r * dt, m.effort);
+                }
+            }
+            for sub in 0..substeps {
+                rk4_fleet(&sc.vehicles, states, prepared, slope, sum, steps);
+                let ok = sc
+                    .vehicles
+                    .iter()
+                    .zip(states.iter())
+                    .fold(alive, |ok, (vehicle, state)| {
+                        ok & vehicle.is_integrable(state)
+                    });
+                let step = (interval * substeps + sub) as f64;
+                let stopped = alive & !ok;
+                if stopped.any() {
+                    m.stopped = m.stopped | stopped;
+                    m.stopped_at = T::select(stopped, h * step, m.stopped_at);
+                    alive = ok;
+                    if !alive.any() {
+                        break 'run;
+                    }
+                }
+                nodes.check::<DETAIL, S, C>(Some(h), alive, states, controls, &mut m);
+                sink.node(h * (step + 1.0), states, controls);
+            }
+        }
+
+        for p in 0..pairs {
+            m.min_d2 = nodes.pair_min[p].min(m.min_d2);
+            m.max_d2 = nodes.pair_max[p].max(m.max_d2);
+            if !integral {
+                let (dmin, dmax) = (nodes.pair_min[p].sqrt(), nodes.pair_max[p].sqrt());
+                m.safety = m.safety + (T::splat(d_safe) - dmin).max(zero);
+                m.communication = m.communication + (dmax - d_comm).max(zero);
+            }
+        }
+        m.envelope = nodes.envelope.iter().fold(zero, |a, &e| a + e);
+
+        // Terminal error, eq. (19), at the last node each lane reached: a
+        // lane that stopped is measured where it stopped, a fair measure of
+        // how far off it was.
+        let centre = nodes.positions[sc.centre];
+        for (p, slot) in nodes.positions.iter().zip(&sc.slots) {
+            let (dx, dy, dz) = (
+                (p.x - centre.x) - slot.x,
+                (p.y - centre.y) - slot.y,
+                (p.z - centre.z) - slot.z,
+            );
+            m.g1 = m.g1 + (dx * dx + dy * dy + dz * dz);
+        }
+        m
+    }
+
+    /// The controls of `interval`, lane by lane, and what the vehicles
+    /// prepare of them.
+    #[inline(always)]
+    fn load<T: Real>(
+        &self,
+        rows: &[&[f64]],
+        interval: usize,
+        controls: &mut [SVector<T, C>],
+        prepared: &mut [V::Control<T>],
+    ) {
+        for (i, (u, p)) in controls.iter_mut().zip(prepared.iter_mut()).enumerate() {
+            let start = self.layout.index(i, interval, 0);
+            for k in 0..C {
+                u[k] = T::from_lanes(|l| rows[l][start + k]);
+            }
+            *p = self.scenario.vehicles[i].prepare(u);
+        }
+    }
+
+    /// Lane `lane` of what [`run`](Self::run) measured, with the terminal
+    /// alignment of a lane that flew to the end.
+    fn outcome<T: Real>(
+        &self,
+        m: &Measures<T>,
+        w: &Scratch<'_, T, V::Control<T>, S, C>,
+        lane: usize,
+    ) -> Outcome {
+        let aborted_at = m.stopped.lane(lane).then(|| m.stopped_at.lane(lane));
+        let alignment = if aborted_at.is_none() && !self.scenario.alignment.is_off() {
+            let n = self.scenario.vehicles.len();
+            let mut states = [SVector::<f64, S>::from([0.0; S]); MAX_VEHICLES];
+            let mut controls = [SVector::<f64, C>::from([0.0; C]); MAX_VEHICLES];
+            for i in 0..n {
+                states[i] = w.states[i].map(|v| v.lane(lane));
+                controls[i] = w.controls[i].map(|v| v.lane(lane));
+            }
+            self.alignment_error(&states[..n], &controls[..n])
+        } else {
+            0.0
+        };
+        Outcome {
+            terminal_time: m.terminal_time.lane(lane),
+            effort: m.effort.lane(lane),
+            g1: m.g1.lane(lane),
+            safety: m.safety.lane(lane),
+            communication: m.communication.lane(lane),
+            envelope: m.envelope.lane(lane),
+            alignment,
+            min_d2: m.min_d2.lane(lane),
+            max_d2: m.max_d2.lane(lane),
+            min_speed: m.min_speed.lane(lane),
+            max_speed: m.max_speed.lane(lane),
+            max_abs_gamma: m.max_abs_gamma.lane(lane),
+            aborted_at,
+        }
+    }
+
+    /// Runs `f` on buffers for one decision on `f64`, on the stack (an
+    /// evaluation allocates nothing).
+    #[inline(always)]
+    fn on_stack<R>(&self, f: impl FnOnce(&mut Scratch<'_, f64, V::Control<f64>, S, C>) -> R) -> R {
+        let n = self.scenario.vehicles.len();
+        let pairs = n * (n - 1) / 2;
+        let unused = self.scenario.vehicles[0].prepare(&SVector::from([0.0; C]));
+        let mut states = [SVector::<f64, S>::from([0.0; S]); MAX_VEHICLES];
+        let mut slope = states;
+        let mut sum = states;
+        let mut controls = [SVector::<f64, C>::from([0.0; C]); MAX_VEHICLES];
+        let mut prepared = [unused; MAX_VEHICLES];
+        let mut positions = [Vector3::<f64>::zeros(); MAX_VEHICLES];
+        let mut envelope = [0.0f64; MAX_VEHICLES];
+        let mut pair_min = [0.0f64; MAX_PAIRS];
+        let mut pair_max = [0.0f64; MAX_PAIRS];
+        f(&mut Scratch {
+            states: &mut states[..n],
+            slope: &mut slope[..n],
+            sum: &mut sum[..n],
+            controls: &mut controls[..n],
+            prepared: &mut prepared[..n],
+            positions: &mut positions[..n],
+            envelope: &mut envelope[..n],
+            pair_min: &mut pair_min[..pairs],
+            pair_max: &mut pair_max[..pairs],
+        })
+    }
+
+    /// Simulates one decision on `f64`; `sink` sees every node.
+    pub(super) fn simulate_with<const DETAIL: bool>(
+        &self,
+        x: &[f64],
+        sink: &mut impl Sink<f64, S, C>,
+    ) -> Outcome {
+        self.on_stack(|w| {
+            let m = self.run::<f64, DETAIL>(&[x], w, sink);
+            self.outcome(&m, w, 0)
+        })
+    }
+
+    /// Simulates one decision on `f64` and writes its constraint vector
+    /// (`g`, as [`ConstraintLayout`](super::ConstraintLayout) orders it;
+    /// NaN if the simulation stopped early).
+    pub(super) fn simulate_constraints(&self, x: &[f64], g: &mut [f64]) -> Outcome {
+        let mut sink = IntervalSink::<V, f64>::new(self);
+        self.on_stack(|w| {
+            let m = self.run::<f64, false>(&[x], w, &mut sink);
+            let o = self.outcome(&m, w, 0);
+            self.fill_constraints(&sink, &o, 0, g);
+            o
+        })
+    }
+
+    /// Evaluates the rows of `points` `W` at a time in [`Lanes<W>`]; a
+    /// last, partial batch repeats its last row in the spare lanes. With
+    /// `constraints` (`counts` entries a row), writes each row's
+    /// constraint vector as well.
+    #[inline(always)]
+    pub(super) fn evaluate_lanes<const W: usize>(
+        &self,
+        points: &[f64],
+        mut constraints: Option<&mut [f64]>,
+        out: &mut [EvaluationResult],
+    ) {
+        let dim = self.layout.len();
+        let width = self.constraint_layout().len();
+        let n = self.scenario.vehicles.len();
+        let pairs = n * (n - 1) / 2;
+        let zero = Lanes::<W>::splat(0.0);
+        let unused = self.scenario.vehicles[0].prepare(&SVector::from([zero; C]));
+        let mut states = vec![SVector::<Lanes<W>, S>::from([zero; S]); n];
+        let mut slope = states.clone();
+        let mut sum = states.clone();
+        let mut controls = vec![SVector::<Lanes<W>, C>::from([zero; C]); n];
+        let mut prepared = vec![unused; n];
+        let mut positions = vec![Vector3::new(zero, zero, zero); n];
+        let mut envelope = vec![zero; n];
+        let mut pair_min = vec![zero; pairs];
+        let mut pair_max = vec![zero; pairs];
+        let mut w = Scratch {
+            states: &mut states,
+            slope: &mut slope,
+            sum: &mut sum,
+            controls: &mut controls,
+            prepared: &mut prepared,
+            positions: &mut positions,
+            envelope: &mut envelope,
+            pair_min: &mut pair_min,
+            pair_max: &mut pair_max,
+        };
+        let mut sink = IntervalSink::<V, Lanes<W>>::new(self);
+        let mut count = out.len().min(points.len() / dim.max(1));
+        if let Some(g) = &constraints {
+            count = count.min(g.len() / width.max(1));
+        }
+        for (batch, results) in out[..count].chunks_mut(W).enumerate() {
+            let first = batch * W;
+            let rows: [&[f64]; W] = std::array::from_fn(|l| {
+                let r = first + l.min(results.len() - 1);
+                &points[r * dim..(r + 1) * dim]
+            });
+            match constraints.as_deref_mut() {
+                None => {
+                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, &mut Quiet);
+                    for (lane, slot) in results.iter_mut().enumerate() {
+                        *slot = Ok(self.evaluation(rows[lane], &self.outcome(&m, &w, lane)));
+                    }
+                }
+                Some(g) => {
+                    sink.reset();
+                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, &mut sink);
+                    for (lane, slot) in results.iter_mut().enumerate() {
+                        let o = self.outcome(&m, &w, lane);
+                        let at = (first + lane) * width;
+                        self.fill_constraints(&sink, &o, lane, &mut g[at..at + width]);
+                        *slot = Ok(self.evaluation(rows[lane], &o));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Lane `lane`'s constraint vector from what `sink` gathered and the
+    /// lane's outcome `o`.
+    fn fill_constraints<T: Real>(
+        &self,
+        sink: &IntervalSink<'_, V, T>,
+        o: &Outcome,
+        lane: usize,
+        g: &mut [f64],
+    ) {
+        if o.aborted_at.is_some() {
+            // Nothing is known of the intervals not flown.
+            g.fill(f64::NAN);
+            return;
+        }
+        let sc = &self.scenario;
+        let layout = self.constraint_layout();
+        let (n, k) = (sc.vehicles.len(), sc.intervals);
+        g[layout.terminal()] =
+            ((o.g1 / n as f64).sqrt() - self.terminal_tolerance) / sc.solution_tolerance;
+        if let Some(a) = layout.alignment() {
+            g[a] = o.alignment;
+        }
+        for p in 0..layout.pairs() {
+            for interval in 0..k {
+                let at = p * k + interval;
+                g[layout.safety(p, interval)] =
+                    (sc.safety_distance - sink.pair_min[at].lane(lane).sqrt()) / sc.safety_distance;
+                g[layout.communication(p, interval)] = (sink.pair_max[at].lane(lane).sqrt()
+                    - sc.communication_distance)
+                    / sc.communication_distance;
+            }
+        }
+        let first = layout.envelope(0, 0, 0);
+        for (slot, e) in g[first..].iter_mut().zip(&sink.envelope) {
+            *slot = e.lane(lane);
+        }
+    }
+}
+
+/// A sink that looks at nothing.
+pub(super) struct Quiet;
+
+impl<T, const S: usize, const C: usize> Sink<T, S, C> for Quiet {
+    #[inline(always)]
+    fn node(&mut self, _t: T, _states: &[SVector<T, S>], _controls: &[SVector<T, C>]) {}
+}
+
+/// Gathers, lane by lane, what the constraint vector is made of: per pair
+/// and interval the smallest and largest squared distance, per vehicle,
+/// interval and envelope limit the largest value, over the interval's
+/// nodes (the first interval also holds the initial node).
+pub(super) struct IntervalSink<'v, V, T> {
+    vehicles: &'v [V],
+    intervals: usize,
+    substeps: usize,
+    limits: usize,
+    node: usize,
+    pair_min: Vec<T>,
+    pair_max: Vec<T>,
+    envelope: Vec<T>,
+    positions: Vec<Vector3<T>>,
+    values: Vec<T>,
+}
+
+impl<'v, V, T: Real> IntervalSink<'v, V, T> {
+    fn new<const S: usize, const C: usize>(problem: &'v FormationProblem<V, S, C>) -> Self
+    where
+        V: Vehicle<S, C>,
+    {
+        let sc = &problem.scenario;
+        let (n, k, limits) = (sc.vehicles.len(), sc.intervals, V::ENVELOPE_LIMITS);
+        let pairs = n * (n - 1) / 2;
+        let zero = T::splat(0.0);
+        let mut sink = IntervalSink {
+            vehicles: &sc.vehicles,
+            intervals: k,
+            substeps: sc.substeps,
+            limits,
+            node: 0,
+            pair_min: vec![zero; pairs * k],
+            pair_max: vec![zero; pairs * k],
+            envelope: vec![zero; n * k * limits],
+            positions: vec![Vector3::new(zero, zero, zero); n],
+            values: vec![zero; limits],
+        };
+        sink.reset();
+        sink
+    }
+
+    fn reset(&mut self) {
+        self.node = 0;
+        self.pair_min.fill(T::splat(f64::INFINITY));
+        self.pair_max.fill(T::splat(0.0));
+        self.envelope.fill(T::splat(f64::NEG_INFINITY));
+    }
+}
+
+impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
+    for IntervalSink<'_, V, T>
+{
+    #[inline(always)]
+    fn node(&mut self, _t: T, states: &[SVector<T, S>], _controls: &[SVector<T, C>]) {
+        // Node 0 is the initial state; node m > 0 ends a sub-step of
+        // interval (m - 1) / substeps.
+        let interval = self.node.saturating_sub(1) / self.substeps;
+        self.node += 1;
+        let (k, limits) = (self.intervals, self.limits);
+        for (i, (state, vehicle)) in states.iter().zip(self.vehicles).enumerate() {
+            self.positions[i] = vehicle.position(state);
+            vehicle.envelope_limits(state, &mut self.values);
+            for (l, &v) in self.values.iter().enumerate() {
+                let slot = &mut self.envelope[(i * k + interval) * limits + l];
+                *slot = v.max(*slot);
+            }
+        }
+        let n = states.len();
+        let mut p = 0;
+        for i in 0..n {
+            for j in i + 1..n {
+                let d2 = squared_distance(&self.positions[i], &self.positions[j]);
+                let at = p * k + interval;
+                self.pair_min[at] = d2.min(self.pair_min[at]);
+                self.pair_max[at] = d2.max(self.pair_max[at]);
+                p += 1;
+            }
+        }
+    }
+}

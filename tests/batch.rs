@@ -1,0 +1,230 @@
+//! Batches of decisions in SIMD lanes give each decision exactly the bits
+//! it gets alone, on every instruction set this CPU runs, for evaluations
+//! and constraint vectors, whatever the batch size and however many lanes
+//! of a batch stop early.
+
+use hpsoga::formation::{
+    Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario, Vehicle,
+};
+use hpsoga::lanes::{Real, Simd};
+use hpsoga::{Evaluation, EvaluationResult, Problem};
+use nalgebra::{SVector, Vector3};
+use proptest::prelude::*;
+
+fn same(a: &EvaluationResult, b: &EvaluationResult) -> bool {
+    match (a, b) {
+        (Ok(a), Ok(b)) => {
+            a.objective.to_bits() == b.objective.to_bits()
+                && a.violation.to_bits() == b.violation.to_bits()
+        }
+        (Err(a), Err(b)) => a == b,
+        _ => false,
+    }
+}
+
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// Checks every row of `points` in batches on every level against the
+/// one-point methods.
+fn check_batches<P: Problem>(problem: &P, points: &[f64]) -> Result<(), TestCaseError> {
+    let dim = problem.dimension();
+    let rows = points.len() / dim;
+    let width = problem.constraint_counts().total();
+    let mut out = vec![Ok(Evaluation::WORST); rows];
+    problem.evaluate_batch(points, &mut out);
+    let mut g = vec![0.0; rows * width];
+    let mut out_g = vec![Ok(Evaluation::WORST); rows];
+    problem.evaluate_batch_with_constraints(points, &mut g, &mut out_g);
+    for (i, x) in points.chunks(dim).enumerate() {
+        let alone = problem.evaluate(x);
+        prop_assert!(
+            same(&out[i], &alone),
+            "row {i}: {:?} in a batch, {:?} alone",
+            out[i],
+            alone
+        );
+        let mut g1 = vec![0.0; width];
+        let alone = problem.evaluate_with_constraints(x, &mut g1, &mut []);
+        prop_assert!(same(&out_g[i], &alone), "row {i} with constraints");
+        if alone.is_ok() {
+            prop_assert!(
+                same_bits(&g[i * width..(i + 1) * width], &g1),
+                "row {i}'s constraints"
+            );
+        }
+    }
+    Ok(())
+}
+
+fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
+    let mut all = Vec::new();
+    let a = PointMassAircraft::default();
+    let sc = Scenario::duan2013();
+    for simd in Simd::available() {
+        all.push(
+            FormationProblem::new(Scenario::duan2013())
+                .unwrap()
+                .with_simd(simd)
+                .unwrap(),
+        );
+        all.push(
+            FormationProblem::new(Scenario::duan2013())
+                .unwrap()
+                .with_path_measure(PathMeasure::Integral)
+                .with_simd(simd)
+                .unwrap(),
+        );
+        let mut b = Scenario::builder().alignment(Alignment::fly_on()).centre(2);
+        for i in 0..5 {
+            b = b.vehicle(a, sc.initial_states()[i], sc.slots()[i]);
+        }
+        all.push(
+            FormationProblem::new(b.build().unwrap())
+                .unwrap()
+                .with_simd(simd)
+                .unwrap(),
+        );
+    }
+    all
+}
+
+fn in_bounds(u: f64, lo: f64, hi: f64) -> f64 {
+    lo + u * (hi - lo)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random decisions: most loop an aircraft into a singularity at some
+    /// point, so lanes stop at different times; some fly to the end.
+    #[test]
+    fn batches_agree_with_single_evaluations_to_the_bit(
+        rows in 1usize..20,
+        seed in prop::collection::vec(0.0f64..1.0, 151 * 20),
+        gentle in any::<bool>(),
+    ) {
+        for problem in problems() {
+            let b = problem.bounds();
+            let mut points = Vec::new();
+            for r in 0..rows {
+                for (j, (&lo, &hi)) in b.lower().iter().zip(b.upper()).enumerate() {
+                    let u = seed[r * 151 + j];
+                    // Half the cases keep controls near level flight, so
+                    // that lanes fly far and some to the end.
+                    let u = if gentle && j < 150 {
+                        match j % 3 {
+                            0 => 0.1 + 0.05 * u,
+                            1 => 0.33 + 0.02 * u,
+                            _ => 0.5 + 0.1 * (u - 0.5),
+                        }
+                    } else {
+                        u
+                    };
+                    points.push(in_bounds(u, lo, hi));
+                }
+            }
+            check_batches(&problem, &points)?;
+        }
+    }
+}
+
+#[test]
+fn a_decision_out_of_bounds_fails_in_a_batch_as_alone() {
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let b = problem.bounds();
+    let mid: Vec<f64> = b
+        .lower()
+        .iter()
+        .zip(b.upper())
+        .map(|(l, h)| 0.5 * (l + h))
+        .collect();
+    let mut bad = mid.clone();
+    bad[7] = b.upper()[7] + 1.0;
+    let points: Vec<f64> = [mid.clone(), bad, mid].concat();
+    check_batches(&problem, &points).unwrap();
+    let mut g = vec![0.0; 3 * problem.constraint_counts().total()];
+    let mut out = vec![Ok(Evaluation::WORST); 3];
+    problem.evaluate_batch_with_constraints(&points, &mut g, &mut out);
+    assert!(out[0].is_ok() && out[1].is_err() && out[2].is_ok());
+}
+
+#[test]
+fn every_level_this_cpu_has_can_be_chosen_and_others_are_refused() {
+    for simd in [Simd::Portable, Simd::Avx2, Simd::Avx512] {
+        let p = FormationProblem::new(Scenario::duan2013())
+            .unwrap()
+            .with_simd(simd);
+        assert_eq!(p.is_ok(), simd.is_available(), "{simd}");
+    }
+    assert_eq!(
+        FormationProblem::new(Scenario::duan2013()).unwrap().simd(),
+        Simd::detected()
+    );
+}
+
+/// A vehicle of one's own with the trait's defaults (integrable while
+/// finite, one envelope limit) takes the batch path too.
+#[derive(Debug, Clone, Copy)]
+struct Glider;
+
+impl Vehicle<4, 2> for Glider {
+    type Control<T: Real> = SVector<T, 2>;
+    fn control_bounds(&self) -> ([f64; 2], [f64; 2]) {
+        ([-1.0, -1.0], [1.0, 1.0])
+    }
+    fn prepare<T: Real>(&self, u: &SVector<T, 2>) -> SVector<T, 2> {
+        *u
+    }
+    #[inline]
+    fn derivative<T: Real>(&self, s: &SVector<T, 4>, u: &SVector<T, 2>) -> SVector<T, 4> {
+        // Position (x, y), speed v and heading psi; the controls turn and
+        // accelerate; speed divides, so a glider stopped is singular.
+        let (sin, cos) = s[3].sin_cos();
+        SVector::from([s[2] * cos, s[2] * sin, u[0] * 2.0, u[1] / s[2] * 30.0])
+    }
+    #[inline]
+    fn envelope_violation<T: Real>(&self, s: &SVector<T, 4>) -> T {
+        (s[2] - 30.0).max(T::splat(0.0)) / 30.0
+    }
+    #[inline]
+    fn position<T: Real>(&self, s: &SVector<T, 4>) -> Vector3<T> {
+        Vector3::new(s[0], s[1], T::splat(0.0))
+    }
+    fn velocity(&self, s: &SVector<f64, 4>, _u: &SVector<f64, 2>) -> Vector3<f64> {
+        Vector3::new(s[2] * s[3].cos(), s[2] * s[3].sin(), 0.0)
+    }
+}
+
+#[test]
+fn a_vehicle_of_ones_own_batches_to_the_bit() {
+    let start = |x: f64| SVector::from([x, 0.0, 10.0, 0.0]);
+    let scenario = Scenario::builder()
+        .vehicle(Glider, start(0.0), Vector3::zeros())
+        .vehicle(Glider, start(30.0), Vector3::new(0.0, 30.0, 0.0))
+        .vehicle(Glider, start(60.0), Vector3::new(30.0, 0.0, 0.0))
+        .safety_distance(5.0)
+        .communication_distance(200.0)
+        .intervals(3)
+        .substeps(8)
+        .interval_length(0.5, 5.0)
+        .solution_tolerance(1.0)
+        .build()
+        .unwrap();
+    for simd in Simd::available() {
+        let problem = FormationProblem::new(scenario.clone())
+            .unwrap()
+            .with_simd(simd)
+            .unwrap();
+        let b = problem.bounds();
+        let mut points = Vec::new();
+        for r in 0..11 {
+            for (j, (&lo, &hi)) in b.lower().iter().zip(b.upper()).enumerate() {
+                let u = ((r * 31 + j * 17) % 23) as f64 / 22.0;
+                points.push(in_bounds(u, lo, hi));
+            }
+        }
+        check_batches(&problem, &points).unwrap();
+    }
+}
