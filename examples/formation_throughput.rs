@@ -33,9 +33,14 @@ struct Args {
     /// One batch row per instruction set this CPU has.
     #[arg(long)]
     all_simd: bool,
-    /// Seconds each row runs for, at least.
+    /// Seconds all rows run for together.
     #[arg(long, default_value_t = 2.0)]
     seconds: f64,
+    /// Write the scenario, the decisions and their evaluations to this
+    /// file, for an implementation elsewhere to check itself against and
+    /// time (`benches/reference/formation.c`).
+    #[arg(long)]
+    dump: Option<std::path::PathBuf>,
 }
 
 const POPULATION: usize = 64;
@@ -65,6 +70,13 @@ fn main() -> Result<(), hpsoga::Error> {
                 .unwrap_or(true)
         })
         .count();
+
+    if let Some(path) = &args.dump {
+        if let Err(e) = std::fs::write(path, dump(&base, &points, &singles)) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            std::process::exit(1);
+        }
+    }
 
     let levels = if args.all_simd {
         Simd::available()
@@ -120,6 +132,62 @@ fn main() -> Result<(), hpsoga::Error> {
         print_row(&label, times);
     }
     Ok(())
+}
+
+/// The text `benches/reference/formation.c` reads: the scenario's sizes and
+/// constants, each aircraft's initial state and slot, then each decision
+/// with the objective and violation this crate gives it.
+fn dump(
+    problem: &hpsoga::formation::AircraftFormation,
+    points: &[f64],
+    evaluations: &[Evaluation],
+) -> String {
+    use std::fmt::Write;
+    let sc = problem.scenario();
+    let p = sc.vehicles()[0].params();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} {} {} {} {:e} {:e} {:e}",
+        sc.vehicle_count(),
+        sc.intervals(),
+        sc.substeps(),
+        sc.centre(),
+        sc.safety_distance(),
+        sc.communication_distance(),
+        sc.solution_tolerance()
+    );
+    let _ = writeln!(
+        s,
+        "{:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e}",
+        p.gravity,
+        p.mass,
+        p.wing_area,
+        p.air_density,
+        p.zero_lift_drag,
+        p.induced_drag,
+        p.speed.0,
+        p.speed.1,
+        p.max_flight_path
+    );
+    for (x0, slot) in sc.initial_states().iter().zip(sc.slots()) {
+        let values: Vec<String> = x0
+            .iter()
+            .chain(slot.iter())
+            .map(|v| format!("{v:e}"))
+            .collect();
+        let _ = writeln!(s, "{}", values.join(" "));
+    }
+    let _ = writeln!(s, "{}", evaluations.len());
+    for (x, e) in points.chunks(problem.dimension()).zip(evaluations) {
+        let values: Vec<String> = x
+            .iter()
+            .chain([&e.objective, &e.violation])
+            .map(|v| format!("{v:e}"))
+            .collect();
+        let _ = writeln!(s, "{}", values.join(" "));
+    }
+    s
 }
 
 fn same_bits(a: &Evaluation, b: &Evaluation) -> bool {

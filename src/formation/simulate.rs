@@ -171,9 +171,11 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
         let mut p = 0;
         for i in 0..n {
             for j in i + 1..n {
+                // A stopped lane's positions are frozen, so its distance is
+                // one already counted: the extremes need no mask.
                 let d2 = squared_distance(&self.positions[i], &self.positions[j]);
-                self.pair_min[p] = T::select(alive, d2.min(self.pair_min[p]), self.pair_min[p]);
-                self.pair_max[p] = T::select(alive, d2.max(self.pair_max[p]), self.pair_max[p]);
+                self.pair_min[p] = d2.min(self.pair_min[p]);
+                self.pair_max[p] = d2.max(self.pair_max[p]);
                 if let (true, Some(w)) = (self.integral, weight) {
                     let d = d2.sqrt();
                     let inside = alive & d2.lt(safe2);
