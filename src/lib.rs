@@ -29,6 +29,9 @@
 //!   problem, for its point-mass aircraft or any vehicle model of yours.
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4)
 //!   integrators for any system of ODEs, usable on their own.
+//! - [`lanes`]: arithmetic on one `f64` or on several side by side in SIMD
+//!   lanes, with the same bits, so that a model written once evaluates a
+//!   batch of decisions at a time.
 //! - [`stats`]: medians and the Mann-Whitney U test, for comparing runs
 //!   over many seeds.
 //! - [`operators`]: the selection, crossover, mutation and repair operators

@@ -9,7 +9,9 @@
 //! - [`Scenario`]: vehicles, initial states, the target formation and the
 //!   distance constraints; [`Scenario::duan2013`] is the paper's Table 1.
 //! - [`FormationProblem`]: a [`Problem`](crate::Problem) whose evaluation
-//!   simulates the fleet and weighs its violations (eq. 22), with
+//!   simulates the fleet and weighs its violations (eq. 22), eight
+//!   decisions at a time in SIMD lanes when the engines hand it a
+//!   population, with
 //!   [`assess`](FormationProblem::assess) and
 //!   [`simulate`](FormationProblem::simulate) for reports and plots.
 //! - [`Objective`]: minimum time (eq. 17), minimum effort, or both.
