@@ -71,11 +71,11 @@ fn main() -> Result<(), hpsoga::Error> {
         })
         .count();
 
-    if let Some(path) = &args.dump {
-        if let Err(e) = std::fs::write(path, dump(&base, &points, &singles)) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            std::process::exit(1);
-        }
+    if let Some(path) = &args.dump
+        && let Err(e) = std::fs::write(path, dump(&base, &points, &singles))
+    {
+        eprintln!("error: cannot write {}: {e}", path.display());
+        std::process::exit(1);
     }
 
     let levels = if args.all_simd {

@@ -228,3 +228,83 @@ fn a_vehicle_of_ones_own_batches_to_the_bit() {
         check_batches(&problem, &points).unwrap();
     }
 }
+
+/// A vehicle with a large state: its buffers go on the heap, so a thread
+/// with a small stack evaluates it (with them on the stack, sized for 64
+/// vehicles, this one would need about 640 KB).
+#[derive(Debug, Clone, Copy)]
+struct Heavy;
+
+const HEAVY: usize = 400;
+
+impl Vehicle<HEAVY, 3> for Heavy {
+    type Control<T: Real> = SVector<T, 3>;
+    fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        ([-1.0; 3], [1.0; 3])
+    }
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+        *u
+    }
+    fn derivative<T: Real>(&self, s: &SVector<T, HEAVY>, u: &SVector<T, 3>) -> SVector<T, HEAVY> {
+        // Moves at the commanded velocity; the other states decay.
+        let mut d = -*s;
+        d[0] = u[0];
+        d[1] = u[1];
+        d[2] = u[2];
+        d
+    }
+    fn envelope_violation<T: Real>(&self, _s: &SVector<T, HEAVY>) -> T {
+        T::splat(0.0)
+    }
+    fn position<T: Real>(&self, s: &SVector<T, HEAVY>) -> Vector3<T> {
+        Vector3::new(s[0], s[1], s[2])
+    }
+    fn velocity(&self, _s: &SVector<f64, HEAVY>, u: &SVector<f64, 3>) -> Vector3<f64> {
+        *u
+    }
+}
+
+#[test]
+fn a_large_state_does_not_grow_a_threads_stack() {
+    let start = |x: f64| {
+        let mut s = SVector::<f64, HEAVY>::from_element(1.0);
+        s[0] = x;
+        s[1] = 0.0;
+        s[2] = 0.0;
+        s
+    };
+    let scenario = Scenario::builder()
+        .vehicle(Heavy, start(0.0), Vector3::zeros())
+        .vehicle(Heavy, start(10.0), Vector3::new(10.0, 0.0, 0.0))
+        .safety_distance(1.0)
+        .communication_distance(100.0)
+        .intervals(2)
+        .substeps(2)
+        .interval_length(0.5, 2.0)
+        .solution_tolerance(0.5)
+        .build()
+        .unwrap();
+    let problem = FormationProblem::new(scenario).unwrap();
+    let x: Vec<f64> = problem
+        .bounds()
+        .lower()
+        .iter()
+        .zip(problem.bounds().upper())
+        .map(|(l, h)| 0.5 * (l + h))
+        .collect();
+    let alone = problem.evaluate(&x).unwrap();
+    // Zero velocity for 2 intervals: the two stay 10 m apart, on their slots.
+    assert_eq!(alone.violation, 0.0);
+    let on_small_stack = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(move || {
+            let mut out = vec![Ok(Evaluation::WORST); 3];
+            problem.evaluate_batch(&[x.clone(), x.clone(), x.clone()].concat(), &mut out);
+            (problem.evaluate(&x).unwrap(), out)
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+    assert_eq!(on_small_stack.0, alone);
+    assert!(on_small_stack.1.iter().all(|r| r.as_ref() == Ok(&alone)));
+}

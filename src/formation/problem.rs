@@ -325,7 +325,12 @@ pub(super) struct Outcome {
 /// paper's reading, exactly). With the terminal tolerance equal to the
 /// scenario's solution tolerance (the default) the violation is zero
 /// exactly when the decision is a solution, so Deb's feasibility rules mean
-/// "a solution beats a non-solution". One evaluation allocates nothing.
+/// "a solution beats a non-solution". One evaluation allocates nothing
+/// for a vehicle of up to about a dozen states (the point-mass aircraft
+/// has 6); a larger model's buffers go on the heap rather than grow the
+/// evaluating thread's stack. Populations are evaluated eight at a time in
+/// SIMD lanes ([`Problem::evaluate_batch`]), each decision with the bits
+/// it gets alone (`docs/performance.md`).
 ///
 /// ```
 /// use hpsoga::Problem;

@@ -48,6 +48,66 @@ pub(super) struct Scratch<'a, T: Real, K, const S: usize, const C: usize> {
     pair_max: &'a mut [T],
 }
 
+/// The buffers of a [`Scratch`], owned, on the heap: for batches, and for
+/// vehicles too large for [`on_stack`](FormationProblem::on_stack).
+struct Buffers<T: Real, K, const S: usize, const C: usize> {
+    states: Vec<SVector<T, S>>,
+    slope: Vec<SVector<T, S>>,
+    sum: Vec<SVector<T, S>>,
+    controls: Vec<SVector<T, C>>,
+    prepared: Vec<K>,
+    positions: Vec<Vector3<T>>,
+    envelope: Vec<T>,
+    pair_min: Vec<T>,
+    pair_max: Vec<T>,
+}
+
+impl<T: Real, K: Copy, const S: usize, const C: usize> Buffers<T, K, S, C> {
+    fn new(vehicles: usize, unused: K) -> Self {
+        let zero = T::splat(0.0);
+        let pairs = vehicles * vehicles.saturating_sub(1) / 2;
+        let states = vec![SVector::<T, S>::from([zero; S]); vehicles];
+        Buffers {
+            slope: states.clone(),
+            sum: states.clone(),
+            states,
+            controls: vec![SVector::<T, C>::from([zero; C]); vehicles],
+            prepared: vec![unused; vehicles],
+            positions: vec![Vector3::new(zero, zero, zero); vehicles],
+            envelope: vec![zero; vehicles],
+            pair_min: vec![zero; pairs],
+            pair_max: vec![zero; pairs],
+        }
+    }
+
+    fn scratch(&mut self) -> Scratch<'_, T, K, S, C> {
+        Scratch {
+            states: &mut self.states,
+            slope: &mut self.slope,
+            sum: &mut self.sum,
+            controls: &mut self.controls,
+            prepared: &mut self.prepared,
+            positions: &mut self.positions,
+            envelope: &mut self.envelope,
+            pair_min: &mut self.pair_min,
+            pair_max: &mut self.pair_max,
+        }
+    }
+}
+
+/// Largest stack a single evaluation's buffers may take: beyond it (a
+/// vehicle with more than about a dozen states) they go on the heap, so
+/// that a worker thread's stack does not grow with a user's model.
+const STACK_LIMIT: usize = 64 * 1024;
+
+/// Whether one decision's buffers for `MAX_VEHICLES` vehicles with `S`
+/// states, `C` controls and prepared controls `K` fit in [`STACK_LIMIT`].
+const fn fits_on_stack<K, const S: usize, const C: usize>() -> bool {
+    let f = std::mem::size_of::<f64>();
+    let per_vehicle = 3 * S * f + C * f + std::mem::size_of::<K>() + 4 * f;
+    MAX_VEHICLES * per_vehicle + 2 * MAX_PAIRS * f <= STACK_LIMIT
+}
+
 /// What one simulation measures, lane by lane. `stopped` marks the lanes
 /// whose model went singular, at `stopped_at`.
 pub(super) struct Measures<T: Real> {
@@ -382,13 +442,20 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let aborted_at = m.stopped.lane(lane).then(|| m.stopped_at.lane(lane));
         let alignment = if aborted_at.is_none() && !self.scenario.alignment.is_off() {
             let n = self.scenario.vehicles.len();
-            let mut states = [SVector::<f64, S>::from([0.0; S]); MAX_VEHICLES];
-            let mut controls = [SVector::<f64, C>::from([0.0; C]); MAX_VEHICLES];
-            for i in 0..n {
-                states[i] = w.states[i].map(|v| v.lane(lane));
-                controls[i] = w.controls[i].map(|v| v.lane(lane));
+            let state = |i: usize| w.states[i].map(|v| v.lane(lane));
+            let control = |i: usize| w.controls[i].map(|v| v.lane(lane));
+            if fits_on_stack::<V::Control<f64>, S, C>() {
+                let mut states = [SVector::<f64, S>::from([0.0; S]); MAX_VEHICLES];
+                let mut controls = [SVector::<f64, C>::from([0.0; C]); MAX_VEHICLES];
+                for i in 0..n {
+                    (states[i], controls[i]) = (state(i), control(i));
+                }
+                self.alignment_error(&states[..n], &controls[..n])
+            } else {
+                let states: Vec<_> = (0..n).map(state).collect();
+                let controls: Vec<_> = (0..n).map(control).collect();
+                self.alignment_error(&states, &controls)
             }
-            self.alignment_error(&states[..n], &controls[..n])
         } else {
             0.0
         };
@@ -409,13 +476,17 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
     }
 
-    /// Runs `f` on buffers for one decision on `f64`, on the stack (an
-    /// evaluation allocates nothing).
+    /// Runs `f` on buffers for one decision on `f64`: on the stack (an
+    /// evaluation allocates nothing) when they fit in [`STACK_LIMIT`], on
+    /// the heap otherwise.
     #[inline(always)]
     fn on_stack<R>(&self, f: impl FnOnce(&mut Scratch<'_, f64, V::Control<f64>, S, C>) -> R) -> R {
         let n = self.scenario.vehicles.len();
         let pairs = n * (n - 1) / 2;
         let unused = self.scenario.vehicles[0].prepare(&SVector::from([0.0; C]));
+        if !fits_on_stack::<V::Control<f64>, S, C>() {
+            return f(&mut Buffers::new(n, unused).scratch());
+        }
         let mut states = [SVector::<f64, S>::from([0.0; S]); MAX_VEHICLES];
         let mut slope = states;
         let mut sum = states;
@@ -476,30 +547,10 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     ) {
         let dim = self.layout.len();
         let width = self.constraint_layout().len();
-        let n = self.scenario.vehicles.len();
-        let pairs = n * (n - 1) / 2;
         let zero = Lanes::<W>::splat(0.0);
         let unused = self.scenario.vehicles[0].prepare(&SVector::from([zero; C]));
-        let mut states = vec![SVector::<Lanes<W>, S>::from([zero; S]); n];
-        let mut slope = states.clone();
-        let mut sum = states.clone();
-        let mut controls = vec![SVector::<Lanes<W>, C>::from([zero; C]); n];
-        let mut prepared = vec![unused; n];
-        let mut positions = vec![Vector3::new(zero, zero, zero); n];
-        let mut envelope = vec![zero; n];
-        let mut pair_min = vec![zero; pairs];
-        let mut pair_max = vec![zero; pairs];
-        let mut w = Scratch {
-            states: &mut states,
-            slope: &mut slope,
-            sum: &mut sum,
-            controls: &mut controls,
-            prepared: &mut prepared,
-            positions: &mut positions,
-            envelope: &mut envelope,
-            pair_min: &mut pair_min,
-            pair_max: &mut pair_max,
-        };
+        let mut buffers = Buffers::<Lanes<W>, _, S, C>::new(self.scenario.vehicles.len(), unused);
+        let mut w = buffers.scratch();
         let mut sink = IntervalSink::<V, Lanes<W>>::new(self);
         let mut count = out.len().min(points.len() / dim.max(1));
         if let Some(g) = &constraints {
