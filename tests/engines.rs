@@ -2,6 +2,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use hpsoga::operators::Selection;
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
     Bounds, Control, De, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, GeneticStep,
@@ -512,6 +513,13 @@ fn bad_settings_are_refused_before_any_evaluation() {
         "mutation_probability",
     );
     check(Ga::new().elites(40).minimize(&p, &t, 0), "elites");
+    // A tournament that large would never finish a pick.
+    check(
+        Ga::new()
+            .genetic(GeneticStep::new().selection(Selection::Tournament { size: usize::MAX }))
+            .minimize(&p, &t, 0),
+        "tournament size",
+    );
     check(
         Pso::new()
             .swarm(SwarmMove::new().velocity_clamp(0.0))

@@ -150,6 +150,23 @@ proptest! {
         }
     }
 
+    /// Boxes anywhere in the range of f64, down to a few ulps wide or
+    /// spanning nearly all of it, and any x: the repair is finite and
+    /// inside.
+    #[test]
+    fn repair_stays_finite_and_inside_on_extreme_boxes(
+        x in prop_oneof![any::<f64>(), Just(f64::MAX), Just(-f64::MAX), Just(f64::INFINITY), Just(f64::NAN)],
+        a in prop_oneof![any::<f64>().prop_filter("finite", |v| v.is_finite()), Just(f64::MAX), Just(-f64::MAX), Just(0.0)],
+        b in prop_oneof![any::<f64>().prop_filter("finite", |v| v.is_finite()), Just(f64::MAX), Just(-f64::MAX), Just(1e-300)],
+    ) {
+        let (lo, hi) = if a < b { (a, b) } else if b < a { (b, a) } else { (a, f64::MAX.min(a.abs() * 2.0 + 1.0)) };
+        prop_assume!(lo < hi);
+        for r in [Repair::Clamp, Repair::Reflect] {
+            let y = r.apply(x, lo, hi);
+            prop_assert!(y.is_finite() && lo <= y && y <= hi, "{:?}: {} in [{}, {}] -> {}", r, x, lo, hi, y);
+        }
+    }
+
     #[test]
     fn roulette_never_picks_a_zero_weight(weights in prop::collection::vec(prop_oneof![Just(0.0), 0.0f64..10.0], 1..20), u in 0.0f64..1.0) {
         let i = roulette_pick(&weights, u);

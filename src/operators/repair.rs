@@ -31,20 +31,24 @@ impl Repair {
             return x;
         }
         if x.is_nan() {
-            return 0.5 * (lo + hi);
+            // Halves first: `lo + hi` overflows on a box near f64::MAX.
+            return within(0.5 * lo + 0.5 * hi, lo, hi);
         }
         match self {
-            Repair::Clamp => x.clamp(lo, hi),
+            Repair::Clamp => within(x, lo, hi),
             Repair::Reflect => {
                 let width = hi - lo;
-                if !x.is_finite() {
-                    return x.clamp(lo, hi);
+                let (offset, period) = (x - lo, 2.0 * width);
+                if !(offset.is_finite() && period.is_finite()) {
+                    // An infinite x, or a box wider than half the range of
+                    // f64, where the reflection would overflow: clamp.
+                    return within(x, lo, hi);
                 }
                 // Unfold onto a period of 2 * width, then mirror the upper half.
-                let t = (x - lo).rem_euclid(2.0 * width);
+                let t = offset.rem_euclid(period);
                 let y = if t <= width { lo + t } else { hi - (t - width) };
-                // Rounding can put y a hair outside; the clamp only fixes that.
-                y.clamp(lo, hi)
+                // Rounding can put y a hair outside; this only fixes that.
+                within(y, lo, hi)
             }
         }
     }
@@ -66,4 +70,12 @@ impl Repair {
             *v = self.apply(*v, lo, hi);
         }
     }
+}
+
+/// `x` brought into `[lo, hi]` without `f64::clamp`'s panic on bounds that
+/// are out of order or NaN (`apply`'s contract excludes them; this keeps a
+/// broken contract from aborting a run).
+#[inline]
+fn within(x: f64, lo: f64, hi: f64) -> f64 {
+    x.max(lo).min(hi)
 }

@@ -130,7 +130,7 @@ pub enum Selection {
     /// Tournament: the best of `size` individuals drawn uniformly with
     /// replacement. Independent of the scale of the objective.
     Tournament {
-        /// Number of contestants, at least 1.
+        /// Number of contestants, 1 to [`Selection::MAX_TOURNAMENT`].
         size: usize,
     },
 }
@@ -155,9 +155,20 @@ impl Selection {
                 0,
                 "at least 1 contestant",
             )),
+            Selection::Tournament { size } if size > Self::MAX_TOURNAMENT => Err(Error::setting(
+                "tournament size",
+                size,
+                "at most Selection::MAX_TOURNAMENT (1024) contestants",
+            )),
             _ => Ok(()),
         }
     }
+
+    /// The largest tournament: every pick draws `size` contestants, so a
+    /// size beyond this would only slow a run (at 1024 draws with
+    /// replacement a pick is all but the population's best for any
+    /// population up to a few hundred) and a huge one would never end.
+    pub const MAX_TOURNAMENT: usize = 1024;
 
     /// Prepares whatever the selection needs for one generation: roulette
     /// weights from the ranking's scalar values.
