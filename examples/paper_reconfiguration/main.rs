@@ -73,6 +73,10 @@ struct Args {
     /// Replace the preset's local stage: none, slsqp or cobyla.
     #[arg(long, value_parser = ["none", "slsqp", "cobyla"])]
     local: Option<String>,
+    /// The share of each algorithm's budget the local stage gets, in (0, 1)
+    /// (the preset's: 0.4).
+    #[arg(long)]
+    local_share: Option<f64>,
     /// Which hybrid HPSOGA is: the paper's with the preset's settings, or
     /// the library's default (`Hpsoga::new()`, a ring, Deb's operators on
     /// the personal bests, P rising to 1) with the preset's population.
@@ -213,6 +217,14 @@ fn run(args: &Args) -> Result<(), Failure> {
         preset = preset
             .with_local(solver)
             .ok_or_else(|| Failure::Input(format!("--local: unknown solver {solver}")))?;
+    }
+    if let Some(share) = args.local_share {
+        if !(share > 0.0 && share < 1.0) {
+            return Err(Failure::Input(format!(
+                "--local-share: {share} is not a share in (0, 1)"
+            )));
+        }
+        preset.local = preset.local.map(|l| l.budget_share(share));
     }
     let ranking = match args.ranking {
         Some(RankingArg::Penalty) => Ranking::Penalty,
