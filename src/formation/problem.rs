@@ -374,6 +374,7 @@ impl<V, const S: usize, const C: usize> std::fmt::Debug for FormationProblem<V, 
             .field("penalties", &self.penalties)
             .field("path_measure", &self.path_measure)
             .field("terminal_tolerance", &self.terminal_tolerance)
+            .field("simd", &self.simd)
             .finish()
     }
 }

@@ -154,8 +154,8 @@ pub trait Real:
     /// `if self > other { self } else { other }`: the second operand when
     /// either is NaN.
     fn max(self, other: Self) -> Self;
-    /// Sine and cosine, within 2 units in the last place of the correctly
-    /// rounded values for |x| up to 2^26 (beyond, the platform's).
+    /// Sine and cosine, within 2 units in the last place of libm's for
+    /// |x| up to 2^26 (tested), and libm's own beyond.
     fn sin_cos(self) -> (Self, Self);
     /// Sine, as [`sin_cos`](Real::sin_cos).
     #[inline(always)]

@@ -91,11 +91,11 @@ pub(crate) fn platform_sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 
-/// Whether `x` is finite and too large for [`sin_cos_kernel`].
+/// Whether `x` is too large for [`sin_cos_kernel`]. Infinities count (the
+/// platform gives them NaN, as the kernel would); NaN does not.
 #[inline(always)]
 pub(crate) fn needs_platform(x: f64) -> bool {
-    let a = x.abs();
-    a > REDUCTION_LIMIT && a.is_finite()
+    x.abs() > REDUCTION_LIMIT
 }
 
 #[cfg(test)]
@@ -126,9 +126,10 @@ mod tests {
         for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let (s, c) = sin_cos_kernel(x);
             assert!(s.is_nan() && c.is_nan(), "{x}");
-            assert!(!needs_platform(x));
+            let (s, c) = <f64 as crate::lanes::Real>::sin_cos(x);
+            assert!(s.is_nan() && c.is_nan(), "{x}");
         }
-        assert!(needs_platform(1e9) && !needs_platform(1e7));
+        assert!(needs_platform(1e9) && !needs_platform(1e7) && !needs_platform(f64::NAN));
     }
 
     #[test]

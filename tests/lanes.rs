@@ -1,0 +1,99 @@
+//! `Lanes<W>` computes in each lane exactly what `f64` computes, and the
+//! crate's sine and cosine stay within 2 units in the last place of the
+//! platform's.
+
+use hpsoga::lanes::{LaneMask, Lanes, Mask, Real};
+use proptest::prelude::*;
+
+fn lanes(v: &[f64]) -> Lanes<8> {
+    Lanes(std::array::from_fn(|i| v[i]))
+}
+
+fn any_f64() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => -1e3f64..1e3,
+        2 => any::<f64>(),
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+    ]
+}
+
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// Units in the last place between `a` and `b`, measured on the larger of
+/// |b| and 2^-60 (near a zero of the function the absolute error counts).
+fn ulps(a: f64, b: f64) -> f64 {
+    (a - b).abs() / f64::EPSILON / b.abs().max(2f64.powi(-60))
+}
+
+proptest! {
+    #[test]
+    fn every_lane_is_the_f64_operation(
+        a in prop::collection::vec(any_f64(), 8),
+        b in prop::collection::vec(any_f64(), 8),
+        k in any_f64(),
+    ) {
+        let (x, y) = (lanes(&a), lanes(&b));
+        let results: [(Lanes<8>, fn(f64, f64) -> f64); 6] = [
+            (x + y, |p, q| p + q),
+            (x - y, |p, q| p - q),
+            (x * y, |p, q| p * q),
+            (x / y, |p, q| p / q),
+            (x.min(y), <f64 as Real>::min),
+            (x.max(y), <f64 as Real>::max),
+        ];
+        for (got, f) in results {
+            for i in 0..8 {
+                prop_assert!(same(got.lane(i), f(a[i], b[i])), "lane {}: {} vs {}", i, got.lane(i), f(a[i], b[i]));
+            }
+        }
+        for i in 0..8 {
+            prop_assert!(same((x * k).lane(i), a[i] * k));
+            prop_assert!(same((x - k).lane(i), a[i] - k));
+            prop_assert!(same((-x).lane(i), -a[i]));
+            prop_assert!(same(x.sqrt().lane(i), a[i].sqrt()));
+            prop_assert!(same(x.abs().lane(i), a[i].abs()));
+            let (s, c) = x.sin_cos();
+            let (s1, c1) = <f64 as Real>::sin_cos(a[i]);
+            prop_assert!(same(s.lane(i), s1) && same(c.lane(i), c1), "sin_cos lane {}", i);
+            prop_assert_eq!(x.lt(y).lane(i), a[i] < b[i]);
+            prop_assert_eq!(x.le(y).lane(i), a[i] <= b[i]);
+            prop_assert_eq!(x.gt(y).lane(i), a[i] > b[i]);
+            prop_assert_eq!(x.is_finite().lane(i), a[i].is_finite());
+            let picked = Lanes::select(x.lt(y), x, y).lane(i);
+            let expected = if a[i] < b[i] { a[i] } else { b[i] };
+            prop_assert!(same(picked, expected));
+        }
+    }
+
+    #[test]
+    fn masks_combine_lane_by_lane(a in prop::collection::vec(any::<bool>(), 8), b in prop::collection::vec(any::<bool>(), 8)) {
+        let (m, n) = (LaneMask::<8>::from_lanes(|i| a[i]), LaneMask::<8>::from_lanes(|i| b[i]));
+        for i in 0..8 {
+            prop_assert_eq!((m & n).lane(i), a[i] && b[i]);
+            prop_assert_eq!((m | n).lane(i), a[i] || b[i]);
+            prop_assert_eq!((!m).lane(i), !a[i]);
+        }
+        prop_assert_eq!(m.any(), a.iter().any(|&v| v));
+        prop_assert_eq!(m.all(), a.iter().all(|&v| v));
+    }
+
+    #[test]
+    fn sine_and_cosine_are_within_two_ulp_of_the_platform(x in prop_oneof![-10.0f64..10.0, -1e6f64..1e6, -6e7f64..6e7]) {
+        let (s, c) = <f64 as Real>::sin_cos(x);
+        prop_assert!(ulps(s, x.sin()) <= 2.0, "sin {}: {} vs {}", x, s, x.sin());
+        prop_assert!(ulps(c, x.cos()) <= 2.0, "cos {}: {} vs {}", x, c, x.cos());
+    }
+
+    #[test]
+    fn beyond_two_to_the_26_the_platform_answers(x in prop_oneof![7e7f64..1e300, -1e300f64..-7e7]) {
+        prop_assert_eq!(<f64 as Real>::sin_cos(x), x.sin_cos());
+        let (s, c) = Lanes::<8>::splat(x).sin_cos();
+        prop_assert!(same(s.lane(3), x.sin()) && same(c.lane(7), x.cos()));
+    }
+}
