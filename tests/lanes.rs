@@ -21,6 +21,9 @@ fn any_f64() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// An `f64` operation of two operands.
+type Binary = fn(f64, f64) -> f64;
+
 fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
@@ -39,7 +42,7 @@ proptest! {
         k in any_f64(),
     ) {
         let (x, y) = (lanes(&a), lanes(&b));
-        let results: [(Lanes<8>, fn(f64, f64) -> f64); 6] = [
+        let results: [(Lanes<8>, Binary); 6] = [
             (x + y, |p, q| p + q),
             (x - y, |p, q| p - q),
             (x * y, |p, q| p * q),
