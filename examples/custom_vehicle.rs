@@ -12,8 +12,8 @@
 
 use hpsoga::formation::{FormationProblem, Scenario, Vehicle};
 use hpsoga::lanes::Real;
+use hpsoga::nalgebra::{SVector, Vector3};
 use hpsoga::{Hpsoga, Optimizer, Termination};
-use nalgebra::{SVector, Vector3};
 
 /// State `[x, y, z, vx, vy, vz]` (m, m/s), control `[ax, ay, az]` (m/s^2).
 #[derive(Debug, Clone, Copy)]

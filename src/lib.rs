@@ -102,6 +102,11 @@ mod run;
 pub mod stats;
 pub mod testfns;
 
+/// The `nalgebra` this crate is built on: its `SVector` and `Vector3` are in
+/// the formation and integrator APIs, so a user can name them without a
+/// dependency of their own, at the version that matches.
+pub use nalgebra;
+
 #[cfg(feature = "serde")]
 pub use checkpoint::Checkpointing;
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
