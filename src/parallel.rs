@@ -140,11 +140,20 @@ pub(crate) fn evaluate_rows_with_constraints(
     if parallel && rows > 1 && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
         let per_slice = slice_rows(rows, rayon::current_num_threads());
-        points
-            .par_chunks(per_slice * dim)
-            .zip(constraints.par_chunks_mut((per_slice * width).max(1)))
-            .zip(results.par_chunks_mut(per_slice))
-            .for_each(|((p, c), r)| problem.evaluate_batch_with_constraints(p, c, r));
+        if width == 0 {
+            // No constraint rows to slice: zipping an empty buffer's
+            // chunks would end the iteration before the first point.
+            points
+                .par_chunks(per_slice * dim)
+                .zip(results.par_chunks_mut(per_slice))
+                .for_each(|(p, r)| problem.evaluate_batch_with_constraints(p, &mut [], r));
+        } else {
+            points
+                .par_chunks(per_slice * dim)
+                .zip(constraints.par_chunks_mut(per_slice * width))
+                .zip(results.par_chunks_mut(per_slice))
+                .for_each(|((p, c), r)| problem.evaluate_batch_with_constraints(p, c, r));
+        }
     } else {
         problem.evaluate_batch_with_constraints(points, &mut constraints, &mut results);
     }

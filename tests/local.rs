@@ -300,3 +300,23 @@ fn turns_the_reference_scenario_into_a_solution() {
     assert!(a.terminal_time_s > 104.0);
     assert_ne!(local.starts[0].stop, LocalStop::EvaluationFailed);
 }
+
+/// A problem with no constraints of its own: its finite differences carry
+/// no constraint rows, on one thread or many.
+#[test]
+fn an_unconstrained_problem_gets_the_same_bits_on_many_threads() {
+    let problem = hpsoga::testfns::Rosenbrock::new(4).unwrap();
+    let run = |parallelism| {
+        let options = with_local(4_000, 5, LocalSearch::new()).parallelism(parallelism);
+        minimize(Pso::new().population(20), &problem, options)
+    };
+    let serial = run(Parallelism::Serial);
+    let local = serial.local.as_ref().unwrap();
+    assert!(local.evaluations > 0);
+    let first = &local.starts[0];
+    assert!(
+        first.to.objective < first.from.objective,
+        "the local stage improved nothing"
+    );
+    assert!(serial.same_outcome(&run(Parallelism::Parallel)));
+}
