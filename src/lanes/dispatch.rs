@@ -36,9 +36,12 @@ impl Simd {
     pub fn detected() -> Simd {
         #[cfg(target_arch = "x86_64")]
         {
+            // Every feature the AVX-512 clone is compiled with, so that
+            // calling it is sound on whatever CPU says yes.
             if std::arch::is_x86_feature_detected!("avx512f")
                 && std::arch::is_x86_feature_detected!("avx512vl")
                 && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx2")
             {
                 return Simd::Avx512;
             }
