@@ -542,7 +542,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     pub(super) fn evaluate_lanes<const W: usize>(
         &self,
         points: &[f64],
-        mut constraints: Option<&mut [f64]>,
+        constraints: Option<&mut [f64]>,
         out: &mut [EvaluationResult],
     ) {
         let dim = self.layout.len();
@@ -551,9 +551,10 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let unused = self.scenario.vehicles[0].prepare(&SVector::from([zero; C]));
         let mut buffers = Buffers::<Lanes<W>, _, S, C>::new(self.scenario.vehicles.len(), unused);
         let mut w = buffers.scratch();
-        let mut sink = IntervalSink::<V, Lanes<W>>::new(self);
+        // The per-interval extremes are gathered only for constraint rows.
+        let mut constraints = constraints.map(|g| (g, IntervalSink::<V, Lanes<W>>::new(self)));
         let mut count = out.len().min(points.len() / dim.max(1));
-        if let Some(g) = &constraints {
+        if let Some((g, _)) = &constraints {
             count = count.min(g.len() / width.max(1));
         }
         for (batch, results) in out[..count].chunks_mut(W).enumerate() {
@@ -562,20 +563,20 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 let r = first + l.min(results.len() - 1);
                 &points[r * dim..(r + 1) * dim]
             });
-            match constraints.as_deref_mut() {
+            match constraints.as_mut() {
                 None => {
                     let m = self.run::<Lanes<W>, false>(&rows, &mut w, &mut Quiet);
                     for (lane, slot) in results.iter_mut().enumerate() {
                         *slot = Ok(self.evaluation(rows[lane], &self.outcome(&m, &w, lane)));
                     }
                 }
-                Some(g) => {
+                Some((g, sink)) => {
                     sink.reset();
-                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, &mut sink);
+                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, sink);
                     for (lane, slot) in results.iter_mut().enumerate() {
                         let o = self.outcome(&m, &w, lane);
                         let at = (first + lane) * width;
-                        self.fill_constraints(&sink, &o, lane, &mut g[at..at + width]);
+                        self.fill_constraints(sink, &o, lane, &mut g[at..at + width]);
                         *slot = Ok(self.evaluation(rows[lane], &o));
                     }
                 }
