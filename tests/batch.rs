@@ -7,7 +7,7 @@ use hpsoga::formation::{
     Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario, Vehicle,
 };
 use hpsoga::lanes::{Real, Simd};
-use hpsoga::{Evaluation, EvaluationResult, Problem};
+use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
@@ -90,6 +90,15 @@ fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
     all
 }
 
+/// The centre of a box.
+fn midpoint(b: &Bounds) -> Vec<f64> {
+    b.lower()
+        .iter()
+        .zip(b.upper())
+        .map(|(l, h)| 0.5 * (l + h))
+        .collect()
+}
+
 fn in_bounds(u: f64, lo: f64, hi: f64) -> f64 {
     lo + u * (hi - lo)
 }
@@ -134,12 +143,7 @@ proptest! {
 fn a_decision_out_of_bounds_fails_in_a_batch_as_alone() {
     let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
     let b = problem.bounds();
-    let mid: Vec<f64> = b
-        .lower()
-        .iter()
-        .zip(b.upper())
-        .map(|(l, h)| 0.5 * (l + h))
-        .collect();
+    let mid = midpoint(b);
     let mut bad = mid.clone();
     bad[7] = b.upper()[7] + 1.0;
     let points: Vec<f64> = [mid.clone(), bad, mid].concat();
@@ -285,13 +289,7 @@ fn a_large_state_does_not_grow_a_threads_stack() {
         .build()
         .unwrap();
     let problem = FormationProblem::new(scenario).unwrap();
-    let x: Vec<f64> = problem
-        .bounds()
-        .lower()
-        .iter()
-        .zip(problem.bounds().upper())
-        .map(|(l, h)| 0.5 * (l + h))
-        .collect();
+    let x = midpoint(problem.bounds());
     let alone = problem.evaluate(&x).unwrap();
     // Zero velocity for 2 intervals: the two stay 10 m apart, on their slots.
     assert_eq!(alone.violation, 0.0);
