@@ -1,31 +1,31 @@
-//! Assess a decision vector on the reference scenario.
+//! Assess a decision vector on the reference scenario, or on a scenario
+//! file's.
 //!
 //! ```sh
-//! cargo run --release --example assess -- FILE
+//! cargo run --release --example assess -- FILE [SCENARIO.toml]
 //! ```
 //!
-//! FILE holds JSON: either an array of 151 numbers (the decision vector of
-//! eq. 21: for UAV 1..5, for interval 1..10, thrust in N, load factor, bank
-//! in rad; then dt_p in s) or an object with such an array under the key
-//! `decision` (a `solution.json` written by the `paper_reconfiguration`
-//! example is one). Prints one JSON object on stdout: the crate's
-//! assessment (RK4 at the scenario's sub-steps), and under `dopri5` the same
-//! measures from an independent re-simulation with the adaptive
-//! Dormand-Prince integrator at tolerances near machine precision, sampled
-//! ten times as finely, so that a solution can be confirmed without trusting
-//! the simulation that found it. A file that is not such a vector is
-//! refused on stderr, naming the entry, with exit status 2.
+//! FILE holds JSON: either an array of numbers (the decision vector of
+//! eq. 21: for each UAV, for each interval, thrust in N, load factor, bank
+//! in rad; then dt_p in s) or a `solution.json` (`hpsoga::formation::Solution`,
+//! as the `paper_reconfiguration` example writes it), whose values a JSON
+//! reader rounded by a few units in the last place onto a bound are read as
+//! the bound. Prints one JSON object on stdout: the crate's assessment (RK4
+//! at the scenario's sub-steps), and under `dopri5` the same measures from
+//! an independent re-simulation with the adaptive Dormand-Prince
+//! integrator at tolerances near machine precision, sampled ten times as
+//! finely, so that a solution can be confirmed without trusting the
+//! simulation that found it. A file that is not such a vector is refused on
+//! stderr, naming the entry, with exit status 2.
 
+use std::path::Path;
 use std::process::ExitCode;
 
-use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Vehicle};
+use hpsoga::files::{MAX_INPUT_BYTES, read_text};
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Solution, Vehicle};
 use hpsoga::integrate::Dopri5;
 use nalgebra::{SVector, Vector3};
 use serde_json::{Value, json};
-
-#[path = "shared/assessment_json.rs"]
-mod assessment_json;
-use assessment_json::assessment_json;
 
 fn refuse(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("assess: {msg}");
@@ -33,52 +33,46 @@ fn refuse(msg: impl std::fmt::Display) -> ExitCode {
 }
 
 fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let (Some(path), None) = (args.next(), args.next()) else {
-        return refuse("usage: assess FILE");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (path, scenario) = match args.as_slice() {
+        [p] => (p, None),
+        [p, s] => (p, Some(s)),
+        _ => return refuse("usage: assess FILE [SCENARIO.toml]"),
     };
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) => return refuse(format!("cannot read {path}: {e}")),
-    };
-    let value: Value = match serde_json::from_str(&text) {
-        Ok(v) => v,
-        Err(e) => return refuse(format!("{path} is not JSON: {e}")),
-    };
-    let array = match &value {
-        Value::Array(a) => a,
-        Value::Object(o) => match o.get("decision") {
-            Some(Value::Array(a)) => a,
-            Some(_) => return refuse("\"decision\" is not an array"),
-            None => return refuse("the object has no key \"decision\""),
+    let scenario = match scenario {
+        None => Scenario::duan2013(),
+        Some(s) => match read_text(Path::new(s), MAX_INPUT_BYTES)
+            .and_then(|t| Scenario::from_toml_str(&t))
+        {
+            Ok(sc) => sc,
+            Err(e) => return refuse(format!("{s}: {e}")),
         },
-        _ => return refuse("expected an array of numbers or an object with \"decision\""),
     };
-    let problem = match FormationProblem::new(Scenario::duan2013()) {
+    let problem = match FormationProblem::new(scenario) {
         Ok(p) => p,
         Err(e) => return refuse(e),
     };
-    let expected = problem.layout().len();
-    if array.len() != expected {
-        return refuse(format!(
-            "the decision has {} entries, expected {expected}",
-            array.len()
-        ));
-    }
-    let mut x = Vec::with_capacity(expected);
-    for (i, v) in array.iter().enumerate() {
-        match v.as_f64() {
-            Some(f) => x.push(f),
-            None => return refuse(format!("entry {i} is not a number: {v}")),
-        }
-    }
-    // Names the entry that is NaN (impossible in JSON, but a number too
-    // large for f64 parses as infinity) or out of bounds.
+    let text = match read_text(Path::new(path), MAX_INPUT_BYTES) {
+        Ok(t) => t,
+        Err(e) => return refuse(e),
+    };
+    let x = match serde_json::from_str::<Value>(&text) {
+        Err(e) => return refuse(format!("{path} is not JSON: {e}")),
+        Ok(Value::Array(_)) => match serde_json::from_str::<Vec<f64>>(&text) {
+            Ok(x) => x,
+            Err(e) => return refuse(format!("{path}: not an array of numbers: {e}")),
+        },
+        Ok(_) => match Solution::from_json_str(&text).and_then(|s| s.decision_in(&problem)) {
+            Ok(x) => x,
+            Err(e) => return refuse(format!("{path}: {e}")),
+        },
+    };
+    // Names the entry that is out of bounds or of a wrong count.
     let a = match problem.assess(&x) {
         Ok(a) => a,
         Err(e) => return refuse(e),
     };
-    let mut out = assessment_json(&a);
+    let mut out = json!(a);
     match resimulate(&problem, &x) {
         Ok(check) => out["dopri5"] = check,
         Err(e) => return refuse(format!("the Dopri5 re-simulation failed: {e}")),

@@ -14,7 +14,6 @@
 //! the run. The checksum catches truncation and accidental corruption, not
 //! tampering.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -94,12 +93,6 @@ struct PayloadIn<E: Engine> {
     run: Run<E>,
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
 fn refuse(path: &str, reason: impl Into<String>) -> Error {
     Error::Checkpoint {
         path: path.to_string(),
@@ -128,7 +121,7 @@ where
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
         out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
+        out.extend_from_slice(&crate::files::fnv1a(&payload).to_le_bytes());
         out.extend_from_slice(&payload);
         Ok(out)
     }
@@ -137,21 +130,21 @@ where
     /// folder, flushed to disk, then renamed over `path`, so that a kill at
     /// any moment leaves either the previous checkpoint or this one.
     ///
+    /// The folder is created if it does not exist.
+    ///
     /// # Errors
-    /// [`Error::Checkpoint`] naming the path when it cannot be written.
+    /// [`Error::File`] naming the path and the step that failed when it
+    /// cannot be written ([`write_atomic`](crate::files::write_atomic)).
     pub fn save(&self, path: &Path) -> Result<()> {
         let bytes = self.to_checkpoint_bytes()?;
-        let shown = path.display().to_string();
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let io = |what: &str, e: std::io::Error| refuse(&shown, format!("cannot {what}: {e}"));
-        let mut file = tempfile::NamedTempFile::new_in(dir).map_err(|e| io("create", e))?;
-        file.write_all(&bytes).map_err(|e| io("write", e))?;
-        file.as_file().sync_all().map_err(|e| io("flush", e))?;
-        file.persist(path).map_err(|e| io("rename", e.error))?;
-        Ok(())
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| Error::File {
+                path: dir.display().to_string(),
+                operation: "create",
+                reason: e.to_string(),
+            })?;
+        }
+        crate::files::write_atomic(path, &bytes)
     }
 
     /// A run read back from checkpoint bytes, for `engine` inside `bounds`
@@ -181,6 +174,11 @@ where
     /// [`Error::Checkpoint`] when the file cannot be read.
     pub fn resume(engine: E, bounds: &Bounds, options: &RunOptions, path: &Path) -> Result<Self> {
         let shown = path.display().to_string();
+        // A FIFO or device would block or never end: only regular files.
+        match std::fs::metadata(path) {
+            Ok(m) if !m.is_file() => return Err(refuse(&shown, "not a regular file")),
+            _ => {}
+        }
         let bytes = std::fs::read(path).map_err(|e| refuse(&shown, format!("cannot read: {e}")))?;
         Self::decode(engine, bounds, options, &bytes, &shown)
     }
@@ -218,7 +216,7 @@ where
                 ),
             ));
         }
-        if fnv1a(payload) != checksum {
+        if crate::files::fnv1a(payload) != checksum {
             return Err(refuse(path, "corrupt: the checksum does not match"));
         }
         let stored: PayloadIn<E> = postcard::from_bytes(payload)

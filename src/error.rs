@@ -122,6 +122,29 @@ pub enum Error {
         reason: String,
     },
 
+    /// A file that cannot be read or written: the path, what was being
+    /// done (`read`, `write`, `rename`, ...) and the system's reason.
+    #[error("cannot {operation} {path}: {reason}")]
+    File {
+        /// The file.
+        path: String,
+        /// What was being done.
+        operation: &'static str,
+        /// Why it failed.
+        reason: String,
+    },
+
+    /// A file or text whose content cannot be used: a syntax error (with its
+    /// line and column), a value of the wrong type, an unknown key, or a
+    /// value out of range; the reason names the key.
+    #[error("{what}: {reason}")]
+    Format {
+        /// What was being read (`scenario file`, `solution file`, ...).
+        what: &'static str,
+        /// What is wrong, and where.
+        reason: String,
+    },
+
     /// An integration failed.
     #[error(transparent)]
     Integration(#[from] crate::integrate::Error),

@@ -88,6 +88,8 @@ mod constraints;
 mod engine;
 pub mod engines;
 mod error;
+#[cfg(feature = "serde")]
+pub mod files;
 pub mod formation;
 pub mod integrate;
 pub mod lanes;

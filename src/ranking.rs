@@ -40,6 +40,29 @@ pub enum Ranking {
     Feasibility,
 }
 
+impl std::str::FromStr for Ranking {
+    type Err = crate::Error;
+    /// `penalty` or `feasibility`.
+    ///
+    /// ```
+    /// use hpsoga::Ranking;
+    /// assert_eq!("penalty".parse::<Ranking>()?, Ranking::Penalty);
+    /// assert!("deb".parse::<Ranking>().is_err());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    fn from_str(s: &str) -> crate::Result<Self> {
+        match s {
+            "penalty" => Ok(Ranking::Penalty),
+            "feasibility" => Ok(Ranking::Feasibility),
+            _ => Err(crate::Error::setting(
+                "ranking",
+                s,
+                "penalty or feasibility",
+            )),
+        }
+    }
+}
+
 impl Ranking {
     /// Total order on evaluations: `Less` means `a` is better than `b`.
     pub fn compare(&self, a: &Evaluation, b: &Evaluation) -> Ordering {

@@ -26,6 +26,7 @@ pub fn median(values: &[f64]) -> f64 {
 
 /// The result of a two-sided Mann-Whitney U test.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MannWhitney {
     /// U of the first sample: the number of pairs (a, b) with a > b, ties
     /// counting one half.

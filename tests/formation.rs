@@ -58,8 +58,8 @@ fn straight_and_level_flight_keeps_its_state_and_moves_by_v_t() {
     let last = traj.len() - 1;
     assert_eq!(traj.times[last], 10.0 * dt);
     for i in 0..5 {
-        let start = traj.state(0, i);
-        let end = traj.state(last, i);
+        let start = traj.state(0, i).unwrap();
+        let end = traj.state(last, i).unwrap();
         assert!((end[3] - start[3] - v * 10.0 * dt).abs() < 1e-6);
         assert!((end[0] - v).abs() < 1e-9);
     }
@@ -127,7 +127,7 @@ proptest! {
         for v in 0..5 {
             for k in 0..10 {
                 for c in 0..3 {
-                    prop_assert_eq!(s.control(v, k)[c], x[(v * 10 + k) * 3 + c]);
+                    prop_assert_eq!(s.control(v, k).unwrap()[c], x[(v * 10 + k) * 3 + c]);
                 }
             }
         }
@@ -159,7 +159,7 @@ proptest! {
         // step collapses while the fixed one steps over it: some of these
         // random decisions loop the aircraft within the 200 s.
         let regular = (0..traj.len()).all(|k| {
-            (0..traj.vehicles()).all(|i| traj.state(k, i)[1].abs() < 1.2 && traj.state(k, i)[0] > 50.0)
+            (0..traj.vehicles()).all(|i| traj.state(k, i).unwrap()[1].abs() < 1.2 && traj.state(k, i).unwrap()[0] > 50.0)
         });
         prop_assume!(regular);
         let layout = problem.layout();
@@ -174,7 +174,7 @@ proptest! {
                 let rhs = |_t: f64, s: &State| aircraft.derivative(s, &u);
                 s = dp.integrate(&rhs, 0.0, &s, dt).unwrap().state;
             }
-            let rk = traj.state(last, i);
+            let rk = traj.state(last, i).unwrap();
             let gap = ((rk[3] - s[3]).powi(2) + (rk[4] - s[4]).powi(2) + (rk[5] - s[5]).powi(2)).sqrt();
             prop_assert!(gap < 10.0, "vehicle {} differs by {} m", i, gap);
         }
@@ -406,7 +406,7 @@ fn every_builder_refusal_names_the_bad_value() {
                 Vector3::new(-10e3, 10e3, 0.0),
             )
             .build(),
-        "vehicle 1, component 0",
+        "vehicle 2, component 0",
     );
     named(
         Scenario::builder()
@@ -424,17 +424,21 @@ fn every_builder_refusal_names_the_bad_value() {
             .vehicle(a, at(0.0, 0.0), Vector3::zeros())
             .vehicle(a, at(0.0, 20e3), Vector3::new(-1e3, 1e3, 0.0))
             .build(),
-        "slots 0 and 1",
+        "between the slots of vehicles 1 and 2 (D_safe is the builder's aircraft-scale default",
     );
     named(
         Scenario::builder()
             .vehicle(a, at(0.0, 0.0), Vector3::zeros())
             .vehicle(a, at(0.0, 20e3), Vector3::new(-40e3, 40e3, 0.0))
             .build(),
-        "slots 0 and 1",
+        "between the slots of vehicles 1 and 2 (D_comm is the builder's aircraft-scale default",
     );
     named(two().intervals(0).build(), "intervals");
+    named(two().intervals(1001).build(), "intervals = 1001");
+    named(two().intervals(usize::MAX).build(), "MAX_INTERVALS");
     named(two().substeps(0).build(), "substeps");
+    named(two().substeps(usize::MAX).build(), "MAX_SUBSTEPS");
+    named(two().intervals(500).substeps(500).build(), "500 x 500");
     named(two().interval_length(5.0, 5.0).build(), "interval_length");
     named(two().solution_tolerance(0.0).build(), "solution_tolerance");
     let mut too_many = Scenario::builder();

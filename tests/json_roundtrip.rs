@@ -4,8 +4,8 @@
 //! float parser is off by one unit in the last place on some values, such
 //! as pi / 3; the `float_roundtrip` feature makes it exact).
 
-use hpsoga::Problem;
-use hpsoga::formation::{FormationProblem, Scenario};
+use hpsoga::formation::{FormationProblem, READ_SLACK_ULPS, Scenario, Solution};
+use hpsoga::{Error, Hpsoga, Optimizer, Problem, Termination};
 
 #[test]
 fn decision_vectors_round_trip_through_json_exactly() {
@@ -19,4 +19,82 @@ fn decision_vectors_round_trip_through_json_exactly() {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&back), bits(&values));
     assert!(problem.check_decision(&back[151..302]).is_ok());
+}
+
+/// A run's solution file, written and read by the library.
+fn solution() -> (hpsoga::formation::AircraftFormation, Solution) {
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let report = Hpsoga::new()
+        .population(8)
+        .minimize(&problem, &Termination::new().max_iterations(2), 3)
+        .unwrap();
+    let solution = Solution::new(&problem, "HPSOGA", 3, &report).unwrap();
+    (problem, solution)
+}
+
+#[test]
+fn a_solution_file_round_trips_exactly() {
+    let (problem, mut solution) = solution();
+    // Every bound, the values most easily moved out of the box.
+    let b = problem.bounds();
+    solution.decision = b.upper().to_vec();
+    solution.decision[0] = b.lower()[0];
+    let back = Solution::from_json_str(&solution.to_json_string().unwrap()).unwrap();
+    assert_eq!(back, solution);
+    assert_eq!(back.decision_in(&problem).unwrap(), solution.decision);
+}
+
+/// What a reader that rounds the last digit gives: every value at a bound
+/// pushed outside it by up to `READ_SLACK_ULPS`, which `decision_in` puts
+/// back on the bound; one more is refused, naming the entry.
+#[test]
+fn values_rounded_out_of_bounds_by_a_reader_are_put_back() {
+    let (problem, mut solution) = solution();
+    let b = problem.bounds();
+    let outward = |v: f64, up: bool, k: u64| {
+        (0..k).fold(v, |v, _| if up { v.next_up() } else { v.next_down() })
+    };
+    solution.decision = b
+        .upper()
+        .iter()
+        .enumerate()
+        .map(|(i, &u)| outward(u, true, 1 + i as u64 % READ_SLACK_ULPS))
+        .collect();
+    solution.decision[1] = outward(b.lower()[1], false, READ_SLACK_ULPS);
+    let x = solution.decision_in(&problem).unwrap();
+    assert_eq!(x[1], b.lower()[1]);
+    assert_eq!(x[2..], b.upper()[2..]);
+    assert!(problem.check_decision(&x).is_ok());
+
+    solution.decision[7] = outward(b.upper()[7], true, READ_SLACK_ULPS + 1);
+    match solution.decision_in(&problem) {
+        Err(Error::OutOfBounds { index: 7, .. }) => {}
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_solution_file_names_what_is_wrong() {
+    let (_, solution) = solution();
+    let text = solution.to_json_string().unwrap();
+    let cases = [
+        (text.replace("\"seed\"", "\"sead\""), "sead"),
+        (
+            text.replace("\"algorithm\": \"HPSOGA\"", "\"algorithm\": 5"),
+            "line 3",
+        ),
+        ("[1, 2]".to_string(), "solution file"),
+    ];
+    for (bad, needle) in cases {
+        let err = Solution::from_json_str(&bad).unwrap_err().to_string();
+        assert!(err.contains(needle), "{err}");
+    }
+    let mut nan = solution.clone();
+    nan.decision[0] = f64::NAN;
+    assert!(
+        nan.to_json_string()
+            .unwrap_err()
+            .to_string()
+            .contains("decision[0]")
+    );
 }

@@ -131,7 +131,8 @@ impl DecisionLayout {
 /// let layout = DecisionLayout::new(2, 3, 1)?;
 /// let x = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 12.5];
 /// let s = ControlSchedule::from_decision(layout, &x)?;
-/// assert_eq!(s.control(1, 0), &[4.0]);
+/// assert_eq!(s.control(1, 0), Some(&[4.0][..]));
+/// assert_eq!(s.control(2, 0), None);
 /// assert_eq!(s.terminal_time(), 37.5);
 /// assert_eq!(s.to_decision(), x);
 /// # Ok::<(), hpsoga::Error>(())
@@ -210,10 +211,14 @@ impl ControlSchedule {
         self.layout
     }
 
-    /// The controls of one vehicle on one interval.
-    pub fn control(&self, vehicle: usize, interval: usize) -> &[f64] {
+    /// The controls of one vehicle on one interval (both from 0), or
+    /// `None` past the last of either.
+    pub fn control(&self, vehicle: usize, interval: usize) -> Option<&[f64]> {
+        if vehicle >= self.layout.vehicles || interval >= self.layout.intervals {
+            return None;
+        }
         let i = self.layout.index(vehicle, interval, 0);
-        &self.values[i..i + self.layout.controls]
+        Some(&self.values[i..i + self.layout.controls])
     }
 
     /// The interval length `dt_p`, s.

@@ -31,16 +31,31 @@
 
 mod cptd;
 mod objective;
+mod preset;
 mod problem;
 mod scenario;
+#[cfg(feature = "serde")]
+mod scenario_file;
+mod seeds;
 mod simulate;
+#[cfg(feature = "serde")]
+mod solution;
+mod trajectory;
 mod vehicle;
 
 pub use cptd::{ControlSchedule, DecisionLayout};
 pub use objective::{MinimumEffort, MinimumTime, Objective, ObjectiveInputs, TimeAndEffort};
+pub use preset::{Algorithm, MAX_PRESET_SIZE, Preset, PresetName};
 pub use problem::{
     ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,
-    PathMeasure, Penalties, Trajectory, Violations,
+    PathMeasure, Penalties, Violations,
 };
-pub use scenario::{Alignment, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder};
+pub use scenario::{
+    Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_INTERVALS, MAX_STEPS,
+    MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder, SlotFrame,
+};
+pub use seeds::{Comparison, MAX_SEEDS, SeedRun, SeedStudy, SeedSummary};
+#[cfg(feature = "serde")]
+pub use solution::{READ_SLACK_ULPS, Solution};
+pub use trajectory::Trajectory;
 pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};

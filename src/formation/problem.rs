@@ -14,6 +14,7 @@ use super::cptd::DecisionLayout;
 use super::objective::{MinimumTime, Objective, ObjectiveInputs};
 use super::scenario::Scenario;
 use super::simulate::Quiet;
+use super::trajectory::Trajectory;
 use super::vehicle::{PointMassAircraft, Vehicle};
 
 /// The violation of a decision whose simulation stopped early (the model
@@ -26,6 +27,7 @@ pub const ABORT_VIOLATION: f64 = 1e9;
 ///
 /// Either is zero exactly when the constraint holds at every sub-step node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PathMeasure {
     /// For each pair (or vehicle), its deepest violation over the run, in
     /// metres (or the envelope's own measure); summed over pairs (the sum
@@ -47,6 +49,7 @@ pub enum PathMeasure {
 /// excess over D_comm (sigma*_ij), per unit of the vehicle's envelope
 /// measure, and per unit of alignment error relative to its tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Penalties {
     /// sigma*, on the terminal error g1 of eq. (19), per m^2 (1e-3).
     pub terminal: f64,
@@ -84,6 +87,7 @@ impl Penalties {
 
 /// The raw violations of one decision, before weighting.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Violations {
     /// Terminal error g1 beyond the tolerance, `max(0, g1 - N tol^2)`, m^2.
     pub terminal: f64,
@@ -115,6 +119,7 @@ impl Violations {
 /// Everything worth knowing about one decision, separately (a run's
 /// report must never give only the penalised sum).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Assessment {
     /// Terminal time T, s.
     pub terminal_time_s: f64,
@@ -141,46 +146,6 @@ pub struct Assessment {
     /// scenario's tolerance, no path constraint violated at any node, the
     /// alignment (if asked for) within its tolerances.
     pub is_solution: bool,
-}
-
-/// A simulated reconfiguration at every sub-step node.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory<const S: usize, const C: usize> {
-    vehicles: usize,
-    /// Node times, s (the first is 0).
-    pub times: Vec<f64>,
-    states: Vec<SVector<f64, S>>,
-    controls: Vec<SVector<f64, C>>,
-    /// Where the simulation stopped, if the model went singular.
-    pub aborted_at: Option<f64>,
-}
-
-impl<const S: usize, const C: usize> Trajectory<S, C> {
-    /// Number of nodes.
-    pub fn len(&self) -> usize {
-        self.times.len()
-    }
-
-    /// Whether there is no node (never, for a simulated trajectory).
-    pub fn is_empty(&self) -> bool {
-        self.times.is_empty()
-    }
-
-    /// Number of vehicles.
-    pub fn vehicles(&self) -> usize {
-        self.vehicles
-    }
-
-    /// The state of a vehicle at a node.
-    pub fn state(&self, node: usize, vehicle: usize) -> &SVector<f64, S> {
-        &self.states[node * self.vehicles + vehicle]
-    }
-
-    /// The control a vehicle applies from a node on (at the last node, the
-    /// control of the last interval).
-    pub fn control(&self, node: usize, vehicle: usize) -> &SVector<f64, C> {
-        &self.controls[node * self.vehicles + vehicle]
-    }
 }
 
 /// Where each entry of a [`FormationProblem`]'s constraint vector
@@ -395,7 +360,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             if v.control_bounds() != (lo, hi) {
                 return Err(Error::setting(
                     "control bounds",
-                    format!("vehicle {i}"),
+                    format!("vehicle {}", i + 1),
                     "the same control bounds for every vehicle",
                 ));
             }
@@ -612,19 +577,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         self.check_decision(x)?;
         let n = self.scenario.vehicles.len();
         let nodes = self.scenario.intervals * self.scenario.substeps + 1;
-        let mut traj = Trajectory {
-            vehicles: n,
-            times: Vec::with_capacity(nodes),
-            states: Vec::with_capacity(nodes * n),
-            controls: Vec::with_capacity(nodes * n),
-            aborted_at: None,
-        };
+        let mut traj = Trajectory::with_capacity(n, nodes);
         let o = self.simulate_with::<false>(
             x,
             &mut |t: f64, states: &[SVector<f64, S>], controls: &[SVector<f64, C>]| {
-                traj.times.push(t);
-                traj.states.extend_from_slice(states);
-                traj.controls.extend_from_slice(controls);
+                traj.push(t, states, controls);
             },
         );
         traj.aborted_at = o.aborted_at;

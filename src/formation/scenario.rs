@@ -12,6 +12,42 @@ use super::vehicle::{PointMassAircraft, Vehicle};
 /// the stack, so that it allocates nothing.
 pub const MAX_VEHICLES: usize = 64;
 
+/// Most control intervals n_p a scenario may have. The decision grows as
+/// vehicles x intervals x controls; a thousand intervals of five aircraft
+/// is a 15,001-dimensional search, beyond what population methods do well.
+pub const MAX_INTERVALS: usize = 1000;
+
+/// Most RK4 sub-steps per interval.
+pub const MAX_SUBSTEPS: usize = 1000;
+
+/// Most sub-steps in all, intervals x sub-steps: one evaluation's work and a
+/// trajectory's length are proportional to it (the reference scenario has
+/// 200). At the limit, one evaluation of five aircraft takes about 0.1 s and
+/// its trajectory file some 100 MB.
+pub const MAX_STEPS: usize = 100_000;
+
+/// How slots are given: fixed to the world's axes, or in the formation's
+/// own frame, which turns with the centre's heading at `t = T`.
+///
+/// ```
+/// use hpsoga::formation::SlotFrame;
+/// assert_eq!(SlotFrame::default(), SlotFrame::World);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[non_exhaustive]
+pub enum SlotFrame {
+    /// x, y, z of the world (the paper's eq. 19): the V must point where
+    /// the slots say, whatever way the centre flies at `T`.
+    #[default]
+    World,
+    /// x along the centre's horizontal heading at `T`, y to its left
+    /// (x, y, z right-handed with the world's z), z as the world's: the V
+    /// may form on any heading, and points the way the centre flies.
+    Heading,
+}
+
 /// Tolerances of the terminal alignment of the velocity vectors, an option
 /// that the paper does not have (see `docs/scenario-duan2013.md`).
 ///
@@ -27,6 +63,7 @@ pub const MAX_VEHICLES: usize = 64;
 /// assert!(Alignment::default().is_off());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Alignment {
     /// Every vehicle's speed, heading and flight-path angle equal to the
     /// centre's at `t = T`, within these tolerances.
@@ -40,6 +77,7 @@ pub struct Alignment {
 
 /// Tolerances of [`Alignment::relative`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RelativeAlignment {
     /// Speed difference, m/s.
     pub speed: f64,
@@ -89,10 +127,12 @@ impl Alignment {
 /// `C` controls. Built and validated by [`ScenarioBuilder`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario<V, const S: usize, const C: usize> {
+    pub(crate) name: String,
     pub(crate) vehicles: Vec<V>,
     pub(crate) initial: Vec<SVector<f64, S>>,
     pub(crate) centre: usize,
     pub(crate) slots: Vec<Vector3<f64>>,
+    pub(crate) slot_frame: SlotFrame,
     pub(crate) safety_distance: f64,
     pub(crate) communication_distance: f64,
     pub(crate) intervals: usize,
@@ -136,7 +176,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
                 Vector3::new(sx[i] * km, sy[i] * km, 0.0),
             );
         }
-        b.centre(2)
+        b.name("duan2013")
+            .centre(2)
             .build()
             .unwrap_or_else(|e| unreachable!("the reference scenario is valid: {e}"))
     }
@@ -147,6 +188,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
     /// tolerance, and no vehicles.
     pub fn builder() -> ScenarioBuilder<V, S, C> {
         ScenarioBuilder::default()
+    }
+
+    /// The scenario's name, for reports and files (`"unnamed"` unless the
+    /// builder set one).
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
     /// Number of vehicles N.
@@ -164,7 +211,8 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
         &self.initial
     }
 
-    /// Index of the centre vehicle m.
+    /// Index of the centre vehicle m, from 0 (messages and files number
+    /// vehicles from 1, as the paper does).
     pub fn centre(&self) -> usize {
         self.centre
     }
@@ -172,6 +220,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
     /// Each vehicle's slot relative to the centre, m.
     pub fn slots(&self) -> &[Vector3<f64>] {
         &self.slots
+    }
+
+    /// The frame the slots are given in.
+    pub fn slot_frame(&self) -> SlotFrame {
+        self.slot_frame
     }
 
     /// Safety distance D_safe, m.
@@ -242,17 +295,21 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
 ///     .centre(0)
 ///     .build()
 ///     .unwrap_err();
-/// assert!(err.to_string().contains("slots 0 and 1"));
+/// assert!(err.to_string().contains("vehicles 1 and 2"));
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
+    name: String,
     vehicles: Vec<V>,
     initial: Vec<SVector<f64, S>>,
     slots: Vec<Vector3<f64>>,
+    slot_frame: SlotFrame,
     centre: usize,
     safety_distance: f64,
     communication_distance: f64,
+    /// Whether the distances are the defaults, for an error that says so.
+    default_distances: (bool, bool),
     intervals: usize,
     substeps: usize,
     interval_length: (f64, f64),
@@ -264,12 +321,15 @@ pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
 impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
     fn default() -> Self {
         ScenarioBuilder {
+            name: "unnamed".to_string(),
             vehicles: Vec::new(),
             initial: Vec::new(),
             slots: Vec::new(),
+            slot_frame: SlotFrame::World,
             centre: 0,
-            safety_distance: 5000.0,
-            communication_distance: 45000.0,
+            safety_distance: DEFAULT_SAFETY_DISTANCE,
+            communication_distance: DEFAULT_COMMUNICATION_DISTANCE,
+            default_distances: (true, true),
             intervals: 10,
             substeps: 20,
             interval_length: (1.0, 60.0),
@@ -280,7 +340,27 @@ impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
     }
 }
 
+/// The builder's D_safe, m: aircraft scale (the reference scenario's 5 km).
+/// Vehicles of another size set their own with
+/// [`ScenarioBuilder::safety_distance`].
+pub const DEFAULT_SAFETY_DISTANCE: f64 = 5000.0;
+
+/// The builder's D_comm, m: aircraft scale (the reference scenario's 45 km).
+pub const DEFAULT_COMMUNICATION_DISTANCE: f64 = 45000.0;
+
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> {
+    /// The scenario's name, for reports and files (default `"unnamed"`).
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+
+    /// The frame the slots are given in (default [`SlotFrame::World`]).
+    pub fn slot_frame(mut self, frame: SlotFrame) -> Self {
+        self.slot_frame = frame;
+        self
+    }
+
     /// Adds a vehicle with its initial state and its slot relative to the
     /// centre (m; the centre's own slot is zero).
     pub fn vehicle(mut self, model: V, initial: SVector<f64, S>, slot: Vector3<f64>) -> Self {
@@ -290,31 +370,37 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self
     }
 
-    /// Index of the centre vehicle (default 0).
+    /// Index of the centre vehicle, from 0 (default 0, the first added).
     pub fn centre(mut self, index: usize) -> Self {
         self.centre = index;
         self
     }
 
-    /// D_safe, m (default 5 km).
+    /// D_safe, m (default [`DEFAULT_SAFETY_DISTANCE`], 5 km: aircraft
+    /// scale).
     pub fn safety_distance(mut self, d: f64) -> Self {
         self.safety_distance = d;
+        self.default_distances.0 = false;
         self
     }
 
-    /// D_comm, m (default 45 km).
+    /// D_comm, m (default [`DEFAULT_COMMUNICATION_DISTANCE`], 45 km:
+    /// aircraft scale).
     pub fn communication_distance(mut self, d: f64) -> Self {
         self.communication_distance = d;
+        self.default_distances.1 = false;
         self
     }
 
-    /// Number of control intervals n_p (default 10).
+    /// Number of control intervals n_p (default 10; at most
+    /// [`MAX_INTERVALS`]).
     pub fn intervals(mut self, n: usize) -> Self {
         self.intervals = n;
         self
     }
 
-    /// RK4 sub-steps per interval (default 20).
+    /// RK4 sub-steps per interval (default 20; at most [`MAX_SUBSTEPS`],
+    /// and intervals x sub-steps at most [`MAX_STEPS`]).
     pub fn substeps(mut self, n: usize) -> Self {
         self.substeps = n;
         self
@@ -349,12 +435,15 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     /// Checks everything and builds the scenario.
     ///
     /// # Errors
-    /// [`Error::InvalidSetting`] naming the bad value: fewer than 2 or more
-    /// than [`MAX_VEHICLES`] vehicles, a centre out of range or with a
-    /// non-zero slot, D_safe not below D_comm, a non-finite initial state or
-    /// one outside the envelope, a target formation whose slots break
-    /// D_safe or D_comm, zero intervals or sub-steps, or a bad interval
-    /// length range, tolerance or axis.
+    /// [`Error::InvalidSetting`] naming the bad value, vehicles numbered
+    /// from 1: fewer than 2 or more than [`MAX_VEHICLES`] vehicles, a
+    /// centre out of range or with a non-zero slot, D_safe not below
+    /// D_comm, a non-finite initial state or one outside the envelope, a
+    /// target formation whose slots break D_safe or D_comm (saying so when
+    /// a distance is the aircraft-scale default), zero intervals or
+    /// sub-steps or more than [`MAX_INTERVALS`], [`MAX_SUBSTEPS`] or
+    /// [`MAX_STEPS`], a bad interval length range, tolerance or axis, or
+    /// an axis alignment with slots in the heading frame.
     pub fn build(self) -> Result<Scenario<V, S, C>> {
         let n = self.vehicles.len();
         if n < 2 {
@@ -367,7 +456,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             return Err(Error::setting(
                 "centre",
                 self.centre,
-                "the index of one of the vehicles",
+                "the index of one of the vehicles, from 0",
             ));
         }
         if self.slots[self.centre] != Vector3::zeros() {
@@ -386,11 +475,33 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
                 "below communication_distance",
             ));
         }
-        if self.intervals == 0 {
-            return Err(Error::setting("intervals", 0, "at least 1 interval"));
+        if !(1..=MAX_INTERVALS).contains(&self.intervals) {
+            return Err(Error::setting(
+                "intervals",
+                self.intervals,
+                "from 1 to MAX_INTERVALS (1000)",
+            ));
         }
-        if self.substeps == 0 {
-            return Err(Error::setting("substeps", 0, "at least 1 sub-step"));
+        if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
+            return Err(Error::setting(
+                "substeps",
+                self.substeps,
+                "from 1 to MAX_SUBSTEPS (1000)",
+            ));
+        }
+        if self.intervals * self.substeps > MAX_STEPS {
+            return Err(Error::setting(
+                "intervals x substeps",
+                format!("{} x {}", self.intervals, self.substeps),
+                "at most MAX_STEPS (100000) sub-steps in all",
+            ));
+        }
+        if self.slot_frame == SlotFrame::Heading && self.alignment.along_axis.is_some() {
+            return Err(Error::setting(
+                "alignment.along_axis",
+                "set",
+                "no axis alignment with SlotFrame::Heading, whose V points along the heading by construction",
+            ));
         }
         let (lo, hi) = self.interval_length;
         if !(lo.is_finite() && hi.is_finite() && 0.0 < lo && lo < hi) {
@@ -406,7 +517,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             if let Some((k, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(Error::setting(
                     "initial state",
-                    format!("vehicle {i}, component {k} = {v}"),
+                    format!("vehicle {}, component {k} = {v}", i + 1),
                     "finite values",
                 ));
             }
@@ -414,7 +525,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             if outside > 0.0 || !model.is_integrable(x) {
                 return Err(Error::setting(
                     "initial state",
-                    format!("vehicle {i}: {:?}", x.as_slice()),
+                    format!("vehicle {}: {:?}", i + 1, x.as_slice()),
                     "a state inside the vehicle's envelope",
                 ));
             }
@@ -423,7 +534,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             if !s.iter().all(|v| v.is_finite()) {
                 return Err(Error::setting(
                     "slot",
-                    format!("vehicle {i}: {:?}", s.as_slice()),
+                    format!("vehicle {}: {:?}", i + 1, s.as_slice()),
                     "finite values",
                 ));
             }
@@ -431,11 +542,26 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         for i in 0..n {
             for j in i + 1..n {
                 let d = (self.slots[i] - self.slots[j]).norm();
-                if d < self.safety_distance || d > self.communication_distance {
+                let (too_close, too_far) =
+                    (d < self.safety_distance, d > self.communication_distance);
+                if too_close || too_far {
+                    let default = match (too_close, self.default_distances) {
+                        (true, (true, _)) => {
+                            " (D_safe is the builder's aircraft-scale default, 5000 m: set safety_distance for smaller vehicles)"
+                        }
+                        (false, (_, true)) => {
+                            " (D_comm is the builder's aircraft-scale default, 45000 m: set communication_distance)"
+                        }
+                        _ => "",
+                    };
                     return Err(Error::setting(
-                        "slots",
-                        format!("slots {i} and {j} are {d} m apart"),
-                        "a target formation that keeps D_safe <= distance <= D_comm",
+                        "slot distance",
+                        format!(
+                            "{d} m between the slots of vehicles {} and {}{default}",
+                            i + 1,
+                            j + 1
+                        ),
+                        "a target formation with D_safe <= every slot distance <= D_comm",
                     ));
                 }
             }
@@ -468,10 +594,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             Vector3::x()
         };
         Ok(Scenario {
+            name: self.name,
             vehicles: self.vehicles,
             initial: self.initial,
             centre: self.centre,
             slots: self.slots,
+            slot_frame: self.slot_frame,
             safety_distance: self.safety_distance,
             communication_distance: self.communication_distance,
             intervals: self.intervals,

@@ -12,7 +12,7 @@ use crate::lanes::{Lanes, Mask, Real};
 use crate::problem::EvaluationResult;
 
 use super::problem::{FormationProblem, Outcome, PathMeasure};
-use super::scenario::MAX_VEHICLES;
+use super::scenario::{MAX_VEHICLES, SlotFrame};
 use super::vehicle::Vehicle;
 
 const MAX_PAIRS: usize = MAX_VEHICLES * (MAX_VEHICLES - 1) / 2;
@@ -280,6 +280,32 @@ fn note_speeds<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
     m.max_abs_gamma = T::select(alive, climbs.max(m.max_abs_gamma), m.max_abs_gamma);
 }
 
+/// The terminal error g1 of eq. (19) with each slot turned from the
+/// formation's frame (x along the centre's horizontal velocity) into the
+/// world's. A centre with no horizontal velocity keeps the world's axes.
+fn heading_frame_error(
+    slots: &[Vector3<f64>],
+    centre: usize,
+    velocity: Vector3<f64>,
+    position: impl Fn(usize) -> Vector3<f64>,
+) -> f64 {
+    let horizontal = velocity.x.hypot(velocity.y);
+    let (cos, sin) = if horizontal > 0.0 && horizontal.is_finite() {
+        (velocity.x / horizontal, velocity.y / horizontal)
+    } else {
+        (1.0, 0.0)
+    };
+    let c = position(centre);
+    slots
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let target = Vector3::new(cos * s.x - sin * s.y, sin * s.x + cos * s.y, s.z);
+            (position(i) - c - target).norm_squared()
+        })
+        .sum()
+}
+
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
     /// Simulates the decisions `rows` (one per lane of `T`), calling `sink`
     /// with each node's time, states and controls while any lane flies.
@@ -399,7 +425,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
 
         // Terminal error, eq. (19), at the last node each lane reached: a
         // lane that stopped is measured where it stopped, a fair measure of
-        // how far off it was.
+        // how far off it was. Slots in the heading frame need the centre's
+        // heading at T, which `outcome` measures lane by lane for the lanes
+        // that flew to the end (a lane that stopped keeps this world-frame
+        // error: its state where it stopped is gone, and its violation is
+        // dominated by the stop anyway).
         let centre = nodes.positions[sc.centre];
         for (p, slot) in nodes.positions.iter().zip(&sc.slots) {
             let (dx, dy, dz) = (
@@ -459,10 +489,22 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         } else {
             0.0
         };
+        let g1 = match self.scenario.slot_frame {
+            SlotFrame::Heading if aborted_at.is_none() => {
+                let c = self.scenario.centre;
+                let velocity = self.scenario.vehicles[c].velocity(
+                    &w.states[c].map(|v| v.lane(lane)),
+                    &w.controls[c].map(|v| v.lane(lane)),
+                );
+                let position = |i: usize| w.positions[i].map(|v| v.lane(lane));
+                heading_frame_error(&self.scenario.slots, c, velocity, position)
+            }
+            _ => m.g1.lane(lane),
+        };
         Outcome {
             terminal_time: m.terminal_time.lane(lane),
             effort: m.effort.lane(lane),
-            g1: m.g1.lane(lane),
+            g1,
             safety: m.safety.lane(lane),
             communication: m.communication.lane(lane),
             envelope: m.envelope.lane(lane),

@@ -145,6 +145,7 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
 /// The constants of [`PointMassAircraft`], with the reference scenario's
 /// values as defaults (`docs/scenario-duan2013.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AircraftParams {
     /// Gravity g, m/s^2 (9.80665).
     pub gravity: f64,
@@ -219,6 +220,11 @@ impl Default for AircraftParams {
 /// assert_eq!(d[3], 200.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "AircraftParams", into = "AircraftParams")
+)]
 pub struct PointMassAircraft {
     params: AircraftParams,
     weight: f64,
@@ -232,6 +238,20 @@ impl Default for PointMassAircraft {
             params,
             weight: params.mass * params.gravity,
         }
+    }
+}
+
+/// Serialised as its constants, and checked again when read.
+impl TryFrom<AircraftParams> for PointMassAircraft {
+    type Error = Error;
+    fn try_from(params: AircraftParams) -> Result<Self> {
+        PointMassAircraft::new(params)
+    }
+}
+
+impl From<PointMassAircraft> for AircraftParams {
+    fn from(a: PointMassAircraft) -> Self {
+        a.params
     }
 }
 

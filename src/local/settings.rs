@@ -36,6 +36,26 @@ pub enum LocalSolver {
     },
 }
 
+impl std::str::FromStr for LocalSolver {
+    type Err = crate::Error;
+    /// `slsqp`, or `cobyla` (with a first trust-region radius of 0.02 of
+    /// each range).
+    ///
+    /// ```
+    /// use hpsoga::LocalSolver;
+    /// assert_eq!("slsqp".parse::<LocalSolver>()?, LocalSolver::Slsqp);
+    /// assert!("bfgs".parse::<LocalSolver>().is_err());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    fn from_str(s: &str) -> crate::Result<Self> {
+        match s {
+            "slsqp" => Ok(LocalSolver::Slsqp),
+            "cobyla" => Ok(LocalSolver::Cobyla { initial_step: 0.02 }),
+            _ => Err(crate::Error::setting("local solver", s, "slsqp or cobyla")),
+        }
+    }
+}
+
 /// A local, constraint-aware refinement that follows an engine: a
 /// memetic stage.
 ///
