@@ -29,6 +29,7 @@ use super::vehicle::Vehicle;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "UPPERCASE"))]
 pub enum Algorithm {
     /// The paper's hybrid (Section V).
     Hpsoga,
