@@ -110,7 +110,7 @@ fn resimulate(
         for k in 0..layout.intervals() {
             let j = layout.index(i, k, 0);
             let u = aircraft.prepare(&SVector::<f64, 3>::new(x[j], x[j + 1], x[j + 2]));
-            let rhs = |_t: f64, s: &SVector<f64, 6>| aircraft.derivative(s, &u);
+            let rhs = |t: f64, s: &SVector<f64, 6>| aircraft.derivative(t, s, &u);
             let (samples, _) = dp.integrate_dense(&rhs, 0.0, &s, &times)?;
             for (m, state) in samples.iter().enumerate() {
                 positions[1 + k * SAMPLES + m].push(aircraft.position(state));

@@ -38,7 +38,7 @@ impl Vehicle<6, 3> for Quadrotor {
     // or on eight in SIMD lanes (`Lanes<8>`) when the engines evaluate a
     // population.
     #[inline]
-    fn derivative<T: Real>(&self, s: &SVector<T, 6>, u: &SVector<T, 3>) -> SVector<T, 6> {
+    fn derivative<T: Real>(&self, _t: T, s: &SVector<T, 6>, u: &SVector<T, 3>) -> SVector<T, 6> {
         SVector::from([s[3], s[4], s[5], u[0], u[1], u[2]])
     }
 

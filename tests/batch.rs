@@ -182,7 +182,7 @@ impl Vehicle<4, 2> for Glider {
         *u
     }
     #[inline]
-    fn derivative<T: Real>(&self, s: &SVector<T, 4>, u: &SVector<T, 2>) -> SVector<T, 4> {
+    fn derivative<T: Real>(&self, _t: T, s: &SVector<T, 4>, u: &SVector<T, 2>) -> SVector<T, 4> {
         // Position (x, y), speed v and heading psi; the controls turn and
         // accelerate; speed divides, so a glider stopped is singular.
         let (sin, cos) = s[3].sin_cos();
@@ -249,7 +249,12 @@ impl Vehicle<HEAVY, 3> for Heavy {
     fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
         *u
     }
-    fn derivative<T: Real>(&self, s: &SVector<T, HEAVY>, u: &SVector<T, 3>) -> SVector<T, HEAVY> {
+    fn derivative<T: Real>(
+        &self,
+        _t: T,
+        s: &SVector<T, HEAVY>,
+        u: &SVector<T, 3>,
+    ) -> SVector<T, HEAVY> {
         // Moves at the commanded velocity; the other states decay.
         let mut d = -*s;
         d[0] = u[0];
@@ -305,4 +310,98 @@ fn a_large_state_does_not_grow_a_threads_stack() {
         .unwrap();
     assert_eq!(on_small_stack.0, alone);
     assert!(on_small_stack.1.iter().all(|r| r.as_ref() == Ok(&alone)));
+}
+
+/// A point carried by a wind that strengthens with time, `w(t) = 0.5 t`
+/// along +x, plus its commanded velocity: the dynamics read the time.
+#[derive(Debug, Clone, Copy)]
+struct Drifter;
+
+const GUST: f64 = 0.5;
+
+impl Vehicle<3, 3> for Drifter {
+    type Control<T: Real> = SVector<T, 3>;
+    fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        ([-5.0; 3], [5.0; 3])
+    }
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+        *u
+    }
+    fn derivative<T: Real>(&self, t: T, _s: &SVector<T, 3>, u: &SVector<T, 3>) -> SVector<T, 3> {
+        SVector::from([u[0] + t * GUST, u[1], u[2]])
+    }
+    fn envelope_violation<T: Real>(&self, _s: &SVector<T, 3>) -> T {
+        T::splat(0.0)
+    }
+    fn position<T: Real>(&self, s: &SVector<T, 3>) -> Vector3<T> {
+        *s
+    }
+    fn velocity(&self, _s: &SVector<f64, 3>, u: &SVector<f64, 3>) -> Vector3<f64> {
+        *u
+    }
+}
+
+fn drifters() -> Scenario<Drifter, 3, 3> {
+    Scenario::builder()
+        .vehicle(Drifter, SVector::from([0.0, 0.0, 100.0]), Vector3::zeros())
+        .vehicle(
+            Drifter,
+            SVector::from([0.0, 30.0, 100.0]),
+            Vector3::new(0.0, 30.0, 0.0),
+        )
+        .safety_distance(5.0)
+        .communication_distance(200.0)
+        .intervals(4)
+        .substeps(3)
+        .interval_length(0.5, 5.0)
+        .solution_tolerance(1.0)
+        .build()
+        .unwrap()
+}
+
+/// The wind's displacement is `GUST T^2 / 2`, which RK4 integrates
+/// exactly (a quadrature of a linear function of time): the trajectory's
+/// last node is where the analytic solution puts it, so the simulation
+/// hands each stage its own time.
+#[test]
+fn the_dynamics_see_the_time_of_each_stage() {
+    let problem = FormationProblem::new(drifters()).unwrap();
+    let dt = 2.5;
+    let controls = [1.0, -0.5, 0.25];
+    let mut x: Vec<f64> = controls.iter().copied().cycle().take(2 * 4 * 3).collect();
+    x.push(dt);
+    let traj = problem.simulate(&x).unwrap();
+    let t_end = 4.0 * dt;
+    let end = traj.state(traj.len() - 1, 0).unwrap();
+    let expected = [
+        controls[0] * t_end + GUST * t_end * t_end / 2.0,
+        controls[1] * t_end,
+        100.0 + controls[2] * t_end,
+    ];
+    for k in 0..3 {
+        assert!(
+            (end[k] - expected[k]).abs() < 1e-12 * (1.0 + expected[k].abs()),
+            "{k}: {end:?}"
+        );
+    }
+}
+
+/// Lanes with different interval lengths fly on different clocks, each
+/// getting the bits of its decision alone.
+#[test]
+fn time_dependent_dynamics_batch_to_the_bit() {
+    for simd in Simd::available() {
+        let problem = FormationProblem::new(drifters())
+            .unwrap()
+            .with_simd(simd)
+            .unwrap();
+        let b = problem.bounds();
+        let mut points = Vec::new();
+        for r in 0..13 {
+            for (j, (&lo, &hi)) in b.lower().iter().zip(b.upper()).enumerate() {
+                points.push(in_bounds(((r * 7 + j * 5) % 11) as f64 / 10.0, lo, hi));
+            }
+        }
+        check_batches(&problem, &points).unwrap();
+    }
 }

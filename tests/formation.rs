@@ -43,7 +43,7 @@ fn straight_and_level_flight_keeps_its_state_and_moves_by_v_t() {
     let v = 200.0;
     let u = a.prepare(&Control::new(a.level_flight_drag(v), 1.0, 0.0));
     let x0 = level_state(v, -12e3, 10e3, 2e3);
-    let rhs = |_t: f64, s: &State| a.derivative(s, &u);
+    let rhs = |t: f64, s: &State| a.derivative(t, s, &u);
     let t = 300.0;
     let x = Rk4::new(60).unwrap().integrate(&rhs, 0.0, &x0, t).unwrap();
     assert!((x[0] - v).abs() < 1e-9 && x[1].abs() < 1e-12 && x[2] == 0.0);
@@ -77,7 +77,7 @@ fn a_coordinated_level_turn_flies_a_circle_of_radius_v2_over_g_tan_phi() {
     // at (0, R).
     let centre = (0.0, radius);
     let period = TAU * radius / v;
-    let rhs = |_t: f64, s: &State| a.derivative(s, &u);
+    let rhs = |t: f64, s: &State| a.derivative(t, s, &u);
     let mut worst: f64 = 0.0;
     Rk4::new(2000)
         .unwrap()
@@ -171,7 +171,7 @@ proptest! {
             for k in 0..layout.intervals() {
                 let j = layout.index(i, k, 0);
                 let u = aircraft.prepare(&Control::new(x[j], x[j + 1], x[j + 2]));
-                let rhs = |_t: f64, s: &State| aircraft.derivative(s, &u);
+                let rhs = |t: f64, s: &State| aircraft.derivative(t, s, &u);
                 s = dp.integrate(&rhs, 0.0, &s, dt).unwrap().state;
             }
             let rk = traj.state(last, i).unwrap();
@@ -331,7 +331,8 @@ fn path_constraints_are_measured_as_documented() {
 fn minimum_effort_integrates_the_squared_normalised_controls() {
     let problem = FormationProblem::new(Scenario::duan2013())
         .unwrap()
-        .with_objective(MinimumEffort);
+        .with_objective(MinimumEffort)
+        .unwrap();
     let a = PointMassAircraft::default();
     let thrust = a.level_flight_drag(200.0);
     let dt = 8.0;
@@ -496,7 +497,8 @@ fn an_objective_sees_the_decision() {
     let layout = base.layout();
     let problem = FormationProblem::new(Scenario::duan2013())
         .unwrap()
-        .with_objective(MeanThrust(layout));
+        .with_objective(MeanThrust(layout))
+        .unwrap();
     let a = PointMassAircraft::default();
     let x = uniform_decision(layout, [a.level_flight_drag(200.0), 1.0, 0.0], 10.0);
     let e = problem.evaluate(&x).unwrap();
@@ -510,4 +512,172 @@ fn an_objective_sees_the_decision() {
         problem.assess(&x).unwrap().evaluation.objective,
         e.objective
     );
+}
+
+/// A state-dependent objective of one's own in a few lines: the fleet's
+/// time spent below 190 m/s, read from the nodes. Checked against the same
+/// sum computed from `simulate`'s trajectory, and shown to change when the
+/// aircraft slow down.
+#[test]
+fn an_objective_of_ones_own_reads_the_nodes() {
+    struct TimeSlow;
+    impl hpsoga::formation::Objective for TimeSlow {
+        fn value(&self, inputs: &hpsoga::formation::ObjectiveInputs<'_>) -> f64 {
+            let nodes = inputs.nodes.expect("asked for");
+            (1..nodes.len())
+                .map(|k| {
+                    let slow = (0..nodes.vehicles())
+                        .filter(|&i| nodes.state(k, i).is_some_and(|s| s[0] < 190.0))
+                        .count();
+                    slow as f64 * (nodes.time(k) - nodes.time(k - 1))
+                })
+                .sum()
+        }
+        fn name(&self) -> &str {
+            "time slow"
+        }
+        fn needs_nodes(&self) -> bool {
+            true
+        }
+    }
+    let problem = FormationProblem::new(Scenario::duan2013())
+        .unwrap()
+        .with_objective(TimeSlow)
+        .unwrap();
+    let a = PointMassAircraft::default();
+    let cruise = uniform_decision(
+        problem.layout(),
+        [a.level_flight_drag(200.0), 1.0, 0.0],
+        10.0,
+    );
+    assert_eq!(problem.evaluate(&cruise).unwrap().objective, 0.0);
+    let idle = uniform_decision(problem.layout(), [0.0, 1.0, 0.0], 10.0);
+    let e = problem.evaluate(&idle).unwrap().objective;
+    let traj = problem.simulate(&idle).unwrap();
+    let by_hand: f64 = (1..traj.len())
+        .map(|k| {
+            let slow = (0..5)
+                .filter(|&i| traj.state(k, i).unwrap()[0] < 190.0)
+                .count();
+            slow as f64 * (traj.times[k] - traj.times[k - 1])
+        })
+        .sum();
+    assert!(by_hand > 100.0, "{by_hand}");
+    assert_eq!(e, by_hand);
+    // The batch path gives the same.
+    let mut out = vec![Ok(hpsoga::Evaluation::WORST); 2];
+    problem.evaluate_batch(&[cruise, idle].concat(), &mut out);
+    assert_eq!(out[1].as_ref().unwrap().objective, by_hand);
+}
+
+/// The energy of a climb from rest of thrust: with thrust switched between
+/// intervals, the trapezoid of each sub-step uses the thrust applied over
+/// it, so the energy equals the sum over intervals of thrust times the
+/// distance flown in it (the work of the thrust), computed from the
+/// trajectory.
+#[test]
+fn minimum_energy_is_the_work_of_the_thrust() {
+    use hpsoga::formation::MinimumEnergy;
+    let problem = FormationProblem::new(Scenario::duan2013())
+        .unwrap()
+        .with_objective(MinimumEnergy)
+        .unwrap();
+    let a = PointMassAircraft::default();
+    let layout = problem.layout();
+    let drag = a.level_flight_drag(200.0);
+    let mut x = vec![0.0; layout.len()];
+    for v in 0..5 {
+        for k in 0..10 {
+            let i = layout.index(v, k, 0);
+            // Thrust alternating between 0.6 and 1.4 drag.
+            x[i] = drag * if k % 2 == 0 { 0.6 } else { 1.4 };
+            x[i + 1] = 1.0;
+        }
+    }
+    x[layout.interval_length_index()] = 6.0;
+    let energy = problem.evaluate(&x).unwrap().objective;
+    // The work: thrust x the arc length, each sub-step's length by the
+    // trapezoid of the speed.
+    let traj = problem.simulate(&x).unwrap();
+    let mut work = 0.0;
+    for k in 0..traj.len() - 1 {
+        for v in 0..5 {
+            let thrust = traj.control(k, v).unwrap()[0];
+            let (s0, s1) = (
+                traj.state(k, v).unwrap()[0],
+                traj.state(k + 1, v).unwrap()[0],
+            );
+            work += thrust * 0.5 * (s0 + s1) * (traj.times[k + 1] - traj.times[k]);
+        }
+    }
+    assert!(
+        (energy - work).abs() <= 1e-12 * work,
+        "{energy} against {work}"
+    );
+    // Evaluating the power at a boundary node with the next interval's
+    // thrust would move it by about 1 %.
+    let naive: f64 = (0..traj.len() - 1)
+        .map(|k| {
+            (0..5)
+                .map(|v| {
+                    let p =
+                        |n: usize| traj.control(n, v).unwrap()[0] * traj.state(n, v).unwrap()[0];
+                    0.5 * (p(k) + p(k + 1)) * (traj.times[k + 1] - traj.times[k])
+                })
+                .sum::<f64>()
+        })
+        .sum();
+    assert!((naive - work).abs() > 1e-4 * work);
+}
+
+/// An energy objective on a vehicle model without a power is refused when
+/// it is set, not discovered as NaN during a run.
+#[test]
+fn an_objective_the_vehicle_cannot_give_is_refused() {
+    use hpsoga::formation::{MinimumEnergy, Vehicle};
+    use hpsoga::lanes::Real;
+    #[derive(Clone, Copy)]
+    struct Cart;
+    impl Vehicle<3, 3> for Cart {
+        type Control<T: Real> = SVector<T, 3>;
+        fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
+            ([-1.0; 3], [1.0; 3])
+        }
+        fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+            *u
+        }
+        fn derivative<T: Real>(
+            &self,
+            _t: T,
+            _s: &SVector<T, 3>,
+            u: &SVector<T, 3>,
+        ) -> SVector<T, 3> {
+            *u
+        }
+        fn envelope_violation<T: Real>(&self, _s: &SVector<T, 3>) -> T {
+            T::splat(0.0)
+        }
+        fn position<T: Real>(&self, s: &SVector<T, 3>) -> Vector3<T> {
+            *s
+        }
+        fn velocity(&self, _s: &SVector<f64, 3>, u: &SVector<f64, 3>) -> Vector3<f64> {
+            *u
+        }
+    }
+    let scenario = Scenario::builder()
+        .vehicle(Cart, SVector::from([0.0, 0.0, 0.0]), Vector3::zeros())
+        .vehicle(
+            Cart,
+            SVector::from([0.0, 10.0, 0.0]),
+            Vector3::new(0.0, 10.0, 0.0),
+        )
+        .safety_distance(1.0)
+        .communication_distance(100.0)
+        .build()
+        .unwrap();
+    let err = FormationProblem::new(scenario)
+        .unwrap()
+        .with_objective(MinimumEnergy)
+        .unwrap_err();
+    assert!(err.to_string().contains("minimum energy"), "{err}");
 }

@@ -44,7 +44,9 @@ mod trajectory;
 mod vehicle;
 
 pub use cptd::{ControlSchedule, DecisionLayout};
-pub use objective::{MinimumEffort, MinimumTime, Objective, ObjectiveInputs, TimeAndEffort};
+pub use objective::{
+    MinimumEffort, MinimumEnergy, MinimumTime, Nodes, Objective, ObjectiveInputs, TimeAndEffort,
+};
 pub use preset::{Algorithm, MAX_PRESET_SIZE, Preset, PresetName};
 pub use problem::{
     ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,

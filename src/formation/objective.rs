@@ -1,27 +1,89 @@
-//! What a reconfiguration minimises: time (eq. 17), control effort, or a
-//! weighted sum of the two (the paper's conclusion names all three).
+//! What a reconfiguration minimises: time (eq. 17), control effort,
+//! energy, or a weighted sum of time and effort (the paper's conclusion
+//! names time, effort and both), or an objective of one's own on the
+//! decision and the simulated nodes.
 
 use crate::error::{Error, Result, check_non_negative};
 
+/// The simulated nodes of one decision, as an objective sees them: every
+/// sub-step node's time, and each vehicle's state, control and power
+/// there.
+pub trait Nodes {
+    /// Number of nodes (intervals x sub-steps + 1 for a full flight; fewer
+    /// if the simulation stopped early).
+    fn len(&self) -> usize;
+    /// Whether there is no node (never, for a simulated decision).
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Number of vehicles.
+    fn vehicles(&self) -> usize;
+    /// The time of a node, s.
+    fn time(&self, node: usize) -> f64;
+    /// A vehicle's state at a node (`None` past the last of either).
+    fn state(&self, node: usize, vehicle: usize) -> Option<&[f64]>;
+    /// The control a vehicle applies from a node on.
+    fn control(&self, node: usize, vehicle: usize) -> Option<&[f64]>;
+    /// A vehicle's power ([`Vehicle::power`](super::Vehicle::power)), W,
+    /// at the start and at the end of the sub-step from node `step` to
+    /// node `step + 1`, both under the control applied over that sub-step
+    /// (at an interval's end the control changes, and the power jumps).
+    /// `None` past the last sub-step, or for a vehicle without a power.
+    fn step_power(&self, step: usize, vehicle: usize) -> Option<(f64, f64)>;
+}
+
 /// What an objective sees of one simulated reconfiguration.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct ObjectiveInputs<'a> {
     /// Terminal time `T = n_p dt_p`, s.
     pub terminal_time: f64,
     /// Control effort: the time integral of the squared normalised controls
-    /// summed over vehicles and controls, s. Each control is divided by the
-    /// largest magnitude its bounds allow, so full thrust for one second
-    /// costs 1 and zero bank costs nothing.
+    /// summed over vehicles and controls, s, integrated as the simulation
+    /// runs. Each control is divided by the largest magnitude its bounds
+    /// allow, so full thrust for one second costs 1 and zero bank costs
+    /// nothing.
     pub control_effort: f64,
-    /// The decision vector, for objectives of a user's own.
+    /// The decision vector.
     pub decision: &'a [f64],
+    /// Every node of the simulation, for an objective whose
+    /// [`needs_nodes`](Objective::needs_nodes) says so; `None` otherwise.
+    pub nodes: Option<&'a dyn Nodes>,
+}
+
+impl std::fmt::Debug for ObjectiveInputs<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ObjectiveInputs")
+            .field("terminal_time", &self.terminal_time)
+            .field("control_effort", &self.control_effort)
+            .field("decision", &self.decision)
+            .field("nodes", &self.nodes.map(|n| n.len()))
+            .finish()
+    }
+}
+
+impl<'a> ObjectiveInputs<'a> {
+    /// Inputs without nodes, for testing an objective of one's own.
+    pub fn new(terminal_time: f64, control_effort: f64, decision: &'a [f64]) -> Self {
+        ObjectiveInputs {
+            terminal_time,
+            control_effort,
+            decision,
+            nodes: None,
+        }
+    }
 }
 
 /// An objective of the formation problem (lower is better).
 ///
+/// An objective of one's own reads what it needs of [`ObjectiveInputs`]:
+/// the terminal time and effort always, the decision always, and every
+/// simulated node when [`needs_nodes`](Objective::needs_nodes) is true.
+/// Reading the nodes costs one more simulation of the decision (recorded
+/// node by node) per evaluation.
+///
 /// ```
 /// use hpsoga::formation::{MinimumTime, Objective, ObjectiveInputs};
-/// let inputs = ObjectiveInputs { terminal_time: 120.0, control_effort: 30.0, decision: &[] };
+/// let inputs = ObjectiveInputs::new(120.0, 30.0, &[]);
 /// assert_eq!(MinimumTime.value(&inputs), 120.0);
 /// ```
 pub trait Objective: Send + Sync {
@@ -30,6 +92,19 @@ pub trait Objective: Send + Sync {
 
     /// A short name, for reports.
     fn name(&self) -> &str;
+
+    /// Whether [`value`](Objective::value) reads
+    /// [`ObjectiveInputs::nodes`] (default false).
+    fn needs_nodes(&self) -> bool {
+        false
+    }
+
+    /// Whether it reads [`Nodes::step_power`], which a vehicle model may not
+    /// have: a problem refuses such an objective for a vehicle without one
+    /// (default false).
+    fn needs_power(&self) -> bool {
+        false
+    }
 }
 
 /// Minimum time, eq. (17): `J = n_p dt_p`. The default.
@@ -64,7 +139,7 @@ impl Objective for MinimumEffort {
 /// ```
 /// use hpsoga::formation::{Objective, ObjectiveInputs, TimeAndEffort};
 /// let j = TimeAndEffort::new(1.0, 0.5)?;
-/// let inputs = ObjectiveInputs { terminal_time: 100.0, control_effort: 40.0, decision: &[] };
+/// let inputs = ObjectiveInputs::new(100.0, 40.0, &[]);
 /// assert_eq!(j.value(&inputs), 120.0);
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
@@ -103,5 +178,54 @@ impl Objective for TimeAndEffort {
     }
     fn name(&self) -> &str {
         "time and effort"
+    }
+}
+
+/// Minimum energy: the propulsive energy of the fleet, the time integral
+/// of every vehicle's [power](super::Vehicle::power) (thrust times speed
+/// for the point-mass aircraft), J, by the trapezoidal rule over the
+/// sub-step nodes. Needs a vehicle model with a power.
+///
+/// ```
+/// use hpsoga::formation::{FormationProblem, MinimumEnergy, PointMassAircraft, Scenario};
+/// use hpsoga::Problem;
+///
+/// let problem = FormationProblem::new(Scenario::duan2013())?.with_objective(MinimumEnergy)?;
+/// // Level flight at 200 m/s for 100 s: each aircraft's thrust equals its
+/// // drag, so the energy is 5 x drag x 200 m/s x 100 s.
+/// let drag = PointMassAircraft::default().level_flight_drag(200.0);
+/// let mut x: Vec<f64> = [drag, 1.0, 0.0].iter().copied().cycle().take(150).collect();
+/// x.push(10.0);
+/// let energy = problem.evaluate(&x).unwrap().objective;
+/// let expected = 5.0 * drag * 200.0 * 100.0;
+/// assert!((energy - expected).abs() < 1e-9 * expected);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MinimumEnergy;
+
+impl Objective for MinimumEnergy {
+    fn value(&self, inputs: &ObjectiveInputs<'_>) -> f64 {
+        let Some(nodes) = inputs.nodes else {
+            return f64::NAN;
+        };
+        let mut energy = 0.0;
+        for k in 0..nodes.len().saturating_sub(1) {
+            let dt = nodes.time(k + 1) - nodes.time(k);
+            for i in 0..nodes.vehicles() {
+                let (start, end) = nodes.step_power(k, i).unwrap_or((f64::NAN, f64::NAN));
+                energy += 0.5 * (start + end) * dt;
+            }
+        }
+        energy
+    }
+    fn name(&self) -> &str {
+        "minimum energy"
+    }
+    fn needs_nodes(&self) -> bool {
+        true
+    }
+    fn needs_power(&self) -> bool {
+        true
     }
 }

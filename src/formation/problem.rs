@@ -14,7 +14,7 @@ use super::cptd::DecisionLayout;
 use super::objective::{MinimumTime, Objective, ObjectiveInputs};
 use super::scenario::Scenario;
 use super::simulate::Quiet;
-use super::trajectory::Trajectory;
+use super::trajectory::{Flown, Trajectory};
 use super::vehicle::{PointMassAircraft, Vehicle};
 
 /// The violation of a decision whose simulation stopped early (the model
@@ -385,9 +385,24 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     }
 
     /// Minimise this objective instead of time.
-    pub fn with_objective(mut self, objective: impl Objective + 'static) -> Self {
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for an objective that needs the vehicles'
+    /// power ([`Objective::needs_power`]) when the vehicle model has none
+    /// ([`Vehicle::power`]).
+    pub fn with_objective(mut self, objective: impl Objective + 'static) -> Result<Self> {
+        let has_power = self.scenario.vehicles[0]
+            .power(&self.scenario.initial[0], &SVector::zeros())
+            .is_some();
+        if objective.needs_power() && !has_power {
+            return Err(Error::setting(
+                "objective",
+                objective.name(),
+                "an objective the vehicle model can give (it has no power: Vehicle::power)",
+            ));
+        }
         self.objective = Box::new(objective);
-        self
+        Ok(self)
     }
 
     /// Weigh the violations with these coefficients.
@@ -575,6 +590,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// As [`check_decision`](Self::check_decision).
     pub fn simulate(&self, x: &[f64]) -> Result<Trajectory<S, C>> {
         self.check_decision(x)?;
+        Ok(self.record(x))
+    }
+
+    /// The trajectory of a decision already checked.
+    fn record(&self, x: &[f64]) -> Trajectory<S, C> {
         let n = self.scenario.vehicles.len();
         let nodes = self.scenario.intervals * self.scenario.substeps + 1;
         let mut traj = Trajectory::with_capacity(n, nodes);
@@ -585,7 +605,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             },
         );
         traj.aborted_at = o.aborted_at;
-        Ok(traj)
+        traj
     }
 
     fn assessment(&self, x: &[f64], o: &Outcome) -> Assessment {
@@ -639,11 +659,18 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             // A simulation that diverged without being caught: still finite.
             violation = 4.0 * ABORT_VIOLATION;
         }
-        let objective = self.objective.value(&ObjectiveInputs {
-            terminal_time: o.terminal_time,
-            control_effort: o.effort,
-            decision: x,
-        });
+        let mut inputs = ObjectiveInputs::new(o.terminal_time, o.effort, x);
+        let objective = if self.objective.needs_nodes() {
+            let trajectory = self.record(x);
+            let flown = Flown {
+                trajectory: &trajectory,
+                vehicles: &self.scenario.vehicles,
+            };
+            inputs.nodes = Some(&flown);
+            self.objective.value(&inputs)
+        } else {
+            self.objective.value(&inputs)
+        };
         Evaluation::new(objective, violation)
     }
 

@@ -139,8 +139,11 @@ fn rk4_fleet<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
     controls: &[V::Control<T>],
     slope: &mut [SVector<T, S>],
     sum: &mut [SVector<T, S>],
+    t: T,
     (h, half, sixth): (T, T, T),
 ) {
+    // The stage times: t, t + h/2 twice, t + h.
+    let (mid, end) = (t + half, t + h);
     let along = |s: &SVector<T, S>, k: &SVector<T, S>, a: T| {
         let mut out = *s;
         for j in 0..S {
@@ -149,21 +152,21 @@ fn rk4_fleet<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
         out
     };
     for i in 0..vehicles.len() {
-        let k1 = vehicles[i].derivative(&states[i], &controls[i]);
+        let k1 = vehicles[i].derivative(t, &states[i], &controls[i]);
         (slope[i], sum[i]) = (k1, k1);
     }
     for i in 0..vehicles.len() {
-        let k2 = vehicles[i].derivative(&along(&states[i], &slope[i], half), &controls[i]);
+        let k2 = vehicles[i].derivative(mid, &along(&states[i], &slope[i], half), &controls[i]);
         slope[i] = k2;
         sum[i] = along(&sum[i], &k2, T::splat(2.0));
     }
     for i in 0..vehicles.len() {
-        let k3 = vehicles[i].derivative(&along(&states[i], &slope[i], half), &controls[i]);
+        let k3 = vehicles[i].derivative(mid, &along(&states[i], &slope[i], half), &controls[i]);
         slope[i] = k3;
         sum[i] = along(&sum[i], &k3, T::splat(2.0));
     }
     for i in 0..vehicles.len() {
-        let k4 = vehicles[i].derivative(&along(&states[i], &slope[i], h), &controls[i]);
+        let k4 = vehicles[i].derivative(end, &along(&states[i], &slope[i], h), &controls[i]);
         for j in 0..S {
             states[i][j] = states[i][j] + (sum[i][j] + k4[j]) * sixth;
         }
@@ -389,7 +392,8 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 }
             }
             for sub in 0..substeps {
-                rk4_fleet(&sc.vehicles, states, prepared, slope, sum, steps);
+                let step = (interval * substeps + sub) as f64;
+                rk4_fleet(&sc.vehicles, states, prepared, slope, sum, h * step, steps);
                 let ok = sc
                     .vehicles
                     .iter()
@@ -397,7 +401,6 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                     .fold(alive, |ok, (vehicle, state)| {
                         ok & vehicle.is_integrable(state)
                     });
-                let step = (interval * substeps + sub) as f64;
                 let stopped = alive & !ok;
                 if stopped.any() {
                     m.stopped = m.stopped | stopped;

@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 
 use nalgebra::SVector;
 
+use super::objective::Nodes;
 use super::vehicle::Vehicle;
 
 /// A simulated reconfiguration at every sub-step node
@@ -138,5 +139,37 @@ impl<const S: usize, const C: usize> Trajectory<S, C> {
             }
         }
         s
+    }
+}
+
+/// A trajectory with the vehicles that flew it: the [`Nodes`] an objective
+/// sees.
+pub(super) struct Flown<'a, V, const S: usize, const C: usize> {
+    pub(super) trajectory: &'a Trajectory<S, C>,
+    pub(super) vehicles: &'a [V],
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> Nodes for Flown<'_, V, S, C> {
+    fn len(&self) -> usize {
+        self.trajectory.len()
+    }
+    fn vehicles(&self) -> usize {
+        self.trajectory.vehicles
+    }
+    fn time(&self, node: usize) -> f64 {
+        self.trajectory.times.get(node).copied().unwrap_or(f64::NAN)
+    }
+    fn state(&self, node: usize, vehicle: usize) -> Option<&[f64]> {
+        self.trajectory.state(node, vehicle).map(|s| s.as_slice())
+    }
+    fn control(&self, node: usize, vehicle: usize) -> Option<&[f64]> {
+        self.trajectory.control(node, vehicle).map(|u| u.as_slice())
+    }
+    fn step_power(&self, step: usize, vehicle: usize) -> Option<(f64, f64)> {
+        let model = self.vehicles.get(vehicle)?;
+        let u = self.trajectory.control(step, vehicle)?;
+        let start = model.power(self.trajectory.state(step, vehicle)?, u)?;
+        let end = model.power(self.trajectory.state(step + 1, vehicle)?, u)?;
+        Some((start, end))
     }
 }

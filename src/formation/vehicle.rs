@@ -50,7 +50,7 @@ use crate::lanes::{Mask, Real};
 ///         *u
 ///     }
 ///     #[inline]
-///     fn derivative<T: Real>(&self, _x: &SVector<T, 3>, u: &SVector<T, 3>) -> SVector<T, 3> {
+///     fn derivative<T: Real>(&self, _t: T, _x: &SVector<T, 3>, u: &SVector<T, 3>) -> SVector<T, 3> {
 ///         *u
 ///     }
 ///     #[inline]
@@ -67,7 +67,7 @@ use crate::lanes::{Mask, Real};
 /// }
 /// assert_eq!(Drone.control_bounds().1, [20.0; 3]);
 /// let u = Drone.prepare(&SVector::from([1.0, 2.0, 3.0]));
-/// assert_eq!(Drone.derivative(&SVector::from([0.0; 3]), &u)[2], 3.0);
+/// assert_eq!(Drone.derivative(0.0, &SVector::from([0.0; 3]), &u)[2], 3.0);
 /// ```
 pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// What [`derivative`](Vehicle::derivative) needs of a control, from
@@ -82,9 +82,14 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// interval rather than at each of its right-hand-side evaluations.
     fn prepare<T: Real>(&self, control: &SVector<T, C>) -> Self::Control<T>;
 
-    /// The state derivative under a constant (prepared) control.
+    /// The state derivative at time `t` (s from the start of the
+    /// manoeuvre, the same in every lane of a batch only if their interval
+    /// lengths agree) under a constant (prepared) control. Models whose
+    /// dynamics do not change with time (the paper's) ignore `t`; a wind
+    /// that changes, a moving target or a schedule of their own read it.
     fn derivative<T: Real>(
         &self,
+        t: T,
         state: &SVector<T, S>,
         control: &Self::Control<T>,
     ) -> SVector<T, S>;
@@ -130,6 +135,15 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// Velocity in the scenario's axes, in metres per second, under the
     /// control being applied.
     fn velocity(&self, state: &SVector<f64, S>, control: &SVector<f64, C>) -> Vector3<f64>;
+
+    /// The power the vehicle spends on propulsion in `state` under
+    /// `control`, W, for energy objectives
+    /// ([`MinimumEnergy`](super::MinimumEnergy)); `None` (the default) for
+    /// a model without one.
+    fn power(&self, state: &SVector<f64, S>, control: &SVector<f64, C>) -> Option<f64> {
+        let _ = (state, control);
+        None
+    }
 
     /// Names of the states, for trajectories written to files.
     fn state_names(&self) -> [&'static str; S] {
@@ -215,7 +229,7 @@ impl Default for AircraftParams {
 /// let level = SVector::from([200.0, 0.0, 0.0, 0.0, 0.0, 2000.0]);
 /// // Thrust equal to the drag of level flight at n = 1 holds everything.
 /// let u = a.prepare(&Vector3::new(a.level_flight_drag(200.0), 1.0, 0.0));
-/// let d = a.derivative(&level, &u);
+/// let d = a.derivative(0.0, &level, &u);
 /// assert!(d[0].abs() < 1e-12 && d[1].abs() < 1e-12 && d[2] == 0.0);
 /// assert_eq!(d[3], 200.0);
 /// ```
@@ -381,7 +395,12 @@ impl Vehicle<6, 3> for PointMassAircraft {
     /// some derivatives, far below RK4's truncation error; a division costs
     /// as much as the rest of the right-hand side in SIMD lanes.
     #[inline(always)]
-    fn derivative<T: Real>(&self, s: &SVector<T, 6>, u: &AircraftControl<T>) -> SVector<T, 6> {
+    fn derivative<T: Real>(
+        &self,
+        _t: T,
+        s: &SVector<T, 6>,
+        u: &AircraftControl<T>,
+    ) -> SVector<T, 6> {
         let p = &self.params;
         let g = T::splat(p.gravity);
         let (v, gamma, chi) = (s[0], s[1], s[2]);
@@ -450,6 +469,11 @@ impl Vehicle<6, 3> for PointMassAircraft {
         let (sin_g, cos_g) = s[1].sin_cos();
         let (sin_c, cos_c) = s[2].sin_cos();
         Vector3::new(s[0] * cos_g * cos_c, s[0] * cos_g * sin_c, -s[0] * sin_g)
+    }
+
+    /// Thrust times speed.
+    fn power(&self, s: &SVector<f64, 6>, u: &SVector<f64, 3>) -> Option<f64> {
+        Some(u[0] * s[0])
     }
 
     fn state_names(&self) -> [&'static str; 6] {
