@@ -215,6 +215,7 @@ pub struct IterationRecord {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Report {
     /// Best point found.
     pub best_point: Vec<f64>,

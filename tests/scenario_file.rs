@@ -264,3 +264,21 @@ fn an_axis_alignment_is_refused_in_the_heading_frame() {
             .to_string();
     assert!(err.contains("along_axis"), "{err}");
 }
+
+/// Any serde format holds a scenario, and reading one goes through the
+/// builder's checks.
+#[test]
+fn a_scenario_round_trips_through_serde_and_is_checked_when_read() {
+    let s = Scenario::duan2013();
+    let json = serde_json::to_string(&s).unwrap();
+    let back: Scenario<PointMassAircraft, 6, 3> = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, s);
+    let tampered = json.replace("\"safety_distance\":5000.0", "\"safety_distance\":50000.0");
+    assert_ne!(tampered, json);
+    let err = serde_json::from_str::<Scenario<PointMassAircraft, 6, 3>>(&tampered).unwrap_err();
+    assert!(err.to_string().contains("safety_distance"), "{err}");
+    let bad_aircraft = json.replace("\"mass\":5000.0", "\"mass\":-1.0");
+    assert_ne!(bad_aircraft, json);
+    let err = serde_json::from_str::<Scenario<PointMassAircraft, 6, 3>>(&bad_aircraft).unwrap_err();
+    assert!(err.to_string().contains("mass"), "{err}");
+}

@@ -125,7 +125,23 @@ impl Alignment {
 
 /// A formation-reconfiguration scenario for vehicles with `S` states and
 /// `C` controls. Built and validated by [`ScenarioBuilder`].
+///
+/// With the `serde` feature it serialises as what its builder was given,
+/// and deserialises through the builder, so that a scenario read from any
+/// format is checked as one built by hand.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        bound(
+            serialize = "V: serde::Serialize + Clone",
+            deserialize = "V: serde::Deserialize<'de> + Vehicle<S, C>"
+        ),
+        into = "ScenarioRecord<V, S, C>",
+        try_from = "ScenarioRecord<V, S, C>"
+    )
+)]
 pub struct Scenario<V, const S: usize, const C: usize> {
     pub(crate) name: String,
     pub(crate) vehicles: Vec<V>,
@@ -140,7 +156,91 @@ pub struct Scenario<V, const S: usize, const C: usize> {
     pub(crate) interval_length: (f64, f64),
     pub(crate) alignment: Alignment,
     pub(crate) axis: Vector3<f64>,
+    /// The axis as the builder was given it, if it was.
+    pub(crate) axis_given: Option<Vector3<f64>>,
     pub(crate) solution_tolerance: f64,
+}
+
+/// What a [`Scenario`] serialises as: its builder's inputs.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioRecord<V, const S: usize, const C: usize> {
+    name: String,
+    vehicles: Vec<V>,
+    initial_states: Vec<SVector<f64, S>>,
+    slots: Vec<Vector3<f64>>,
+    slot_frame: SlotFrame,
+    centre: usize,
+    safety_distance: f64,
+    communication_distance: f64,
+    intervals: usize,
+    substeps: usize,
+    interval_length: (f64, f64),
+    alignment: Alignment,
+    axis: Option<Vector3<f64>>,
+    solution_tolerance: f64,
+}
+
+#[cfg(feature = "serde")]
+impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioRecord<V, S, C> {
+    fn from(s: Scenario<V, S, C>) -> Self {
+        ScenarioRecord {
+            name: s.name,
+            vehicles: s.vehicles,
+            initial_states: s.initial,
+            slots: s.slots,
+            slot_frame: s.slot_frame,
+            centre: s.centre,
+            safety_distance: s.safety_distance,
+            communication_distance: s.communication_distance,
+            intervals: s.intervals,
+            substeps: s.substeps,
+            interval_length: s.interval_length,
+            alignment: s.alignment,
+            axis: s.axis_given,
+            solution_tolerance: s.solution_tolerance,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> TryFrom<ScenarioRecord<V, S, C>>
+    for Scenario<V, S, C>
+{
+    type Error = Error;
+    fn try_from(r: ScenarioRecord<V, S, C>) -> Result<Self> {
+        if r.vehicles.len() != r.initial_states.len() || r.vehicles.len() != r.slots.len() {
+            return Err(Error::setting(
+                "scenario",
+                format!(
+                    "{} vehicles, {} initial states, {} slots",
+                    r.vehicles.len(),
+                    r.initial_states.len(),
+                    r.slots.len()
+                ),
+                "one initial state and one slot per vehicle",
+            ));
+        }
+        let mut b = Scenario::builder()
+            .name(r.name)
+            .slot_frame(r.slot_frame)
+            .centre(r.centre)
+            .safety_distance(r.safety_distance)
+            .communication_distance(r.communication_distance)
+            .intervals(r.intervals)
+            .substeps(r.substeps)
+            .interval_length(r.interval_length.0, r.interval_length.1)
+            .alignment(r.alignment)
+            .solution_tolerance(r.solution_tolerance);
+        if let Some(axis) = r.axis {
+            b = b.axis(axis);
+        }
+        for ((v, x), s) in r.vehicles.into_iter().zip(r.initial_states).zip(r.slots) {
+            b = b.vehicle(v, x, s);
+        }
+        b.build()
+    }
 }
 
 impl Scenario<PointMassAircraft, 6, 3> {
@@ -607,6 +707,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             interval_length: self.interval_length,
             alignment: self.alignment,
             axis,
+            axis_given: self.axis,
             solution_tolerance: self.solution_tolerance,
         })
     }

@@ -349,6 +349,11 @@ impl Scenario<PointMassAircraft, 6, 3> {
     /// with different aircraft constants (the file has one `[aircraft]`),
     /// or an axis set by hand ([`ScenarioBuilder::axis`](super::ScenarioBuilder::axis)).
     pub fn to_toml_string(&self) -> Result<String> {
+        if self.axis_given.is_some() {
+            return Err(refuse(
+                "the scenario's axis was set by hand, which the file format cannot hold",
+            ));
+        }
         let aircraft = self.vehicles[0];
         if let Some(i) = self.vehicles.iter().position(|v| *v != aircraft) {
             return Err(refuse(format!(
@@ -427,13 +432,6 @@ impl Scenario<PointMassAircraft, 6, 3> {
             uav: Some(uav),
         };
         let text = toml::to_string(&file).map_err(|e| refuse(e.to_string()))?;
-        let back = Scenario::from_toml_str(&text)?;
-        if back != *self {
-            // Only an axis set by hand is not in the format.
-            return Err(refuse(
-                "the scenario's axis was set by hand, which the file format cannot hold",
-            ));
-        }
         Ok(text)
     }
 }
