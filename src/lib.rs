@@ -129,7 +129,7 @@ pub use problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
 };
 pub use ranking::Ranking;
-pub use run::{Run, RunOptions};
+pub use run::{MAX_POPULATION_VALUES, Run, RunOptions};
 
 /// The README's code, compiled and run as a doctest so that it stays true.
 #[doc = include_str!("../README.md")]

@@ -206,6 +206,11 @@ pub struct Run<E: Engine> {
     evals: Vec<Evaluation>,
 }
 
+/// Most numbers a population's points may hold, population x dimension
+/// (2^27, 1 GiB of `f64`): an engine keeps a few arrays of that size, so a
+/// population beyond it would exhaust a machine's memory rather than run.
+pub const MAX_POPULATION_VALUES: usize = 1 << 27;
+
 impl<E: Engine> Run<E> {
     /// A run of `engine` inside `bounds`: checks every setting and the
     /// initial population, and draws the rest of the initial population.
@@ -214,7 +219,9 @@ impl<E: Engine> Run<E> {
     /// A bad termination ([`Termination::validate`], or an evaluation limit
     /// of 0), a bad engine setting ([`Engine::validate`]), or an initial
     /// population of another dimension, outside the bounds or larger than
-    /// the engine's population.
+    /// the engine's population, or a population whose points would hold
+    /// more than [`MAX_POPULATION_VALUES`] numbers (checked before anything
+    /// is allocated).
     pub fn new(engine: E, bounds: &Bounds, options: RunOptions) -> Result<Self> {
         let termination = options.termination;
         termination.validate()?;
@@ -238,6 +245,16 @@ impl<E: Engine> Run<E> {
         }
         let size = engine.population_size();
         let dim = bounds.dimension();
+        match size.checked_mul(dim) {
+            Some(n) if n <= MAX_POPULATION_VALUES => {}
+            _ => {
+                return Err(Error::setting(
+                    "population",
+                    format!("{size} points of dimension {dim}"),
+                    "population x dimension at most MAX_POPULATION_VALUES (2^27)",
+                ));
+            }
+        }
         let mut rng = SearchRng::from_seed(options.seed);
         let mut points = vec![0.0; size * dim];
         let given = match &options.initial_population {

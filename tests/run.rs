@@ -197,3 +197,25 @@ fn a_problem_with_other_bounds_than_the_run_is_refused() {
     assert!(run.minimize(&other, &mut NoObserver).is_err());
     assert_eq!(run.evaluations(), 0);
 }
+
+/// A population too large for memory is refused before anything is
+/// allocated, naming the setting, instead of aborting the process.
+#[test]
+fn a_population_too_large_is_refused_before_it_is_allocated() {
+    use hpsoga::{Bounds, De, MAX_POPULATION_VALUES, Pso};
+    let bounds = Bounds::uniform(256, -1.0, 1.0).unwrap();
+    let options = || RunOptions::new(Termination::new().max_iterations(1), 1);
+    for size in [usize::MAX, MAX_POPULATION_VALUES / 256 + 1] {
+        let err = Run::new(Pso::new().population(size), &bounds, options()).unwrap_err();
+        assert!(err.to_string().contains("population"), "{err}");
+        assert!(Run::new(De::new().population(size), &bounds, options()).is_err());
+    }
+    assert!(
+        Run::new(
+            Pso::new().population(MAX_POPULATION_VALUES / 256),
+            &Bounds::uniform(1, 0.0, 1.0).unwrap(),
+            options()
+        )
+        .is_ok()
+    );
+}

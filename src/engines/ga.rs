@@ -102,9 +102,9 @@ impl Ga {
         check_population(self.population, 2)?;
         if self.elites >= self.population {
             return Err(Error::setting(
-                "elites",
-                self.elites,
-                "fewer elites than the population",
+                "population",
+                format!("{} with {} elites", self.population, self.elites),
+                "more individuals than elites (Ga::elites sets them, 2 by default)",
             ));
         }
         self.genetic.validate()

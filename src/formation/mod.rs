@@ -50,7 +50,7 @@ pub use objective::{
 pub use preset::{Algorithm, MAX_PRESET_SIZE, Preset, PresetName};
 pub use problem::{
     ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,
-    PathMeasure, Penalties, Violations,
+    MAX_BATCH_STATES, PathMeasure, Penalties, Violations,
 };
 pub use scenario::{
     Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_INTERVALS, MAX_STEPS,

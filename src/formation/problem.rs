@@ -470,6 +470,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// Evaluates rows eight at a time on the instruction set of
     /// [`simd`](FormationProblem::simd), with their constraint vectors.
     fn batch(&self, points: &[f64], constraints: Option<&mut [f64]>, out: &mut [EvaluationResult]) {
+        if S > MAX_BATCH_STATES {
+            return self.one_by_one(points, constraints, out);
+        }
         match self.simd {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_simd` and `Simd::detected` admit a level only
@@ -479,6 +482,24 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             // SAFETY: as above.
             Simd::Avx2 => unsafe { batch_avx2(self, points, constraints, out) },
             _ => self.evaluate_lanes::<BATCH_LANES>(points, constraints, out),
+        }
+    }
+
+    /// The rows of a batch one at a time on `f64`, with the bits of the
+    /// batch path (the same simulation).
+    fn one_by_one(
+        &self,
+        points: &[f64],
+        mut constraints: Option<&mut [f64]>,
+        out: &mut [EvaluationResult],
+    ) {
+        let (dim, width) = (self.layout.len(), self.constraint_layout().len());
+        for (r, (x, slot)) in points.chunks_exact(dim).zip(out.iter_mut()).enumerate() {
+            let o = match constraints.as_deref_mut() {
+                Some(g) => self.simulate_constraints(x, &mut g[r * width..(r + 1) * width]),
+                None => self.simulate_with::<false>(x, &mut Quiet),
+            };
+            *slot = Ok(self.evaluation(x, &o));
         }
     }
 
@@ -728,12 +749,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         &self.bounds
     }
 
+    /// A decision of the wrong length, with a value that is not finite or
+    /// out of bounds (a negative interval length would fly backwards in
+    /// time) is a failure naming the entry.
     fn evaluate(&self, x: &[f64]) -> EvaluationResult {
-        if x.len() != self.layout.len() {
-            return Err(EvaluationFailure::new(
-                "decision vector of the wrong length",
-            ));
-        }
+        self.check_decision(x)
+            .map_err(|e| EvaluationFailure::new(e.to_string()))?;
         let o = self.simulate_with::<false>(x, &mut Quiet);
         Ok(self.evaluation(x, &o))
     }
@@ -742,7 +763,17 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     /// [`simd`](FormationProblem::simd): each gets the bits
     /// [`evaluate`](Problem::evaluate) gives it.
     fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
-        self.batch(points, None, out);
+        let dim = self.layout.len();
+        let rows = out.len().min(points.len() / dim);
+        self.batch(&points[..rows * dim], None, &mut out[..rows]);
+        for (x, slot) in points.chunks_exact(dim).zip(out[..rows].iter_mut()) {
+            if let Err(e) = self.check_decision(x) {
+                *slot = Err(EvaluationFailure::new(e.to_string()));
+            }
+        }
+        for slot in &mut out[rows..] {
+            *slot = Err(EvaluationFailure::new("points buffer too short"));
+        }
     }
 
     /// The constraints one by one, as [`ConstraintLayout`] orders them.
@@ -814,6 +845,13 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
 /// Decisions per batch: eight lanes fill one AVX-512 register, two AVX2
 /// ones, four SSE2 ones (more independent work for the portable path too).
 const BATCH_LANES: usize = 8;
+
+/// Most states a vehicle may have for batches to run in SIMD lanes: the
+/// integrator keeps a few state vectors of eight lanes on the stack, 64
+/// bytes a state each, which for a large state would overflow a worker
+/// thread's stack. A vehicle with more states evaluates a batch one
+/// decision at a time, with the same bits.
+pub const MAX_BATCH_STATES: usize = 64;
 
 /// The batch compiled for AVX-512: the simulation is inlined here, so the
 /// lane loops become 512-bit instructions whatever the build's target.

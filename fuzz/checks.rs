@@ -1,0 +1,151 @@
+//! What each fuzz target checks, shared by the targets (`fuzz_targets/`)
+//! and by `tests/fuzz_regressions.rs`, which runs every input kept in
+//! `fuzz/regressions/` under `cargo test`. Each function panics only when
+//! the crate breaks a promise: a panic in the crate itself, a result out of
+//! bounds, a NaN where a number was promised, a round trip that is not
+//! exact.
+
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Solution};
+use hpsoga::operators::Repair;
+use hpsoga::testfns::{Rastrigin, Sphere};
+use hpsoga::{
+    Bounds, De, Ga, GeneticStep, Hpsoga, NoObserver, Optimizer, Problem, Pso, Ranking, RunOptions,
+    SwarmMove, Termination,
+};
+
+/// Reads `data` as little-endian numbers, zero past its end.
+struct Bytes<'a>(&'a [u8]);
+
+impl Bytes<'_> {
+    fn u64(&mut self) -> u64 {
+        let mut b = [0u8; 8];
+        let n = self.0.len().min(8);
+        b[..n].copy_from_slice(&self.0[..n]);
+        self.0 = &self.0[n..];
+        u64::from_le_bytes(b)
+    }
+    fn f64(&mut self) -> f64 {
+        f64::from_bits(self.u64())
+    }
+    fn small(&mut self, below: u64) -> usize {
+        (self.u64() % below) as usize
+    }
+}
+
+/// A scenario file: never a panic; one that reads writes back and reads
+/// back equal; a small one evaluates its midpoint to a finite evaluation.
+pub fn scenario_toml(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(s) = Scenario::from_toml_str(text) else {
+        return;
+    };
+    if let Ok(t) = s.to_toml_string() {
+        assert_eq!(Scenario::from_toml_str(&t).expect("reads back"), s);
+    }
+    if s.intervals() * s.substeps() * s.vehicle_count() <= 20_000 {
+        let problem = FormationProblem::new(s).expect("a scenario makes a problem");
+        let b = problem.bounds();
+        let mid: Vec<f64> = b
+            .lower()
+            .iter()
+            .zip(b.upper())
+            .map(|(l, u)| l + 0.5 * (u - l))
+            .collect();
+        let e = problem.evaluate(&mid).expect("the midpoint is in bounds");
+        assert!(e.objective.is_finite() && e.violation.is_finite(), "{e:?}");
+    }
+}
+
+/// A solution file: never a panic; one that reads writes back and reads
+/// back equal, and its decision is either in the reference problem's box
+/// or refused.
+pub fn solution_json(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(s) = Solution::from_json_str(text) else {
+        return;
+    };
+    if let Ok(t) = s.to_json_string() {
+        assert_eq!(Solution::from_json_str(&t).expect("reads back"), s);
+    }
+    let problem: FormationProblem<PointMassAircraft, 6, 3> =
+        FormationProblem::new(Scenario::duan2013()).expect("the reference problem");
+    if let Ok(x) = s.decision_in(&problem) {
+        problem
+            .check_decision(&x)
+            .expect("decision_in keeps the box");
+    }
+}
+
+/// The repair operators on any box `Bounds` accepts: the result is finite
+/// and inside it, for every value, NaN and infinities included.
+pub fn repair(data: &[u8]) {
+    let mut b = Bytes(data);
+    let (x, lo, hi) = (b.f64(), b.f64(), b.f64());
+    if Bounds::new(vec![lo], vec![hi]).is_err() {
+        return;
+    }
+    for r in [Repair::Clamp, Repair::Reflect] {
+        let y = r.apply(x, lo, hi);
+        assert!(
+            y.is_finite() && lo <= y && y <= hi,
+            "{r:?}.apply({x}, {lo}, {hi}) = {y}"
+        );
+    }
+}
+
+/// An engine with settings drawn from `data`, hostile ones included, on a
+/// test function: settings it refuses come back as errors; a run it
+/// accepts stays within its budget and its box, and its best is finite.
+pub fn engines(data: &[u8]) {
+    let mut b = Bytes(data);
+    let dim = 1 + b.small(8);
+    let problem: Box<dyn Problem> = match b.small(2) {
+        0 => Box::new(Sphere::new(dim).expect("a dimension of at least 1")),
+        _ => Box::new(Rastrigin::new(dim).expect("a dimension of at least 1")),
+    };
+    let population = b.small(40);
+    let swarm = SwarmMove::new().c1(b.f64()).c2(b.f64());
+    let genetic = GeneticStep::new()
+        .crossover_probability(b.f64())
+        .mutation_probability(b.f64());
+    let engine: Box<dyn Optimizer> = match b.small(4) {
+        0 => Box::new(Pso::new().population(population).swarm(swarm)),
+        1 => Box::new(Ga::new().population(population).genetic(genetic)),
+        2 => Box::new(
+            Hpsoga::new()
+                .population(population)
+                .hybrid_probability(b.f64())
+                .swarm(swarm)
+                .genetic(genetic),
+        ),
+        _ => Box::new(De::new().population(population)),
+    };
+    let budget = b.u64() % 3000;
+    let ranking = if b.small(2) == 0 {
+        Ranking::Penalty
+    } else {
+        Ranking::Feasibility
+    };
+    let options =
+        RunOptions::new(Termination::new().max_evaluations(budget), b.u64()).ranking(ranking);
+    let Ok(report) = engine.minimize_with(problem.as_ref(), &options, &mut NoObserver) else {
+        return;
+    };
+    assert!(
+        report.evaluations <= budget,
+        "{} > {budget}",
+        report.evaluations
+    );
+    let bounds = problem.bounds();
+    for (i, x) in report.best_point.iter().enumerate() {
+        assert!(
+            bounds.lower()[i] <= *x && *x <= bounds.upper()[i],
+            "best point out of bounds"
+        );
+    }
+    assert!(report.best.objective.is_finite(), "{:?}", report.best);
+}
