@@ -7,9 +7,10 @@
 //!   folder, flushed to disk, then renamed over the target: readers see the
 //!   old file or the new one, never half of one, and a symbolic link at the
 //!   target is replaced, not followed.
-//! - [`ResultSet`] groups the files of one run: it removes the previous
-//!   run's manifest before the first write and writes a manifest listing
-//!   every file last, so a folder with a manifest holds one complete set.
+//! - [`ResultSet`] groups the files of one run: it marks the manifest
+//!   incomplete before the first write and writes the manifest listing
+//!   every file last, so a folder whose manifest says complete holds one
+//!   complete set.
 //!
 //! ```
 //! use hpsoga::files::{ResultSet, read_text};
@@ -109,8 +110,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// The files of one run in one folder, marked complete by a manifest that
 /// is written last.
 ///
-/// [`begin`](ResultSet::begin) removes the previous manifest, so that from
-/// the first write on the folder does not claim to hold a complete set; each
+/// [`begin`](ResultSet::begin) marks the manifest incomplete (keeping the
+/// names of the previous set's files), so that from the first write on the
+/// folder does not claim to hold a complete set; each
 /// [`write`](ResultSet::write) is atomic ([`write_atomic`]);
 /// [`finish`](ResultSet::finish) writes [`MANIFEST`], listing every file
 /// with its length and FNV-1a hash, and removes the files the previous
@@ -124,36 +126,29 @@ pub struct ResultSet {
 }
 
 impl ResultSet {
-    /// Starts a set in `dir`, creating the folder if needed and removing
-    /// its manifest.
+    /// Starts a set in `dir`, creating the folder if needed and marking its
+    /// manifest incomplete.
     ///
     /// # Errors
-    /// [`Error::File`] when the folder cannot be created or the old
-    /// manifest cannot be removed.
+    /// [`Error::File`] when the folder cannot be created or the manifest
+    /// cannot be written.
     pub fn begin(dir: &Path) -> Result<Self> {
         std::fs::create_dir_all(dir).map_err(|e| file_error(dir, "create", e))?;
-        let manifest = dir.join(MANIFEST);
         // Only names inside the folder: a planted manifest cannot make
         // `finish` remove anything elsewhere.
-        let previous = read_manifest(dir)
-            .map(|m| {
-                m.files
-                    .into_iter()
-                    .map(|f| f.name)
-                    .filter(|n| is_inside(n))
-                    .collect()
-            })
+        let previous: Vec<Listed> = read_manifest(dir)
+            .map(|m| m.files.into_iter().filter(|f| is_inside(&f.name)).collect())
             .unwrap_or_default();
-        match std::fs::remove_file(&manifest) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(file_error(&manifest, "remove", e)),
-        }
-        Ok(ResultSet {
+        let set = ResultSet {
             dir: dir.to_path_buf(),
-            previous,
+            previous: previous.into_iter().map(|f| f.name).collect(),
             written: Vec::new(),
-        })
+        };
+        // The manifest now says "incomplete" but keeps the old names, so
+        // that a set killed before it finishes still tells the next one
+        // which stale files to remove.
+        set.mark_incomplete()?;
+        Ok(set)
     }
 
     /// The folder.
@@ -180,6 +175,13 @@ impl ResultSet {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent).map_err(|e| file_error(parent, "create", e))?;
         }
+        let known = self.previous.iter().any(|n| n == name);
+        if !known && !self.written.iter().any(|(n, _, _)| n == name) {
+            // Named in the incomplete manifest before it exists, so that a
+            // kill now leaves no file the next set does not know of.
+            self.previous.push(name.to_string());
+            self.mark_incomplete()?;
+        }
         write_atomic(&path, bytes)?;
         self.written.retain(|(n, _, _)| n != name);
         self.written
@@ -187,8 +189,29 @@ impl ResultSet {
         Ok(())
     }
 
+    /// Writes the manifest as incomplete, naming every file of this set
+    /// and of the sets before it.
+    fn mark_incomplete(&self) -> Result<()> {
+        let pending = Manifest {
+            complete: false,
+            files: self
+                .previous
+                .iter()
+                .map(|name| Listed {
+                    name: name.clone(),
+                    bytes: 0,
+                    fnv1a: String::new(),
+                })
+                .collect(),
+        };
+        let text = serde_json::to_string_pretty(&pending)
+            .map_err(|e| file_error(&self.dir.join(MANIFEST), "encode", e))?;
+        write_atomic(&self.dir.join(MANIFEST), (text + "\n").as_bytes())
+    }
+
     /// Writes the manifest, which marks the set complete, and removes the
-    /// files of the previous set that this one did not write.
+    /// files of the previous sets (finished or not) that this one did not
+    /// write.
     ///
     /// # Errors
     /// [`Error::File`] when the manifest cannot be written or a stale file
@@ -222,8 +245,8 @@ impl ResultSet {
         write_atomic(&self.dir.join(MANIFEST), (text + "\n").as_bytes())
     }
 
-    /// Whether `dir` holds a complete set whose files all match the
-    /// manifest (length and hash).
+    /// Whether `dir`'s manifest says complete and every file it lists
+    /// matches it (length and hash).
     ///
     /// # Errors
     /// [`Error::File`] when a listed file exists but cannot be read.

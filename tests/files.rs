@@ -35,7 +35,7 @@ fn a_new_set_removes_the_manifest_at_once_and_stale_files_at_the_end() {
     std::fs::write(d.path().join("mine.txt"), b"not listed").unwrap();
 
     let mut new = ResultSet::begin(d.path()).unwrap();
-    assert!(!d.path().join(MANIFEST).exists());
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
     new.write("keep.json", b"new").unwrap();
     new.finish().unwrap();
     assert!(!d.path().join("statistics.json").exists());
@@ -144,4 +144,25 @@ fn a_fifo_is_refused_without_blocking() {
     }
     let err = read_text(&fifo, 1024).unwrap_err().to_string();
     assert!(err.contains("not a regular file"), "{err}");
+}
+
+/// A set killed after it began (never finished) still tells the next set
+/// which files the one before it wrote, so that they are cleared.
+#[test]
+fn stale_files_are_cleared_even_after_an_unfinished_set() {
+    let d = dir();
+    let mut old = ResultSet::begin(d.path()).unwrap();
+    old.write("statistics.json", b"old").unwrap();
+    old.finish().unwrap();
+    let mut killed = ResultSet::begin(d.path()).unwrap();
+    killed.write("other.json", b"half").unwrap();
+    drop(killed); // never finished
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
+    let mut new = ResultSet::begin(d.path()).unwrap();
+    new.write("solution.json", b"new").unwrap();
+    new.finish().unwrap();
+    assert!(!d.path().join("statistics.json").exists());
+    // What the unfinished set wrote is cleared too.
+    assert!(!d.path().join("other.json").exists());
+    assert!(ResultSet::is_complete(d.path()).unwrap());
 }
