@@ -30,7 +30,8 @@ impl DecisionLayout {
     /// over `intervals` intervals.
     ///
     /// # Errors
-    /// [`Error::InvalidSetting`] when any count is zero.
+    /// [`Error::InvalidSetting`] when any count is zero, or when the
+    /// decision length (vehicles x intervals x controls + 1) overflows.
     pub fn new(vehicles: usize, intervals: usize, controls: usize) -> Result<Self> {
         for (name, v) in [
             ("vehicles", vehicles),
@@ -40,6 +41,17 @@ impl DecisionLayout {
             if v == 0 {
                 return Err(Error::setting(name, 0, "at least 1"));
             }
+        }
+        let length = vehicles
+            .checked_mul(intervals)
+            .and_then(|n| n.checked_mul(controls))
+            .and_then(|n| n.checked_add(1));
+        if length.is_none() {
+            return Err(Error::setting(
+                "decision length",
+                format!("{vehicles} x {intervals} x {controls} + 1"),
+                "a length that fits in usize",
+            ));
         }
         Ok(DecisionLayout {
             vehicles,

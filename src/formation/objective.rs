@@ -8,6 +8,41 @@ use crate::error::{Error, Result, check_non_negative};
 /// The simulated nodes of one decision, as an objective sees them: every
 /// sub-step node's time, and each vehicle's state, control and power
 /// there.
+///
+/// Minimum fuel for a thrust-specific fuel consumption `c` (kg/(N s)) is a
+/// few lines on it:
+///
+/// ```
+/// use hpsoga::Problem;
+/// use hpsoga::formation::{FormationProblem, Objective, ObjectiveInputs, PointMassAircraft, Scenario};
+///
+/// struct MinimumFuel { c: f64 }
+///
+/// impl Objective for MinimumFuel {
+///     fn value(&self, inputs: &ObjectiveInputs<'_>) -> f64 {
+///         let Some(nodes) = inputs.nodes else { return f64::NAN };
+///         (0..nodes.len() - 1)
+///             .flat_map(|k| (0..nodes.vehicles()).map(move |i| (k, i)))
+///             .map(|(k, i)| {
+///                 let thrust = nodes.control(k, i).map_or(f64::NAN, |u| u[0]);
+///                 self.c * thrust * (nodes.time(k + 1) - nodes.time(k))
+///             })
+///             .sum()
+///     }
+///     fn name(&self) -> &str { "minimum fuel" }
+///     fn needs_nodes(&self) -> bool { true }
+/// }
+///
+/// let problem = FormationProblem::new(Scenario::duan2013())?
+///     .with_objective(MinimumFuel { c: 2e-5 })?;
+/// let drag = PointMassAircraft::default().level_flight_drag(200.0);
+/// let mut x: Vec<f64> = [drag, 1.0, 0.0].iter().copied().cycle().take(150).collect();
+/// x.push(10.0);
+/// let fuel = problem.evaluate(&x).unwrap().objective;
+/// // Five aircraft at constant thrust for 100 s.
+/// assert!((fuel - 5.0 * 2e-5 * drag * 100.0).abs() < 1e-9 * fuel);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
 pub trait Nodes {
     /// Number of nodes (intervals x sub-steps + 1 for a full flight; fewer
     /// if the simulation stopped early).

@@ -223,12 +223,10 @@ impl Solution {
             );
             for (i, st) in local.starts.iter().enumerate() {
                 out += &format!(
-                    "  start {}: T = {:.2} s (violation {:.1e}) -> T = {:.2} s (violation {:.1e}), {} evaluations, {} steps, {}\n",
+                    "  start {}: {} -> {} ({} evaluations, {} steps, {})\n",
                     i + 1,
-                    st.from.objective,
-                    st.from.violation,
-                    st.to.objective,
-                    st.to.violation,
+                    describe(&st.from),
+                    describe(&st.to),
                     st.evaluations,
                     st.steps,
                     st.stop
@@ -236,6 +234,16 @@ impl Solution {
             }
         }
         out
+    }
+}
+
+/// An evaluation of a formation decision in a few words: T, and the
+/// violation when there is one.
+fn describe(e: &crate::problem::Evaluation) -> String {
+    if e.is_feasible() {
+        format!("T = {:.2} s", e.objective)
+    } else {
+        format!("T = {:.2} s, violation {:.3e}", e.objective, e.violation)
     }
 }
 
