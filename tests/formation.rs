@@ -686,6 +686,7 @@ fn an_objective_the_vehicle_cannot_give_is_refused() {
 fn a_decision_length_that_overflows_is_refused() {
     let err = DecisionLayout::new(usize::MAX, 2, 3).unwrap_err();
     assert!(err.to_string().contains("decision length"), "{err}");
-    assert!(DecisionLayout::new(usize::MAX / 2, 1, 1).is_err());
+    assert!(DecisionLayout::new(usize::MAX / 2 + 1, 2, 1).is_err());
+    assert!(DecisionLayout::new(usize::MAX, 1, 1).is_err());
     assert!(DecisionLayout::new(1 << 20, 1 << 20, 1).is_ok());
 }
