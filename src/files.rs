@@ -95,8 +95,25 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut file =
-        tempfile::NamedTempFile::new_in(dir).map_err(|e| file_error(path, "create", e))?;
+    let mut builder = tempfile::Builder::new();
+    // A temporary file is private (0600) by default; a result file gets
+    // what `std::fs::write` would give it: the mode of the file it
+    // replaces, or 0666 less the umask.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut file = builder
+        .tempfile_in(dir)
+        .map_err(|e| file_error(path, "create", e))?;
+    if let Ok(old) = std::fs::symlink_metadata(path)
+        && old.is_file()
+    {
+        file.as_file()
+            .set_permissions(old.permissions())
+            .map_err(|e| file_error(path, "create", e))?;
+    }
     file.write_all(bytes)
         .map_err(|e| file_error(path, "write", e))?;
     file.as_file()

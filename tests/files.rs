@@ -166,3 +166,22 @@ fn stale_files_are_cleared_even_after_an_unfinished_set() {
     assert!(!d.path().join("other.json").exists());
     assert!(ResultSet::is_complete(d.path()).unwrap());
 }
+
+/// A result file gets the permissions `std::fs::write` would give it, not
+/// a temporary file's private ones, and keeps those of the file it
+/// replaces.
+#[cfg(unix)]
+#[test]
+fn written_files_have_ordinary_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let d = dir();
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    let plain = d.path().join("plain.txt");
+    std::fs::write(&plain, b"x").unwrap();
+    let atomic = d.path().join("atomic.txt");
+    write_atomic(&atomic, b"x").unwrap();
+    assert_eq!(mode(&atomic), mode(&plain));
+    std::fs::set_permissions(&atomic, std::fs::Permissions::from_mode(0o640)).unwrap();
+    write_atomic(&atomic, b"y").unwrap();
+    assert_eq!(mode(&atomic), 0o640);
+}
