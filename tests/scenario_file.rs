@@ -78,6 +78,10 @@ fn bad_files_are_refused_naming_the_key_and_line() {
         (uav("position_km = [0, 0]\nslot_km = [0, 0, 0]"), "line 3"),
         (
             "[[uav]]\nposition_km = [0, 0, 1]\nslot_km = [0, 0, 0]\n".into(),
+            "vehicles = 1 is invalid: expected at least 2",
+        ),
+        (
+            uav("position_km = [0, 0, 1]\nslot_km = [0, 0, 0]").replace("centre = 1\n", ""),
             "the reference scenario's centre",
         ),
         (

@@ -224,6 +224,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
         let centre = match file.centre {
             Some(c) if (1..=count).contains(&c) => c - 1,
             None if reference.centre() < count => reference.centre(),
+            // Too few UAVs for any centre: the builder says so.
+            _ if count < 2 => 0,
             c => {
                 return Err(refuse(format!(
                     "centre = {} is not one of the {count} UAVs, numbered from 1{}",
