@@ -19,8 +19,9 @@ use std::process::ExitCode;
 use clap::Parser;
 use hpsoga::files::ResultSet;
 use hpsoga::formation::{AircraftFormation, Algorithm, Preset, Scenario, SeedStudy, Solution};
-use hpsoga::{Checkpointing, Control, Error, Progress};
-use indicatif::{ProgressBar, ProgressStyle};
+use hpsoga::{Checkpointing, Control, Error, Progress, Report};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -144,40 +145,43 @@ fn setup(args: &Args) -> Result<Setup, Error> {
 }
 
 fn single(args: &Args, s: &Setup) -> Result<(), Error> {
-    let mut runs = Vec::new();
-    for &a in &s.algorithms {
-        let bar = progress(
-            s.preset.iterations as u64,
-            "{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}",
-        );
-        bar.set_prefix(a.name());
-        let mut observer = |p: &Progress| {
-            bar.set_position(p.iteration as u64);
-            bar.set_message(format!("best {:.4e}", p.best.penalized()));
-            Control::Continue
-        };
-        let path = args
-            .out
-            .join(a.name().to_lowercase())
-            .join("checkpoint.bin");
-        let every = args
-            .checkpoint_every
-            .map(|k| Checkpointing::every(k, &path))
-            .transpose()?;
-        let resume = args.resume.then_some(path.as_path());
-        let report = s.preset.solve_checkpointed(
-            a,
-            &s.problem,
-            args.seed,
-            &mut observer,
-            every.as_ref(),
-            resume,
-        )?;
-        bar.finish();
-        let mut solution = Solution::new(&s.problem, a.name(), args.seed, &report)?;
-        solution.settings = s.preset.record();
-        runs.push((solution, report));
-    }
+    // The algorithms run side by side: the local stage's solver is serial,
+    // so one run alone leaves a core idle. Each result is the one its seed
+    // gives on any number of threads.
+    let bars = MultiProgress::new();
+    let runs: Vec<(Solution, Report)> = (s.algorithms.par_iter())
+        .map(|&a| {
+            let template = "{prefix:>7} [{bar:30}] {pos}/{len} it  {msg}";
+            let bar = bars.add(progress(s.preset.iterations as u64, template));
+            bar.set_prefix(a.name());
+            let mut observer = |p: &Progress| {
+                bar.set_position(p.iteration as u64);
+                bar.set_message(format!("best {:.4e}", p.best.penalized()));
+                Control::Continue
+            };
+            let path = args
+                .out
+                .join(a.name().to_lowercase())
+                .join("checkpoint.bin");
+            let every = (args.checkpoint_every)
+                .map(|k| Checkpointing::every(k, &path))
+                .transpose()?;
+            let resume = args.resume.then_some(path.as_path());
+            let (seed, problem) = (args.seed, &s.problem);
+            let report = s.preset.solve_checkpointed(
+                a,
+                problem,
+                seed,
+                &mut observer,
+                every.as_ref(),
+                resume,
+            )?;
+            bar.finish();
+            let mut solution = Solution::new(problem, a.name(), seed, &report)?;
+            solution.settings = s.preset.record();
+            Ok((solution, report))
+        })
+        .collect::<Result<_, Error>>()?;
     print!(
         "{}",
         Solution::table(&runs.iter().map(|r| r.0.clone()).collect::<Vec<_>>())
@@ -192,15 +196,11 @@ fn single(args: &Args, s: &Setup) -> Result<(), Error> {
     let sc = s.problem.scenario();
     for (sol, _) in &runs {
         let dir = sol.algorithm.to_lowercase();
-        set.write(
-            &format!("{dir}/solution.json"),
-            sol.to_json_string()?.as_bytes(),
-        )?;
+        let json = sol.to_json_string()?;
+        set.write(&format!("{dir}/solution.json"), json.as_bytes())?;
         let traj = s.problem.simulate(&sol.decision)?;
-        set.write(
-            &format!("{dir}/trajectory.csv"),
-            traj.to_csv(&sc.vehicles()[0]).as_bytes(),
-        )?;
+        let csv = traj.to_csv(&sc.vehicles()[0]);
+        set.write(&format!("{dir}/trajectory.csv"), csv.as_bytes())?;
         set.write(&format!("{dir}/convergence.svg"), convergence.as_bytes())?;
         let d = (sc.safety_distance(), sc.communication_distance());
         for (file, svg) in figures::solution_figures(&sol.algorithm, &traj, d.0, d.1)? {
