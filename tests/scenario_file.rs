@@ -285,4 +285,13 @@ fn a_scenario_round_trips_through_serde_and_is_checked_when_read() {
     assert_ne!(bad_aircraft, json);
     let err = serde_json::from_str::<Scenario<PointMassAircraft, 6, 3>>(&bad_aircraft).unwrap_err();
     assert!(err.to_string().contains("mass"), "{err}");
+    // A record whose lists are out of step is refused, not indexed past.
+    let mut value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    value["slots"].as_array_mut().unwrap().pop();
+    let err = serde_json::from_value::<Scenario<PointMassAircraft, 6, 3>>(value).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("5 vehicles, 5 initial states, 4 slots"),
+        "{err}"
+    );
 }

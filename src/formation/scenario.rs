@@ -138,8 +138,8 @@ impl Alignment {
             serialize = "V: serde::Serialize + Clone",
             deserialize = "V: serde::Deserialize<'de> + Vehicle<S, C>"
         ),
-        into = "ScenarioRecord<V, S, C>",
-        try_from = "ScenarioRecord<V, S, C>"
+        into = "ScenarioBuilder<V, S, C>",
+        try_from = "ScenarioBuilder<V, S, C>"
     )
 )]
 pub struct Scenario<V, const S: usize, const C: usize> {
@@ -161,39 +161,20 @@ pub struct Scenario<V, const S: usize, const C: usize> {
     pub(crate) solution_tolerance: f64,
 }
 
-/// What a [`Scenario`] serialises as: its builder's inputs.
+/// A scenario serialises as the builder that makes it.
 #[cfg(feature = "serde")]
-#[derive(serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ScenarioRecord<V, const S: usize, const C: usize> {
-    name: String,
-    vehicles: Vec<V>,
-    initial_states: Vec<SVector<f64, S>>,
-    slots: Vec<Vector3<f64>>,
-    slot_frame: SlotFrame,
-    centre: usize,
-    safety_distance: f64,
-    communication_distance: f64,
-    intervals: usize,
-    substeps: usize,
-    interval_length: (f64, f64),
-    alignment: Alignment,
-    axis: Option<Vector3<f64>>,
-    solution_tolerance: f64,
-}
-
-#[cfg(feature = "serde")]
-impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioRecord<V, S, C> {
+impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioBuilder<V, S, C> {
     fn from(s: Scenario<V, S, C>) -> Self {
-        ScenarioRecord {
+        ScenarioBuilder {
             name: s.name,
             vehicles: s.vehicles,
-            initial_states: s.initial,
+            initial: s.initial,
             slots: s.slots,
             slot_frame: s.slot_frame,
             centre: s.centre,
             safety_distance: s.safety_distance,
             communication_distance: s.communication_distance,
+            default_distances: (false, false),
             intervals: s.intervals,
             substeps: s.substeps,
             interval_length: s.interval_length,
@@ -204,41 +185,13 @@ impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioReco
     }
 }
 
+/// A scenario deserialises through its builder, and its checks.
 #[cfg(feature = "serde")]
-impl<V: Vehicle<S, C>, const S: usize, const C: usize> TryFrom<ScenarioRecord<V, S, C>>
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> TryFrom<ScenarioBuilder<V, S, C>>
     for Scenario<V, S, C>
 {
     type Error = Error;
-    fn try_from(r: ScenarioRecord<V, S, C>) -> Result<Self> {
-        if r.vehicles.len() != r.initial_states.len() || r.vehicles.len() != r.slots.len() {
-            return Err(Error::setting(
-                "scenario",
-                format!(
-                    "{} vehicles, {} initial states, {} slots",
-                    r.vehicles.len(),
-                    r.initial_states.len(),
-                    r.slots.len()
-                ),
-                "one initial state and one slot per vehicle",
-            ));
-        }
-        let mut b = Scenario::builder()
-            .name(r.name)
-            .slot_frame(r.slot_frame)
-            .centre(r.centre)
-            .safety_distance(r.safety_distance)
-            .communication_distance(r.communication_distance)
-            .intervals(r.intervals)
-            .substeps(r.substeps)
-            .interval_length(r.interval_length.0, r.interval_length.1)
-            .alignment(r.alignment)
-            .solution_tolerance(r.solution_tolerance);
-        if let Some(axis) = r.axis {
-            b = b.axis(axis);
-        }
-        for ((v, x), s) in r.vehicles.into_iter().zip(r.initial_states).zip(r.slots) {
-            b = b.vehicle(v, x, s);
-        }
+    fn try_from(b: ScenarioBuilder<V, S, C>) -> Result<Self> {
         b.build()
     }
 }
@@ -399,9 +352,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
     name: String,
     vehicles: Vec<V>,
+    #[cfg_attr(feature = "serde", serde(rename = "initial_states"))]
     initial: Vec<SVector<f64, S>>,
     slots: Vec<Vector3<f64>>,
     slot_frame: SlotFrame,
@@ -409,6 +365,7 @@ pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
     safety_distance: f64,
     communication_distance: f64,
     /// Whether the distances are the defaults, for an error that says so.
+    #[cfg_attr(feature = "serde", serde(skip))]
     default_distances: (bool, bool),
     intervals: usize,
     substeps: usize,
@@ -546,6 +503,18 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     /// an axis alignment with slots in the heading frame.
     pub fn build(self) -> Result<Scenario<V, S, C>> {
         let n = self.vehicles.len();
+        // Only a deserialised builder can get these out of step.
+        if self.initial.len() != n || self.slots.len() != n {
+            return Err(Error::setting(
+                "scenario",
+                format!(
+                    "{n} vehicles, {} initial states, {} slots",
+                    self.initial.len(),
+                    self.slots.len()
+                ),
+                "one initial state and one slot per vehicle",
+            ));
+        }
         if n < 2 {
             return Err(Error::setting("vehicles", n, "at least 2 vehicles"));
         }
