@@ -485,6 +485,28 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
     }
 
+    /// After a batch of the first `rows` rows: each of them that is not a
+    /// decision within bounds gets the failure [`evaluate`](Problem::evaluate)
+    /// gives it, and the results past `rows` (their buffer was short) get
+    /// `short`.
+    fn refuse_bad_rows(
+        &self,
+        points: &[f64],
+        rows: usize,
+        out: &mut [EvaluationResult],
+        short: &str,
+    ) {
+        let dim = self.layout.len();
+        for (x, slot) in points.chunks_exact(dim).zip(out[..rows].iter_mut()) {
+            if let Err(e) = self.check_decision(x) {
+                *slot = Err(EvaluationFailure::new(e.to_string()));
+            }
+        }
+        for slot in &mut out[rows..] {
+            *slot = Err(EvaluationFailure::new(short));
+        }
+    }
+
     /// The rows of a batch one at a time on `f64`, with the bits of the
     /// batch path (the same simulation).
     fn one_by_one(
@@ -766,14 +788,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         let dim = self.layout.len();
         let rows = out.len().min(points.len() / dim);
         self.batch(&points[..rows * dim], None, &mut out[..rows]);
-        for (x, slot) in points.chunks_exact(dim).zip(out[..rows].iter_mut()) {
-            if let Err(e) = self.check_decision(x) {
-                *slot = Err(EvaluationFailure::new(e.to_string()));
-            }
-        }
-        for slot in &mut out[rows..] {
-            *slot = Err(EvaluationFailure::new("points buffer too short"));
-        }
+        self.refuse_bad_rows(points, rows, out, "points buffer too short");
     }
 
     /// The constraints one by one, as [`ConstraintLayout`] orders them.
@@ -818,14 +833,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
             Some(&mut constraints[..rows * width]),
             &mut out[..rows],
         );
-        for (x, slot) in points.chunks_exact(dim).zip(out[..rows].iter_mut()) {
-            if let Err(e) = self.check_decision(x) {
-                *slot = Err(EvaluationFailure::new(e.to_string()));
-            }
-        }
-        for slot in &mut out[rows..] {
-            *slot = Err(EvaluationFailure::new("constraint buffer too short"));
-        }
+        self.refuse_bad_rows(points, rows, out, "constraint buffer too short");
     }
 
     /// One simulation for both. A simulation that stops early gives the
