@@ -14,7 +14,15 @@
 //!   population, with
 //!   [`assess`](FormationProblem::assess) and
 //!   [`simulate`](FormationProblem::simulate) for reports and plots.
-//! - [`Objective`]: minimum time (eq. 17), minimum effort, or both.
+//! - [`Objective`]: minimum time (eq. 17), minimum effort, both, minimum
+//!   energy, or one of your own on the decision and every simulated node
+//!   ([`Nodes`]).
+//! - [`Trajectory`]: a decision flown node by node, and its CSV form.
+//! - [`Preset`] and [`SeedStudy`]: named settings for every engine (the
+//!   paper's, and the ones that solve best), and every engine over many
+//!   seeds with success rates and a Mann-Whitney test.
+//! - With the `serde` feature: scenario files in TOML
+//!   (`Scenario::from_toml_str`) and `solution.json` (`Solution`).
 //!
 //! ```
 //! use hpsoga::{Hpsoga, Optimizer, Termination};
