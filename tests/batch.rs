@@ -11,6 +11,9 @@ use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
+mod common;
+use common::{Drifter, GUST};
+
 fn same(a: &EvaluationResult, b: &EvaluationResult) -> bool {
     match (a, b) {
         (Ok(a), Ok(b)) => {
@@ -310,35 +313,6 @@ fn a_large_state_does_not_grow_a_threads_stack() {
         .unwrap();
     assert_eq!(on_small_stack.0, alone);
     assert!(on_small_stack.1.iter().all(|r| r.as_ref() == Ok(&alone)));
-}
-
-/// A point carried by a wind that strengthens with time, `w(t) = 0.5 t`
-/// along +x, plus its commanded velocity: the dynamics read the time.
-#[derive(Debug, Clone, Copy)]
-struct Drifter;
-
-const GUST: f64 = 0.5;
-
-impl Vehicle<3, 3> for Drifter {
-    type Control<T: Real> = SVector<T, 3>;
-    fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
-        ([-5.0; 3], [5.0; 3])
-    }
-    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
-        *u
-    }
-    fn derivative<T: Real>(&self, t: T, _s: &SVector<T, 3>, u: &SVector<T, 3>) -> SVector<T, 3> {
-        SVector::from([u[0] + t * GUST, u[1], u[2]])
-    }
-    fn envelope_violation<T: Real>(&self, _s: &SVector<T, 3>) -> T {
-        T::splat(0.0)
-    }
-    fn position<T: Real>(&self, s: &SVector<T, 3>) -> Vector3<T> {
-        *s
-    }
-    fn velocity(&self, _s: &SVector<f64, 3>, u: &SVector<f64, 3>) -> Vector3<f64> {
-        *u
-    }
 }
 
 fn drifters() -> Scenario<Drifter, 3, 3> {

@@ -13,6 +13,9 @@ use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 
+mod common;
+use common::Drifter;
+
 type State = SVector<f64, 6>;
 type Control = SVector<f64, 3>;
 
@@ -634,40 +637,11 @@ fn minimum_energy_is_the_work_of_the_thrust() {
 /// it is set, not discovered as NaN during a run.
 #[test]
 fn an_objective_the_vehicle_cannot_give_is_refused() {
-    use hpsoga::formation::{MinimumEnergy, Vehicle};
-    use hpsoga::lanes::Real;
-    #[derive(Clone, Copy)]
-    struct Cart;
-    impl Vehicle<3, 3> for Cart {
-        type Control<T: Real> = SVector<T, 3>;
-        fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
-            ([-1.0; 3], [1.0; 3])
-        }
-        fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
-            *u
-        }
-        fn derivative<T: Real>(
-            &self,
-            _t: T,
-            _s: &SVector<T, 3>,
-            u: &SVector<T, 3>,
-        ) -> SVector<T, 3> {
-            *u
-        }
-        fn envelope_violation<T: Real>(&self, _s: &SVector<T, 3>) -> T {
-            T::splat(0.0)
-        }
-        fn position<T: Real>(&self, s: &SVector<T, 3>) -> Vector3<T> {
-            *s
-        }
-        fn velocity(&self, _s: &SVector<f64, 3>, u: &SVector<f64, 3>) -> Vector3<f64> {
-            *u
-        }
-    }
+    use hpsoga::formation::MinimumEnergy;
     let scenario = Scenario::builder()
-        .vehicle(Cart, SVector::from([0.0, 0.0, 0.0]), Vector3::zeros())
+        .vehicle(Drifter, SVector::from([0.0, 0.0, 0.0]), Vector3::zeros())
         .vehicle(
-            Cart,
+            Drifter,
             SVector::from([0.0, 10.0, 0.0]),
             Vector3::new(0.0, 10.0, 0.0),
         )
