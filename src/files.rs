@@ -139,7 +139,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 pub struct ResultSet {
     dir: PathBuf,
     previous: Vec<String>,
-    written: Vec<(String, u64, u64)>,
+    written: Vec<Listed>,
 }
 
 impl ResultSet {
@@ -193,37 +193,45 @@ impl ResultSet {
             std::fs::create_dir_all(parent).map_err(|e| file_error(parent, "create", e))?;
         }
         let known = self.previous.iter().any(|n| n == name);
-        if !known && !self.written.iter().any(|(n, _, _)| n == name) {
+        if !known && !self.written.iter().any(|f| f.name == name) {
             // Named in the incomplete manifest before it exists, so that a
             // kill now leaves no file the next set does not know of.
             self.previous.push(name.to_string());
             self.mark_incomplete()?;
         }
         write_atomic(&path, bytes)?;
-        self.written.retain(|(n, _, _)| n != name);
-        self.written
-            .push((name.to_string(), bytes.len() as u64, fnv1a(bytes)));
+        self.written.retain(|f| f.name != name);
+        self.written.push(Listed {
+            name: name.to_string(),
+            bytes: bytes.len() as u64,
+            fnv1a: format!("{:016x}", fnv1a(bytes)),
+        });
         Ok(())
     }
 
     /// Writes the manifest as incomplete, naming every file of this set
     /// and of the sets before it.
     fn mark_incomplete(&self) -> Result<()> {
-        let pending = Manifest {
+        let files = self
+            .previous
+            .iter()
+            .map(|name| Listed {
+                name: name.clone(),
+                bytes: 0,
+                fnv1a: String::new(),
+            })
+            .collect();
+        self.write_manifest(&Manifest {
             complete: false,
-            files: self
-                .previous
-                .iter()
-                .map(|name| Listed {
-                    name: name.clone(),
-                    bytes: 0,
-                    fnv1a: String::new(),
-                })
-                .collect(),
-        };
-        let text = serde_json::to_string_pretty(&pending)
-            .map_err(|e| file_error(&self.dir.join(MANIFEST), "encode", e))?;
-        write_atomic(&self.dir.join(MANIFEST), (text + "\n").as_bytes())
+            files,
+        })
+    }
+
+    fn write_manifest(&self, manifest: &Manifest) -> Result<()> {
+        let path = self.dir.join(MANIFEST);
+        let text =
+            serde_json::to_string_pretty(manifest).map_err(|e| file_error(&path, "encode", e))?;
+        write_atomic(&path, (text + "\n").as_bytes())
     }
 
     /// Writes the manifest, which marks the set complete, and removes the
@@ -235,7 +243,7 @@ impl ResultSet {
     /// cannot be removed.
     pub fn finish(self) -> Result<()> {
         for stale in &self.previous {
-            if self.written.iter().any(|(n, _, _)| n == stale) {
+            if self.written.iter().any(|f| &f.name == stale) {
                 continue;
             }
             let path = self.dir.join(stale);
@@ -245,21 +253,10 @@ impl ResultSet {
                 Err(e) => return Err(file_error(&path, "remove", e)),
             }
         }
-        let manifest = Manifest {
+        self.write_manifest(&Manifest {
             complete: true,
-            files: self
-                .written
-                .iter()
-                .map(|(name, bytes, hash)| Listed {
-                    name: name.clone(),
-                    bytes: *bytes,
-                    fnv1a: format!("{hash:016x}"),
-                })
-                .collect(),
-        };
-        let text = serde_json::to_string_pretty(&manifest)
-            .map_err(|e| file_error(&self.dir.join(MANIFEST), "encode", e))?;
-        write_atomic(&self.dir.join(MANIFEST), (text + "\n").as_bytes())
+            files: self.written.clone(),
+        })
     }
 
     /// Whether `dir`'s manifest says complete and every file it lists
@@ -294,7 +291,7 @@ struct Manifest {
     files: Vec<Listed>,
 }
 
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Listed {
     name: String,
     bytes: u64,
