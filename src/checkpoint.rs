@@ -28,7 +28,7 @@ use crate::run::{Run, RunOptions};
 const MAGIC: &[u8; 8] = b"HPSOGA-C";
 const FORMAT_VERSION: u32 = 2;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
-const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
+pub(crate) const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// When and where [`Run::minimize_checkpointed`] writes checkpoints.
 ///
@@ -93,11 +93,80 @@ struct PayloadIn<E: Engine> {
     run: Run<E>,
 }
 
-fn refuse(path: &str, reason: impl Into<String>) -> Error {
+pub(crate) fn refuse(path: &str, reason: impl Into<String>) -> Error {
     Error::Checkpoint {
         path: path.to_string(),
         reason: reason.into(),
     }
+}
+
+/// `payload` behind the header of the module docs, with `magic`.
+pub(crate) fn frame(magic: &[u8; 8], payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
+    out.extend_from_slice(magic);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&crate::files::fnv1a(payload).to_le_bytes());
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The payload of [`frame`]d bytes, once magic, format, length and
+/// checksum are checked; `path` names the file in the error.
+pub(crate) fn unframe<'b>(magic: &[u8; 8], bytes: &'b [u8], path: &str) -> Result<&'b [u8]> {
+    if bytes.len() < HEADER_LEN || &bytes[..8] != magic {
+        return Err(refuse(path, "not a checkpoint file of this kind"));
+    }
+    let word = |at: usize, n: usize| {
+        let mut b = [0u8; 8];
+        b[..n].copy_from_slice(&bytes[at..at + n]);
+        u64::from_le_bytes(b)
+    };
+    let format = word(8, 4);
+    if format != u64::from(FORMAT_VERSION) {
+        return Err(refuse(
+            path,
+            format!("format version {format}, this crate reads {FORMAT_VERSION}"),
+        ));
+    }
+    let (length, checksum) = (word(12, 8), word(20, 8));
+    let payload = &bytes[HEADER_LEN..];
+    if payload.len() as u64 != length {
+        return Err(refuse(
+            path,
+            format!(
+                "truncated or padded: {} payload bytes, the header says {length}",
+                payload.len()
+            ),
+        ));
+    }
+    if crate::files::fnv1a(payload) != checksum {
+        return Err(refuse(path, "corrupt: the checksum does not match"));
+    }
+    Ok(payload)
+}
+
+/// Reads a checkpoint file: regular files only (a FIFO or device would
+/// block or never end).
+pub(crate) fn read_checkpoint(path: &Path) -> Result<Vec<u8>> {
+    let shown = path.display().to_string();
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => return Err(refuse(&shown, "not a regular file")),
+        _ => {}
+    }
+    std::fs::read(path).map_err(|e| refuse(&shown, format!("cannot read: {e}")))
+}
+
+/// Writes checkpoint bytes atomically, creating the folder.
+pub(crate) fn write_checkpoint(path: &Path, bytes: &[u8]) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::File {
+            path: dir.display().to_string(),
+            operation: "create",
+            reason: e.to_string(),
+        })?;
+    }
+    crate::files::write_atomic(path, bytes)
 }
 
 impl<E> Run<E>
@@ -117,13 +186,7 @@ where
             run: self,
         })
         .map_err(|e| refuse("<memory>", format!("cannot encode the run: {e}")))?;
-        let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
-        out.extend_from_slice(MAGIC);
-        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        out.extend_from_slice(&crate::files::fnv1a(&payload).to_le_bytes());
-        out.extend_from_slice(&payload);
-        Ok(out)
+        Ok(frame(MAGIC, &payload))
     }
 
     /// Writes the run to `path` atomically: to a temporary file in the same
@@ -136,15 +199,7 @@ where
     /// [`Error::File`] naming the path and the step that failed when it
     /// cannot be written ([`write_atomic`](crate::files::write_atomic)).
     pub fn save(&self, path: &Path) -> Result<()> {
-        let bytes = self.to_checkpoint_bytes()?;
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| Error::File {
-                path: dir.display().to_string(),
-                operation: "create",
-                reason: e.to_string(),
-            })?;
-        }
-        crate::files::write_atomic(path, &bytes)
+        write_checkpoint(path, &self.to_checkpoint_bytes()?)
     }
 
     /// A run read back from checkpoint bytes, for `engine` inside `bounds`
@@ -173,14 +228,8 @@ where
     /// As [`from_checkpoint_bytes`](Self::from_checkpoint_bytes), and
     /// [`Error::Checkpoint`] when the file cannot be read.
     pub fn resume(engine: E, bounds: &Bounds, options: &RunOptions, path: &Path) -> Result<Self> {
-        let shown = path.display().to_string();
-        // A FIFO or device would block or never end: only regular files.
-        match std::fs::metadata(path) {
-            Ok(m) if !m.is_file() => return Err(refuse(&shown, "not a regular file")),
-            _ => {}
-        }
-        let bytes = std::fs::read(path).map_err(|e| refuse(&shown, format!("cannot read: {e}")))?;
-        Self::decode(engine, bounds, options, &bytes, &shown)
+        let bytes = read_checkpoint(path)?;
+        Self::decode(engine, bounds, options, &bytes, &path.display().to_string())
     }
 
     fn decode(
@@ -190,35 +239,7 @@ where
         bytes: &[u8],
         path: &str,
     ) -> Result<Self> {
-        if bytes.len() < HEADER_LEN || &bytes[..8] != MAGIC {
-            return Err(refuse(path, "not a checkpoint file"));
-        }
-        let word = |at: usize, n: usize| {
-            let mut b = [0u8; 8];
-            b[..n].copy_from_slice(&bytes[at..at + n]);
-            u64::from_le_bytes(b)
-        };
-        let format = word(8, 4);
-        if format != u64::from(FORMAT_VERSION) {
-            return Err(refuse(
-                path,
-                format!("format version {format}, this crate reads {FORMAT_VERSION}"),
-            ));
-        }
-        let (length, checksum) = (word(12, 8), word(20, 8));
-        let payload = &bytes[HEADER_LEN..];
-        if payload.len() as u64 != length {
-            return Err(refuse(
-                path,
-                format!(
-                    "truncated or padded: {} payload bytes, the header says {length}",
-                    payload.len()
-                ),
-            ));
-        }
-        if crate::files::fnv1a(payload) != checksum {
-            return Err(refuse(path, "corrupt: the checksum does not match"));
-        }
+        let payload = unframe(MAGIC, bytes, path)?;
         let stored: PayloadIn<E> = postcard::from_bytes(payload)
             .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
         if stored.crate_version != CRATE_VERSION {

@@ -200,4 +200,26 @@ pub trait Engine {
     fn memory<'s>(&self, state: &'s Self::State) -> PopulationView<'s> {
         self.population(state)
     }
+
+    /// Whether the engine can take migrants from other islands through
+    /// [`replace`](Engine::replace): what an
+    /// [`Archipelago`](crate::islands::Archipelago) checks before its first
+    /// evaluation. `false` by default; the crate's four engines say `true`.
+    fn takes_migrants(&self) -> bool {
+        false
+    }
+
+    /// Puts an evaluated point from elsewhere (a migrant) in place of row
+    /// `slot` of [`memory`](Engine::memory), as if the engine had found it
+    /// there: the row's current member, its memory (a personal best, a
+    /// mutation step) and its evaluation are forgotten. Called only
+    /// between a [`tell`](Engine::tell) and the next
+    /// [`ask`](Engine::ask), with `slot` below the memory's length, a
+    /// point inside the bounds and a valid evaluation.
+    ///
+    /// The default does nothing; an engine that overrides it says so in
+    /// [`takes_migrants`](Engine::takes_migrants).
+    fn replace(&self, state: &mut Self::State, slot: usize, point: &[f64], evaluation: Evaluation) {
+        let _ = (state, slot, point, evaluation);
+    }
 }

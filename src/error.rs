@@ -145,6 +145,14 @@ pub enum Error {
         reason: String,
     },
 
+    /// The islands of an [`Archipelago`](crate::islands::Archipelago)
+    /// could not exchange, or another rank ended the run with an error.
+    #[error("island transport: {reason}")]
+    Transport {
+        /// What went wrong, and on which rank.
+        reason: String,
+    },
+
     /// An integration failed.
     #[error(transparent)]
     Integration(#[from] crate::integrate::Error),

@@ -92,6 +92,7 @@ mod error;
 pub mod files;
 pub mod formation;
 pub mod integrate;
+pub mod islands;
 pub mod lanes;
 mod local;
 pub mod operators;
@@ -114,8 +115,8 @@ pub use checkpoint::Checkpointing;
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
-    BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove, Topology,
-    VelocityAfterGa,
+    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
+    Topology, VelocityAfterGa,
 };
 pub use error::{Error, Result};
 pub use local::{LocalReport, LocalSearch, LocalSolver, LocalStart, LocalStop};

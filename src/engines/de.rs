@@ -232,4 +232,15 @@ impl Engine for De {
     fn population<'s>(&self, s: &'s DeState) -> PopulationView<'s> {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
+
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    /// The migrant keeps the slot's own F and CR: they are the slot's
+    /// adapted step, not the point's.
+    fn replace(&self, s: &mut DeState, slot: usize, point: &[f64], evaluation: Evaluation) {
+        s.x[slot * s.dim..(slot + 1) * s.dim].copy_from_slice(point);
+        s.evals[slot] = evaluation;
+    }
 }

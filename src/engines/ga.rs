@@ -202,4 +202,14 @@ impl Engine for Ga {
     fn population<'s>(&self, s: &'s GaState) -> PopulationView<'s> {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
+
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    fn replace(&self, s: &mut GaState, slot: usize, point: &[f64], evaluation: Evaluation) {
+        s.x[slot * s.dim..(slot + 1) * s.dim].copy_from_slice(point);
+        s.evals[slot] = evaluation;
+        s.genetic.forget(slot);
+    }
 }

@@ -357,6 +357,14 @@ impl GeneticState {
         }
     }
 
+    /// Forgets the step memory of slot `slot` (a migrant took its place).
+    pub(crate) fn forget(&mut self, slot: usize) {
+        let r = Self::row(self.dim, slot);
+        self.memory[r.clone()].fill(0.0);
+        self.next_memory[r].fill(0.0);
+        self.mutated[slot] = false;
+    }
+
     /// Moves the memory of slot `from` to slot `to` of the next generation
     /// (for an elite copied unchanged).
     pub(crate) fn carry(&mut self, from: usize, to: usize) {

@@ -437,4 +437,13 @@ impl Engine for Hpsoga {
     fn memory<'s>(&self, s: &'s HpsogaState) -> PopulationView<'s> {
         s.swarm.memory()
     }
+
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    fn replace(&self, s: &mut HpsogaState, slot: usize, point: &[f64], evaluation: Evaluation) {
+        s.swarm.replace(slot, point, evaluation);
+        s.genetic.forget(slot);
+    }
 }

@@ -7,6 +7,7 @@
 //! the engines made of them. Settings are checked when a run starts, before
 //! any evaluation.
 
+mod any;
 mod de;
 mod ga;
 mod genetic;
@@ -14,6 +15,7 @@ mod hpsoga;
 mod pso;
 mod swarm;
 
+pub use any::{AnyEngine, AnyState};
 pub use de::{De, DeState};
 pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;

@@ -159,4 +159,12 @@ impl Engine for Pso {
     fn memory<'s>(&self, s: &'s PsoState) -> PopulationView<'s> {
         s.swarm.memory()
     }
+
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    fn replace(&self, s: &mut PsoState, slot: usize, point: &[f64], evaluation: Evaluation) {
+        s.swarm.replace(slot, point, evaluation);
+    }
 }

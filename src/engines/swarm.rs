@@ -437,6 +437,19 @@ impl Swarm {
     pub(crate) fn memory(&self) -> PopulationView<'_> {
         PopulationView::new(self.vmax.len(), &self.pbest, &self.pbest_eval)
     }
+
+    /// Makes particle `slot` a migrant at rest: its position and personal
+    /// best become `point`, its velocity zero (the old one pointed from a
+    /// place the particle no longer is).
+    pub(crate) fn replace(&mut self, slot: usize, point: &[f64], evaluation: Evaluation) {
+        let dim = self.vmax.len();
+        let r = slot * dim..(slot + 1) * dim;
+        self.x[r.clone()].copy_from_slice(point);
+        self.pbest[r.clone()].copy_from_slice(point);
+        self.v[r].fill(0.0);
+        self.evals[slot] = evaluation;
+        self.pbest_eval[slot] = evaluation;
+    }
 }
 
 const TWO_POW_M32: f64 = 1.0 / 4_294_967_296.0;

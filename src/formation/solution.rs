@@ -98,6 +98,60 @@ impl Solution {
         })
     }
 
+    /// The best solution of an archipelago run on `problem`, assessed; its
+    /// algorithm names the islands' engines (`"islands: 4 x HPSOGA"`,
+    /// `"islands: HPSOGA, PSO"`), its iterations are the most any island
+    /// ran.
+    ///
+    /// ```
+    /// use hpsoga::{Hpsoga, NoObserver, RunOptions, Termination};
+    /// use hpsoga::formation::{FormationProblem, Scenario, Solution};
+    /// use hpsoga::islands::{Archipelago, Migration, MigrationTopology};
+    ///
+    /// let problem = FormationProblem::new(Scenario::duan2013())?;
+    /// let islands = Archipelago::new(vec![Hpsoga::new().population(6); 2], MigrationTopology::Ring,
+    ///     Migration::new(1, 1)?, RunOptions::new(Termination::new().max_iterations(2), 3))?;
+    /// let report = islands.minimize(&problem, &mut NoObserver)?;
+    /// let solution = Solution::from_archipelago(&problem, 3, &report)?;
+    /// assert_eq!(solution.algorithm, "islands: 2 x HPSOGA");
+    /// assert_eq!(solution.decision, report.best_point);
+    /// assert_eq!(solution.evaluations, 2 * 6 * 3);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn from_archipelago<V: Vehicle<S, C>, const S: usize, const C: usize>(
+        problem: &FormationProblem<V, S, C>,
+        seed: u64,
+        report: &crate::islands::ArchipelagoReport,
+    ) -> Result<Self> {
+        let names: Vec<&str> = report.islands.iter().map(|i| i.engine.as_str()).collect();
+        let algorithm = match names.split_first() {
+            Some((first, rest)) if rest.iter().all(|n| n == first) => {
+                format!("islands: {} x {first}", names.len())
+            }
+            _ => format!("islands: {}", names.join(", ")),
+        };
+        Ok(Solution {
+            scenario: problem.scenario().name().to_string(),
+            algorithm,
+            seed,
+            settings: serde_json::Value::Null,
+            decision: report.best_point.clone(),
+            assessment: problem.assess(&report.best_point)?,
+            evaluations: report.evaluations,
+            iterations: report
+                .islands
+                .iter()
+                .map(|i| i.iterations as usize)
+                .max()
+                .unwrap_or(0),
+            local_stage: None,
+            wall_time_s: report.elapsed.as_secs_f64(),
+        })
+    }
+
     /// The solution as pretty-printed JSON, every number written so that a
     /// correctly rounding reader gets the same `f64` back.
     ///

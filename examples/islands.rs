@@ -1,0 +1,197 @@
+//! The reference scenario on an archipelago of islands, on threads or on
+//! MPI ranks, with the same result for the same seed.
+//!
+//! ```sh
+//! cargo run --release --example islands -- --islands 4 --out results/islands
+//! # across MPI ranks (build with the `mpi` feature; K islands on R ranks, R divides K):
+//! cargo build --release --example islands --features mpi
+//! mpirun -np 2 target/release/examples/islands --mpi --islands 4 --out results/islands
+//! ```
+//!
+//! Each island runs the preset's engine settings (`--preset`, default
+//! `memetic`) with `--population` individuals for `--iterations`
+//! iterations; every `--migrate-every` iterations each island sends its
+//! best `--migrants` along `--topology`. Rank 0 prints the table and writes
+//! `OUT/solution.json`, as the paper example does. With
+//! `--checkpoint-every E` the archipelago is checkpointed to
+//! `OUT/islands.ckpt` every E migrations and continues from it when run
+//! again with the same flags.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use hpsoga::formation::{Algorithm, Preset, Solution};
+use hpsoga::islands::{Archipelago, InProcess, Migration, MigrationTopology, Transport};
+use hpsoga::{AnyEngine, Checkpointing, Control, Error, Progress};
+
+#[derive(Debug, Parser)]
+#[command(about = "The formation reconfiguration of Table 1 on an archipelago of islands")]
+struct Args {
+    /// Number of islands.
+    #[arg(long, default_value_t = 4)]
+    islands: usize,
+    /// Engines of the islands, comma-separated (HPSOGA, PSO, GA, DE),
+    /// repeated in turn over the islands.
+    #[arg(long, value_delimiter = ',', default_value = "HPSOGA")]
+    engines: Vec<String>,
+    /// Individuals per island.
+    #[arg(long, default_value_t = 25)]
+    population: usize,
+    /// Iterations per island (the preset's by default).
+    #[arg(long)]
+    iterations: Option<usize>,
+    /// The master seed; each island's is derived from it.
+    #[arg(long, default_value_t = 2013)]
+    seed: u64,
+    /// `memetic`, `tuned` or `paper` (docs/results.md).
+    #[arg(long, default_value = "memetic")]
+    preset: String,
+    /// `ring`, `full` or `random:D` (a random D-regular graph).
+    #[arg(long, default_value = "ring")]
+    topology: String,
+    /// Iterations between migrations.
+    #[arg(long, default_value_t = 20)]
+    migrate_every: usize,
+    /// Migrants each island sends.
+    #[arg(long, default_value_t = 2)]
+    migrants: usize,
+    /// Folder of solution.json (and of the checkpoint).
+    #[arg(long, default_value = "results/islands")]
+    out: PathBuf,
+    /// Checkpoint every E migrations to OUT/islands.ckpt, and continue from it.
+    #[arg(long, value_name = "E")]
+    checkpoint_every: Option<usize>,
+    /// Spread the islands over the ranks of an MPI job (`mpirun -np R`).
+    #[arg(long)]
+    mpi: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e @ (Error::InvalidSetting { .. } | Error::Checkpoint { .. })) => {
+            eprintln!("islands: {e}");
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("islands: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), Error> {
+    if args.mpi {
+        return on_mpi(args);
+    }
+    go(args, &InProcess)
+}
+
+#[cfg(feature = "mpi")]
+fn on_mpi(args: &Args) -> Result<(), Error> {
+    let universe = hpsoga::islands::mpi::initialize().ok_or_else(|| Error::Transport {
+        reason: "MPI is already initialised".to_string(),
+    })?;
+    go(args, &hpsoga::islands::MpiTransport::new(universe.world()))
+}
+
+#[cfg(not(feature = "mpi"))]
+fn on_mpi(_: &Args) -> Result<(), Error> {
+    Err(Error::InvalidSetting {
+        name: "--mpi",
+        value: "a build without the mpi feature".to_string(),
+        expected: "cargo build --release --example islands --features mpi",
+    })
+}
+
+fn topology(text: &str) -> Result<MigrationTopology, Error> {
+    match text {
+        "ring" => Ok(MigrationTopology::Ring),
+        "full" => Ok(MigrationTopology::Full),
+        _ => match text.strip_prefix("random:").map(str::parse) {
+            Some(Ok(degree)) => Ok(MigrationTopology::RandomRegular { degree }),
+            _ => Err(Error::InvalidSetting {
+                name: "--topology",
+                value: text.to_string(),
+                expected: "ring, full or random:D with D a whole number",
+            }),
+        },
+    }
+}
+
+/// Every flag is checked, on every rank, before the first evaluation.
+fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
+    let mut preset = Preset::by_name(&args.preset)?;
+    preset.population = args.population;
+    preset.iterations = args.iterations.unwrap_or(preset.iterations);
+    let options = preset.options(args.seed)?;
+    let kinds: Vec<Algorithm> = args
+        .engines
+        .iter()
+        .map(|e| e.parse())
+        .collect::<Result<_, _>>()?;
+    if kinds.is_empty() {
+        return Err(Error::InvalidSetting {
+            name: "--engines",
+            value: "none".to_string(),
+            expected: "at least one engine",
+        });
+    }
+    let engines: Vec<AnyEngine> = (0..args.islands)
+        .map(|i| match kinds[i % kinds.len()] {
+            Algorithm::Hpsoga => preset.hpsoga().into(),
+            Algorithm::Pso => preset.pso().into(),
+            Algorithm::Ga => preset.ga().into(),
+            Algorithm::De => preset.de().into(),
+        })
+        .collect();
+    let migration = Migration::new(args.migrate_every, args.migrants)?;
+    let islands = Archipelago::new(engines, topology(&args.topology)?, migration, options)?;
+    let checkpointing = (args.checkpoint_every)
+        .map(|e| Checkpointing::every(e, args.out.join("islands.ckpt")))
+        .transpose()?;
+    let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
+    let root = transport.rank() == 0;
+    if root {
+        eprintln!(
+            "{} islands of {} on {} rank(s), {} topology, {} migrants every {} iterations",
+            islands.islands(),
+            args.population,
+            transport.ranks(),
+            args.topology,
+            args.migrants,
+            args.migrate_every
+        );
+    }
+    let mut observer = |p: &Progress| {
+        if root
+            && p.iteration
+                .is_multiple_of(args.migrate_every.saturating_mul(10))
+        {
+            eprintln!(
+                "iteration {:>5}: {:>9} evaluations, best {:.4} (violation {:.3e})",
+                p.iteration, p.evaluations, p.best.objective, p.best.violation
+            );
+        }
+        Control::Continue
+    };
+    let report = match &checkpointing {
+        Some(c) => islands.minimize_checkpointed(&problem, &mut observer, transport, c)?,
+        None => islands.minimize_on(&problem, &mut observer, transport)?,
+    };
+    if root {
+        println!("{report}");
+        let mut solution = Solution::from_archipelago(&problem, args.seed, &report)?;
+        solution.settings = preset.record();
+        print!("{}", Solution::table(std::slice::from_ref(&solution)));
+        std::fs::create_dir_all(&args.out).map_err(|e| Error::File {
+            path: args.out.display().to_string(),
+            operation: "create",
+            reason: e.to_string(),
+        })?;
+        solution.write(&args.out.join("solution.json"))?;
+    }
+    Ok(())
+}
