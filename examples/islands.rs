@@ -47,6 +47,10 @@ struct Args {
     /// `memetic`, `tuned` or `paper` (docs/results.md).
     #[arg(long, default_value = "memetic")]
     preset: String,
+    /// Starts of each island's local stage (memetic preset): one, so that
+    /// each start gets the island's whole share of the budget.
+    #[arg(long, default_value_t = 1)]
+    local_starts: usize,
     /// `ring`, `full` or `random:D` (a random D-regular graph).
     #[arg(long, default_value = "ring")]
     topology: String,
@@ -126,6 +130,10 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
     let mut preset = Preset::by_name(&args.preset)?;
     preset.population = args.population;
     preset.iterations = args.iterations.unwrap_or(preset.iterations);
+    preset.local = preset.local.map(|l| l.starts(args.local_starts));
+    if let Some(l) = &preset.local {
+        l.validate()?;
+    }
     let options = preset.options(args.seed)?;
     let kinds: Vec<Algorithm> = args
         .engines

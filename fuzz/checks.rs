@@ -149,3 +149,64 @@ pub fn engines(data: &[u8]) {
     }
     assert!(report.best.objective.is_finite(), "{:?}", report.best);
 }
+
+/// An archipelago with settings drawn from `data`, hostile ones included
+/// (no island, thousands, a degree that cannot be, more migrants than
+/// members): refused settings come back as errors; an accepted one stays
+/// within every island's budget and the box, its best is finite and is the
+/// best of its islands, and the same seed gives the same report.
+pub fn islands(data: &[u8]) {
+    use hpsoga::AnyEngine;
+    use hpsoga::islands::{Archipelago, Migration, MigrationTopology};
+    let mut b = Bytes(data);
+    let dim = 1 + b.small(6);
+    let problem = Rastrigin::new(dim).expect("a dimension of at least 1");
+    let count = match b.small(8) {
+        0 => b.small(5000),
+        _ => b.small(7),
+    };
+    let engines: Vec<AnyEngine> = (0..count)
+        .map(|_| {
+            let population = b.small(12);
+            match b.small(4) {
+                0 => Pso::new().population(population).into(),
+                1 => Ga::new().population(population).into(),
+                2 => Hpsoga::new().population(population).into(),
+                _ => De::new().population(population).into(),
+            }
+        })
+        .collect();
+    let topology = match b.small(3) {
+        0 => MigrationTopology::Ring,
+        1 => MigrationTopology::Full,
+        _ => MigrationTopology::RandomRegular {
+            degree: b.small(10),
+        },
+    };
+    let Ok(migration) = Migration::new(b.small(12), b.small(6)) else {
+        return;
+    };
+    let budget = b.u64() % 400;
+    let options = RunOptions::new(Termination::new().max_evaluations(budget), b.u64());
+    let Ok(islands) = Archipelago::new(engines, topology, migration, options) else {
+        return;
+    };
+    let Ok(report) = islands.minimize(&problem, &mut NoObserver) else {
+        return;
+    };
+    assert!(report.evaluations <= budget * count as u64);
+    assert!(
+        problem.bounds().contains(&report.best_point),
+        "best out of bounds"
+    );
+    assert!(report.best.objective.is_finite(), "{:?}", report.best);
+    let best = (report.islands.iter().map(|s| s.best.objective)).fold(f64::INFINITY, f64::min);
+    assert_eq!(report.best.objective, best);
+    let again = islands
+        .minimize(&problem, &mut NoObserver)
+        .expect("it ran once");
+    assert!(
+        report.same_outcome(&again),
+        "the same seed gave another report"
+    );
+}

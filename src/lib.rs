@@ -32,6 +32,9 @@
 //! - [`lanes`]: arithmetic on one `f64` or on several side by side in SIMD
 //!   lanes, with the same bits, so that a model written once evaluates a
 //!   batch of decisions at a time.
+//! - [`islands`]: an island model: populations of any engines exchanging
+//!   their best members, on threads or on MPI ranks (feature `mpi`), with
+//!   one result for one seed.
 //! - [`stats`]: medians and the Mann-Whitney U test, for comparing runs
 //!   over many seeds.
 //! - [`operators`]: the selection, crossover, mutation and repair operators
@@ -136,3 +139,8 @@ pub use run::{MAX_POPULATION_VALUES, Run, RunOptions};
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+/// The code of `docs/islands.md`, compiled and run as a doctest.
+#[doc = include_str!("../docs/islands.md")]
+#[cfg(doctest)]
+pub struct IslandsDoctests;

@@ -39,3 +39,8 @@ fn repair() {
 fn engines() {
     each("engines", checks::engines);
 }
+
+#[test]
+fn islands() {
+    each("islands", checks::islands);
+}

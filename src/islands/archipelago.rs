@@ -412,7 +412,10 @@ where
             } else if st.records.iter().all(|r| r.finished) {
                 st.done = true;
             } else if self.islands() > 1 {
-                self.migrate(&mut st)?;
+                // Records that a rank's islands refuse (a transport of one's
+                // own delivering garbage) must not leave the others waiting.
+                let migrated = self.migrate(&mut st);
+                agree(transport, migrated)?;
                 st.migrations += 1;
             }
             after(&st, transport)?;
