@@ -11,7 +11,9 @@
 //! Each island runs the preset's engine settings (`--preset`, default
 //! `memetic`) with `--population` individuals for `--iterations`
 //! iterations; every `--migrate-every` iterations each island sends its
-//! best `--migrants` along `--topology`. Rank 0 prints the table and writes
+//! best `--migrants` along `--topology`. The local stage refines the best
+//! points of the whole archipelago with what all islands left of their
+//! budgets (`--local each`: each island its own). Rank 0 prints the table and writes
 //! `OUT/solution.json`, as the paper example does. With
 //! `--checkpoint-every E` the archipelago is checkpointed to
 //! `OUT/islands.ckpt` every E migrations and continues from it when run
@@ -22,7 +24,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use hpsoga::formation::{Algorithm, Preset, Solution};
-use hpsoga::islands::{Archipelago, InProcess, Migration, MigrationTopology, Transport};
+use hpsoga::islands::{
+    Archipelago, InProcess, LocalPlacement, Migration, MigrationTopology, Transport,
+};
 use hpsoga::{AnyEngine, Checkpointing, Control, Error, Progress};
 
 #[derive(Debug, Parser)]
@@ -47,10 +51,14 @@ struct Args {
     /// `memetic`, `tuned` or `paper` (docs/results.md).
     #[arg(long, default_value = "memetic")]
     preset: String,
-    /// Starts of each island's local stage (memetic preset): one, so that
-    /// each start gets the island's whole share of the budget.
-    #[arg(long, default_value_t = 1)]
-    local_starts: usize,
+    /// Where the local stage (memetic preset) runs: `pooled` (the
+    /// archipelago's best points, with what every island left of its
+    /// budget) or `each` (every island its own, with its own share).
+    #[arg(long, default_value = "pooled", value_parser = ["pooled", "each"])]
+    local: String,
+    /// Starts of the local stage (the preset's by default).
+    #[arg(long)]
+    local_starts: Option<usize>,
     /// `ring`, `full` or `random:D` (a random D-regular graph).
     #[arg(long, default_value = "ring")]
     topology: String,
@@ -130,7 +138,9 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
     let mut preset = Preset::by_name(&args.preset)?;
     preset.population = args.population;
     preset.iterations = args.iterations.unwrap_or(preset.iterations);
-    preset.local = preset.local.map(|l| l.starts(args.local_starts));
+    if let Some(n) = args.local_starts {
+        preset.local = preset.local.map(|l| l.starts(n));
+    }
     if let Some(l) = &preset.local {
         l.validate()?;
     }
@@ -156,7 +166,12 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
         })
         .collect();
     let migration = Migration::new(args.migrate_every, args.migrants)?;
-    let islands = Archipelago::new(engines, topology(&args.topology)?, migration, options)?;
+    let placement = match args.local.as_str() {
+        "each" => LocalPlacement::EachIsland,
+        _ => LocalPlacement::Pooled,
+    };
+    let islands = Archipelago::new(engines, topology(&args.topology)?, migration, options)?
+        .local_placement(placement);
     let checkpointing = (args.checkpoint_every)
         .map(|e| Checkpointing::every(e, args.out.join("islands.ckpt")))
         .transpose()?;

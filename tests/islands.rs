@@ -519,3 +519,77 @@ fn a_checkpoint_of_another_archipelago_or_an_unwritable_one_is_refused_on_every_
     assert!(e.contains("rank 0"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The pooled local stage refines the archipelago's best with what every
+/// island left of its budget, is the same on every rank, and beats every
+/// island's engine; each island's own stage spends only its own share.
+#[test]
+fn a_pooled_local_stage_spends_what_the_islands_left_and_agrees_on_every_rank() {
+    use hpsoga::LocalSearch;
+    use hpsoga::islands::LocalPlacement;
+    let problem = hpsoga::testfns::Rosenbrock::new(8).unwrap();
+    let options = RunOptions::new(Termination::new().max_evaluations(4_000), 3)
+        .local_search(LocalSearch::new());
+    let islands = Archipelago::new(
+        vec![De::new().population(20); 4],
+        MigrationTopology::Ring,
+        Migration::new(10, 2).unwrap(),
+        options,
+    )
+    .unwrap();
+    assert_eq!(islands.placement(), LocalPlacement::Pooled);
+    let pooled = islands.minimize(&problem, &mut NoObserver).unwrap();
+    let local = pooled.local.as_ref().unwrap();
+    // Each engine stops at 60 % of its 4,000: 2,400 each.
+    assert_eq!(local.engine_evaluations, 4 * 2_400);
+    assert!(local.evaluations > 0 && local.evaluations <= 4 * 1_600);
+    assert_eq!(
+        pooled.evaluations,
+        local.engine_evaluations + local.evaluations
+    );
+    let engines_best =
+        (pooled.islands.iter().map(|s| s.best.objective)).fold(f64::INFINITY, f64::min);
+    assert!(
+        pooled.best.objective < engines_best.min(1e-6),
+        "{} from {engines_best}",
+        pooled.best.objective
+    );
+    assert_eq!(problem.evaluate(&pooled.best_point).unwrap(), pooled.best);
+    assert_eq!(
+        pooled.history.last().unwrap().evaluations,
+        pooled.evaluations
+    );
+    for r in on_ranks(2, |t| islands.minimize_on(&problem, &mut NoObserver, t)) {
+        assert!(pooled.same_outcome(&r.unwrap()));
+    }
+
+    // Checkpointed, and read back from the finished checkpoint on two ranks.
+    let dir = temp("pooled");
+    let every = Checkpointing::every(3, dir.join("islands.ckpt")).unwrap();
+    let saved = islands
+        .minimize_checkpointed(&problem, &mut NoObserver, &InProcess, &every)
+        .unwrap();
+    assert!(pooled.same_outcome(&saved));
+    for r in on_ranks(2, |t| {
+        islands.minimize_checkpointed(&problem, &mut NoObserver, t, &every)
+    }) {
+        assert!(pooled.same_outcome(&r.unwrap()));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let each = islands
+        .clone()
+        .local_placement(LocalPlacement::EachIsland)
+        .minimize(&problem, &mut NoObserver)
+        .unwrap();
+    assert!(each.local.is_none());
+    assert!(
+        each.islands
+            .iter()
+            .all(|s| s.evaluations > 2_400 && s.evaluations <= 4_000)
+    );
+    assert_eq!(
+        each.evaluations,
+        each.islands.iter().map(|s| s.evaluations).sum::<u64>()
+    );
+}

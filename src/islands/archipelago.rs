@@ -6,10 +6,11 @@ use std::time::Instant;
 
 use crate::engine::Engine;
 use crate::error::{Error, Result};
+use crate::local::{LocalReport, Sink, Stage, choose_starts, run_stage};
 use crate::optimizer::{Control, IterationRecord, NoObserver, Observer, Progress, StopReason};
 use crate::parallel::{Evaluator, Parallelism};
 use crate::population::Population;
-use crate::problem::{Evaluation, Problem};
+use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 use crate::run::{Run, RunOptions};
 
@@ -85,13 +86,74 @@ impl Default for Migration {
     }
 }
 
+/// Where an archipelago's local stage runs, when its options have one
+/// ([`RunOptions::local_search`]).
+///
+/// ```
+/// use hpsoga::islands::LocalPlacement;
+/// assert_eq!(LocalPlacement::default(), LocalPlacement::Pooled);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum LocalPlacement {
+    /// Once every island's engine has ended, the best points of the whole
+    /// archipelago (the best of all islands, then every island's emigrants,
+    /// as [`LocalSearch::starts`](crate::LocalSearch::starts) and its
+    /// separation choose them) are refined with what all the islands left
+    /// of their budgets: the local budget of K runs, as one run's local
+    /// stage would spend it. Every rank runs the same stage from the same
+    /// records (it is serial but for its finite differences, which spread
+    /// over each rank's threads), so every rank has its result without a
+    /// message.
+    #[default]
+    Pooled,
+    /// Each island refines its own best points with its own share, side
+    /// by side with the others: K stages of a K-th of the budget each.
+    EachIsland,
+}
+
+/// What a pooled local stage found.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub(crate) struct PooledLocal {
+    pub(crate) best_point: Vec<f64>,
+    pub(crate) best: Evaluation,
+    pub(crate) report: LocalReport,
+}
+
+/// The pooled stage's sink: counts its evaluations and keeps its best.
+struct PooledSink {
+    ranking: Ranking,
+    best_point: Vec<f64>,
+    best: Evaluation,
+    evaluations: u64,
+}
+
+impl Sink for PooledSink {
+    fn record(&mut self, x: &[f64], result: &EvaluationResult) {
+        self.evaluations += 1;
+        let e = match result {
+            Ok(e) if e.is_valid() => *e,
+            _ => Evaluation::WORST,
+        };
+        if self.best_point.is_empty() || self.ranking.is_better(&e, &self.best) {
+            self.best = e;
+            self.best_point.clear();
+            self.best_point.extend_from_slice(x);
+        }
+    }
+
+    fn step(&mut self) {}
+}
+
 /// Islands of populations, each evolved by its own engine, exchanging
 /// their best members along a [`MigrationTopology`] (an island model).
 ///
-/// Every island runs the options' termination, ranking and local stage
-/// with its own seed ([`island_seed`](Self::island_seed)), so that an
-/// archipelago of K islands spends up to K times the options' evaluation
-/// limit. Every [`Migration::every`] iterations the islands stop together;
+/// Every island runs the options' termination and ranking with its own
+/// seed ([`island_seed`](Self::island_seed)), so that an archipelago of K
+/// islands spends up to K times the options' evaluation limit; a local
+/// stage, if the options have one, runs where [`LocalPlacement`] says. Every [`Migration::every`] iterations the islands stop together;
 /// each island's best [`Migration::migrants`] members go to the islands it
 /// sends to, and each island takes, of all it receives, the best
 /// `migrants`, each in place of one of its worst members if strictly
@@ -135,6 +197,7 @@ pub struct Archipelago<E> {
     migration: Migration,
     pub(crate) options: RunOptions,
     senders: Vec<Vec<usize>>,
+    placement: LocalPlacement,
 }
 
 /// Where an archipelago is: its local islands' runs and what every rank
@@ -161,6 +224,8 @@ pub(crate) struct Islands<E: Engine> {
     pub(crate) records: Vec<IslandRecord>,
     /// Every island's emigrants at the last exchange, island after island.
     pub(crate) pool: Population,
+    /// The pooled local stage's result, once it has run.
+    pub(crate) pooled: Option<PooledLocal>,
     pub(crate) stopped: bool,
     pub(crate) done: bool,
     pub(crate) refined: bool,
@@ -240,7 +305,20 @@ where
             migration,
             options,
             senders,
+            placement: LocalPlacement::default(),
         })
+    }
+
+    /// Where the local stage runs ([`LocalPlacement::Pooled`] by
+    /// default).
+    pub fn local_placement(mut self, placement: LocalPlacement) -> Self {
+        self.placement = placement;
+        self
+    }
+
+    /// The local stage's placement.
+    pub fn placement(&self) -> LocalPlacement {
+        self.placement
     }
 
     /// The number of islands.
@@ -381,6 +459,7 @@ where
             history: Vec::new(),
             records: Vec::new(),
             pool: Population::default(),
+            pooled: None,
             stopped: false,
             done: false,
             refined: false,
@@ -423,13 +502,25 @@ where
         if !st.refined {
             st.refined = true;
             if self.options.local().is_some() && !st.stopped {
-                self.each_island(&mut st.runs, &|run| {
-                    // Cannot fail: the problem is the runs' own, and each
-                    // run has ended.
-                    let refined = run.refine_after(problem, &mut NoObserver);
-                    debug_assert!(refined.is_ok());
-                });
-                self.exchange(&mut st, transport)?;
+                match self.placement {
+                    LocalPlacement::EachIsland => {
+                        self.each_island(&mut st.runs, &|run| {
+                            // Cannot fail: the problem is the runs' own,
+                            // and each run has ended.
+                            let refined = run.refine_after(problem, &mut NoObserver);
+                            debug_assert!(refined.is_ok());
+                        });
+                        self.exchange(&mut st, transport)?;
+                    }
+                    LocalPlacement::Pooled => {
+                        st.pooled = Some(self.refine_pooled(&st, problem));
+                        let (_, best, _) = self.overall_best(&st);
+                        st.history.push(IterationRecord {
+                            evaluations: self.total_evaluations(&st),
+                            best,
+                        });
+                    }
+                }
                 let _ = observer.observe(&self.progress(&st));
                 after(&st, transport)?;
             }
@@ -546,10 +637,81 @@ where
         Ok(())
     }
 
+    /// The pooled local stage ([`LocalPlacement::Pooled`]), from the
+    /// records every rank has: the same on every rank.
+    fn refine_pooled(&self, st: &Islands<E>, problem: &dyn Problem) -> PooledLocal {
+        let settings = self.options.local().cloned().unwrap_or_default();
+        let ranking = self.options.ranking_rule();
+        let spent: u64 = st.records.iter().map(|r| r.evaluations).sum();
+        let limit = self
+            .options
+            .termination_rule()
+            .evaluation_limit()
+            .unwrap_or(0);
+        let budget = limit
+            .saturating_mul(self.islands() as u64)
+            .saturating_sub(spent);
+        let (best_point, best, _) = self.overall_best(st);
+        let starts = choose_starts(
+            problem.bounds(),
+            ranking,
+            (best_point, best),
+            st.pool.view(),
+            settings.start_count(),
+            settings.min_separation,
+        );
+        let mut sink = PooledSink {
+            ranking,
+            best_point: best_point.to_vec(),
+            best,
+            evaluations: 0,
+        };
+        let stage = Stage {
+            problem,
+            settings: &settings,
+            ranking,
+            parallelism: self.options.parallelism_choice(),
+            budget,
+            starts,
+        };
+        let starts = run_stage(stage, &mut sink);
+        PooledLocal {
+            report: LocalReport {
+                starts,
+                evaluations: sink.evaluations,
+                engine_evaluations: spent,
+            },
+            best_point: sink.best_point,
+            best: sink.best,
+        }
+    }
+
+    /// The best point of all islands and of the pooled local stage, its
+    /// evaluation, and the island it is from (or whose best the pooled
+    /// stage improved on).
+    fn overall_best<'s>(&self, st: &'s Islands<E>) -> (&'s [f64], Evaluation, Option<usize>) {
+        let island = self.best_record(&st.records);
+        let (point, best) = island.map_or((&[][..], Evaluation::WORST), |i| {
+            (&st.records[i].best_point[..], st.records[i].best)
+        });
+        match &st.pooled {
+            Some(p) if self.options.ranking_rule().is_better(&p.best, &best) => {
+                (&p.best_point, p.best, island)
+            }
+            _ => (point, best, island),
+        }
+    }
+
+    /// Evaluations of all islands and of the pooled local stage.
+    fn total_evaluations(&self, st: &Islands<E>) -> u64 {
+        let pooled = st.pooled.as_ref().map_or(0, |p| p.report.evaluations);
+        st.records.iter().map(|r| r.evaluations).sum::<u64>() + pooled
+    }
+
     /// What the observer sees after an exchange: all islands' totals and
     /// best, and every island's emigrants as the population.
     fn progress<'s>(&self, st: &'s Islands<E>) -> Progress<'s> {
-        let best = self.best_record(&st.records);
+        let (best_point, best, _) = self.overall_best(st);
         let pool = &st.records;
         let (sum, count) = st
             .pool
@@ -563,9 +725,9 @@ where
                 .map(|r| r.iterations as usize)
                 .max()
                 .unwrap_or(0),
-            evaluations: pool.iter().map(|r| r.evaluations).sum(),
-            best: best.map_or(Evaluation::WORST, |i| pool[i].best),
-            best_point: best.map_or(&[][..], |i| &pool[i].best_point),
+            evaluations: self.total_evaluations(st),
+            best,
+            best_point,
             mean: if count > 0 {
                 sum / count as f64
             } else {
@@ -577,12 +739,13 @@ where
 
     /// The report of a finished state.
     pub(crate) fn report(&self, st: &Islands<E>, clock: Instant) -> ArchipelagoReport {
-        let best = self.best_record(&st.records);
+        let (best_point, best, island) = self.overall_best(st);
         ArchipelagoReport {
-            best_point: best.map_or_else(Vec::new, |i| st.records[i].best_point.clone()),
-            best: best.map_or(Evaluation::WORST, |i| st.records[i].best),
-            best_island: best.unwrap_or(0),
-            evaluations: st.records.iter().map(|r| r.evaluations).sum(),
+            best_point: best_point.to_vec(),
+            best,
+            best_island: island.unwrap_or(0),
+            evaluations: self.total_evaluations(st),
+            local: st.pooled.as_ref().map(|p| p.report.clone()),
             migrations: st.migrations,
             history: st.history.clone(),
             islands: st

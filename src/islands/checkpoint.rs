@@ -24,7 +24,7 @@ use crate::population::Population;
 use crate::problem::Problem;
 use crate::run::Run;
 
-use super::archipelago::{Archipelago, Islands, agree};
+use super::archipelago::{Archipelago, Islands, PooledLocal, agree};
 use super::record::IslandRecord;
 use super::report::ArchipelagoReport;
 use super::transport::Transport;
@@ -44,6 +44,7 @@ struct SavedOut<'a, E> {
     history: &'a [IterationRecord],
     records: &'a [IslandRecord],
     pool: &'a Population,
+    pooled: &'a Option<PooledLocal>,
     flags: [bool; 3],
     islands: SavedIslands,
 }
@@ -58,6 +59,7 @@ struct SavedIn<E> {
     history: Vec<IterationRecord>,
     records: Vec<IslandRecord>,
     pool: Population,
+    pooled: Option<PooledLocal>,
     flags: [bool; 3],
     islands: SavedIslands,
 }
@@ -197,6 +199,7 @@ where
                         history: &st.history,
                         records: &st.records,
                         pool: &st.pool,
+                        pooled: &st.pooled,
                         flags: [st.stopped, st.done, st.refined],
                         islands: ranks.into_iter().flatten().collect(),
                     };
@@ -283,6 +286,7 @@ where
             history: saved.history,
             records: saved.records,
             pool: saved.pool,
+            pooled: saved.pooled,
             stopped,
             done,
             refined,

@@ -28,7 +28,7 @@ mod transport;
 /// that matches: `mpi::initialize()` starts MPI.
 #[cfg(feature = "mpi")]
 pub use ::mpi;
-pub use archipelago::{Archipelago, Migration};
+pub use archipelago::{Archipelago, LocalPlacement, Migration};
 #[cfg(feature = "mpi")]
 pub use ranks::MpiTransport;
 pub use report::{ArchipelagoReport, IslandSummary};

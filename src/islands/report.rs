@@ -39,10 +39,14 @@ pub struct ArchipelagoReport {
     pub best_point: Vec<f64>,
     /// Its evaluation.
     pub best: Evaluation,
-    /// The island it is from.
+    /// The island it is from, or whose best point the pooled local stage
+    /// improved on.
     pub best_island: usize,
-    /// Points evaluated by all islands.
+    /// Points evaluated by all islands (and the pooled local stage).
     pub evaluations: u64,
+    /// What the pooled local stage did ([`LocalPlacement::Pooled`](super::LocalPlacement::Pooled));
+    /// `None` without one, or when each island ran its own.
+    pub local: Option<crate::LocalReport>,
     /// Migrations made.
     pub migrations: usize,
     /// The total evaluations and the best so far after each exchange
@@ -91,6 +95,7 @@ impl ArchipelagoReport {
                 .map(island)
                 .eq(other.islands.iter().map(island))
             && self.stop_reason == other.stop_reason
+            && self.local == other.local
     }
 }
 
