@@ -421,7 +421,12 @@ where
     /// The islands of this rank.
     pub(crate) fn block(&self, transport: &dyn Transport) -> Result<Range<usize>> {
         let (k, ranks, rank) = (self.islands(), transport.ranks(), transport.rank());
-        if ranks == 0 || ranks > k || k % ranks != 0 {
+        if rank >= ranks {
+            return Err(Error::Transport {
+                reason: format!("rank {rank} of a transport of {ranks} ranks"),
+            });
+        }
+        if ranks > k || !k.is_multiple_of(ranks) {
             return Err(Error::setting(
                 "ranks",
                 format!("{ranks} ranks for {k} islands"),
