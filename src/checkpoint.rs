@@ -239,6 +239,9 @@ where
         bytes: &[u8],
         path: &str,
     ) -> Result<Self> {
+        // The engine indexes its state by its settings: settings it would
+        // refuse cannot be trusted to read one.
+        engine.validate(options.termination_rule())?;
         let payload = unframe(MAGIC, bytes, path)?;
         let stored: PayloadIn<E> = postcard::from_bytes(payload)
             .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
@@ -273,6 +276,12 @@ where
                 "engine settings",
                 format!("{:?}", run.engine),
                 format!("{engine:?}"),
+            ));
+        }
+        if !run.fits() {
+            return Err(refuse(
+                path,
+                "corrupt: its state does not fit its engine's settings",
             ));
         }
         if &run.bounds != bounds {

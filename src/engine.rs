@@ -201,6 +201,17 @@ pub trait Engine {
         self.population(state)
     }
 
+    /// Whether `state` is one these settings make on `dimension`
+    /// coordinates: its arrays of the population's sizes, its indices in
+    /// range. Reading a checkpoint checks it, so that a file whose
+    /// checksum was forged is refused rather than indexed out of bounds.
+    /// The default trusts the state; an engine of one's own overrides it
+    /// to be as safe.
+    fn state_fits(&self, state: &Self::State, dimension: usize) -> bool {
+        let _ = (state, dimension);
+        true
+    }
+
     /// Whether the engine can take migrants from other islands through
     /// [`replace`](Engine::replace): what an
     /// [`Archipelago`](crate::islands::Archipelago) checks before its first

@@ -790,6 +790,25 @@ impl<E: Engine> Run<E> {
         self.local.as_ref()
     }
 
+    /// Whether a run read back from a checkpoint is one its engine could
+    /// have made: the initial points or the engine's state of the
+    /// population's sizes, a best point of the dimension, a pending ask
+    /// within the candidates.
+    pub(crate) fn fits(&self) -> bool {
+        let dim = self.bounds.dimension();
+        let phase = match &self.phase {
+            Phase::Initial(points) => {
+                points.len() == self.engine.population_size().saturating_mul(dim)
+            }
+            Phase::Running(state) => self.engine.state_fits(state, dim),
+        };
+        phase
+            && (self.best_point.is_empty() || self.best_point.len() == dim)
+            && self
+                .pending
+                .is_none_or(|n| n.saturating_mul(dim) <= self.all_candidates().len())
+    }
+
     /// Counts, ranks and records one evaluation of the local stage.
     fn record_local(&mut self, x: &[f64], result: &EvaluationResult) {
         self.evaluations += 1;
@@ -984,5 +1003,60 @@ impl<E: Engine> Sink for RunSink<'_, E> {
     }
     fn step(&mut self) {
         self.0.close_local_step();
+    }
+}
+
+#[cfg(all(test, feature = "serde"))]
+mod tests {
+    use super::*;
+    use crate::testfns::Sphere;
+    use crate::{AnyEngine, De, Pso};
+
+    fn stepped(engine: AnyEngine) -> Run<AnyEngine> {
+        let sphere = Sphere::new(3).unwrap();
+        let options = RunOptions::new(Termination::new().max_iterations(20), 4);
+        let mut run = Run::new(engine, sphere.bounds(), options).unwrap();
+        for _ in 0..3 {
+            let results: Vec<_> = run.ask().chunks(3).map(|x| sphere.evaluate(x)).collect();
+            run.tell(&results).unwrap();
+        }
+        run
+    }
+
+    /// A checkpoint whose state does not fit its engine (as a file with a
+    /// forged checksum could hold) is refused with an error, never read
+    /// into a run that would index out of bounds.
+    #[test]
+    fn a_state_that_does_not_fit_its_engine_is_refused() {
+        let pso = AnyEngine::from(Pso::new().population(6));
+        let bounds = Sphere::new(3).unwrap().bounds().clone();
+        let good = stepped(pso.clone());
+        let options = good.options.clone();
+        assert!(good.fits());
+        let read = |run: &Run<AnyEngine>| {
+            let bytes = run.to_checkpoint_bytes().unwrap();
+            Run::from_checkpoint_bytes(pso.clone(), &bounds, &options, &bytes)
+        };
+        assert!(read(&good).is_ok());
+
+        let mut forged = good.clone();
+        forged.phase = stepped(De::new().population(6).into()).phase;
+        assert!(!forged.fits());
+        let e = read(&forged).unwrap_err().to_string();
+        assert!(e.contains("does not fit"), "{e}");
+
+        let mut forged = good.clone();
+        forged.best_point.push(0.0);
+        assert!(read(&forged).is_err());
+
+        let mut forged = good.clone();
+        forged.pending = Some(7);
+        assert!(read(&forged).is_err());
+
+        let mut fresh = Run::new(pso.clone(), &bounds, options.clone()).unwrap();
+        if let Phase::Initial(points) = &mut fresh.phase {
+            points.pop();
+        }
+        assert!(read(&fresh).is_err());
     }
 }

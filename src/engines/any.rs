@@ -83,7 +83,7 @@ pub enum AnyState {
 /// Calls `$method` on the engine inside and its own state. A state of
 /// another engine cannot arise: a run makes its state with its engine, and
 /// a checkpoint is read back only for the engine settings it was made with
-/// (a forged file, which its checksum does not guard against, aside).
+/// and a state that fits them ([`Engine::state_fits`]).
 macro_rules! dispatch {
     ($self:ident, $state:expr, $e:ident, $s:ident => $body:expr) => {
         match ($self, $state) {
@@ -150,6 +150,16 @@ impl Engine for AnyEngine {
 
     fn memory<'s>(&self, state: &'s AnyState) -> PopulationView<'s> {
         dispatch!(self, state, e, s => e.memory(s))
+    }
+
+    fn state_fits(&self, state: &AnyState, dimension: usize) -> bool {
+        match (self, state) {
+            (AnyEngine::Pso(e), AnyState::Pso(s)) => e.state_fits(s, dimension),
+            (AnyEngine::Ga(e), AnyState::Ga(s)) => e.state_fits(s, dimension),
+            (AnyEngine::Hpsoga(e), AnyState::Hpsoga(s)) => e.state_fits(s, dimension),
+            (AnyEngine::De(e), AnyState::De(s)) => e.state_fits(s, dimension),
+            _ => false,
+        }
     }
 
     fn takes_migrants(&self) -> bool {
@@ -224,6 +234,19 @@ mod tests {
             }
             let n = engine.candidates(&state).len() / 3;
             engine.tell(&mut state, &mut ctx, &vec![Evaluation::feasible(1.0); n]);
+            // The state fits its own settings, and no others' sizes.
+            prop_assert!(engine.state_fits(&state, 3));
+            prop_assert!(!engine.state_fits(&state, 2));
+            prop_assert!(!engine.state_fits(&state, 4));
+            let bigger = match &engine {
+                AnyEngine::Pso(e) => AnyEngine::Pso(e.clone().population(7)),
+                AnyEngine::Ga(e) => AnyEngine::Ga(e.clone().population(7)),
+                AnyEngine::Hpsoga(e) => AnyEngine::Hpsoga(e.clone().population(7)),
+                AnyEngine::De(e) => AnyEngine::De(e.clone().population(7)),
+            };
+            prop_assert!(!bigger.state_fits(&state, 3));
+            let other = engines()[(which + 1) % 4].clone();
+            prop_assert!(!other.state_fits(&state, 3));
         }
     }
 }

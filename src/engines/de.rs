@@ -233,6 +233,14 @@ impl Engine for De {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
 
+    fn state_fits(&self, s: &DeState, dimension: usize) -> bool {
+        let (m, n) = (self.population, self.population.saturating_mul(dimension));
+        s.dim == dimension
+            && [s.x.len(), s.trials.len()] == [n; 2]
+            && s.evals.len() == m
+            && [s.f.len(), s.cr.len(), s.trial_f.len(), s.trial_cr.len()] == [m; 4]
+    }
+
     fn takes_migrants(&self) -> bool {
         true
     }

@@ -203,6 +203,17 @@ impl Engine for Ga {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
 
+    fn state_fits(&self, s: &GaState, dimension: usize) -> bool {
+        let (m, n) = (self.population, self.population.saturating_mul(dimension));
+        s.dim == dimension
+            && [s.x.len(), s.next.len()] == [n; 2]
+            && [s.evals.len(), s.next_evals.len(), s.order.len()] == [m; 3]
+            && s.genetic.fits(m, dimension)
+            && s.everyone.iter().copied().eq(0..m)
+            && s.children.iter().copied().eq(self.elites.min(m)..m)
+            && s.order.iter().all(|&i| i < m)
+    }
+
     fn takes_migrants(&self) -> bool {
         true
     }

@@ -357,6 +357,16 @@ impl GeneticState {
         }
     }
 
+    /// Whether the state is one of `slots` slots of `dim` coordinates.
+    pub(crate) fn fits(&self, slots: usize, dim: usize) -> bool {
+        let n = slots.saturating_mul(dim);
+        self.dim == dim
+            && [self.memory.len(), self.next_memory.len(), self.delta.len()] == [n; 3]
+            && self.mutated.len() == slots
+            && self.parent_eval.len() == slots
+            && self.spare.len() == dim
+    }
+
     /// Forgets the step memory of slot `slot` (a migrant took its place).
     pub(crate) fn forget(&mut self, slot: usize) {
         let r = Self::row(self.dim, slot);

@@ -438,6 +438,14 @@ impl Engine for Hpsoga {
         s.swarm.memory()
     }
 
+    fn state_fits(&self, s: &HpsogaState, dimension: usize) -> bool {
+        let m = self.population;
+        s.swarm.fits(m, dimension)
+            && s.genetic.fits(m, dimension)
+            && s.children.len() == m.saturating_mul(dimension)
+            && s.swarm_side.iter().chain(&s.genetic_side).all(|&i| i < m)
+    }
+
     fn takes_migrants(&self) -> bool {
         true
     }

@@ -160,6 +160,10 @@ impl Engine for Pso {
         s.swarm.memory()
     }
 
+    fn state_fits(&self, s: &PsoState, dimension: usize) -> bool {
+        s.swarm.fits(self.population, dimension)
+    }
+
     fn takes_migrants(&self) -> bool {
         true
     }

@@ -438,6 +438,15 @@ impl Swarm {
         PopulationView::new(self.vmax.len(), &self.pbest, &self.pbest_eval)
     }
 
+    /// Whether the swarm is one of `size` particles of `dim` coordinates.
+    pub(crate) fn fits(&self, size: usize, dim: usize) -> bool {
+        let n = size.saturating_mul(dim);
+        [self.x.len(), self.v.len(), self.pbest.len()] == [n; 3]
+            && self.evals.len() == size
+            && self.pbest_eval.len() == size
+            && self.vmax.len() == dim
+    }
+
     /// Makes particle `slot` a migrant at rest: its position and personal
     /// best become `point`, its velocity zero (the old one pointed from a
     /// place the particle no longer is).
