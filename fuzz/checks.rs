@@ -210,3 +210,43 @@ pub fn islands(data: &[u8]) {
         "the same seed gave another report"
     );
 }
+
+/// A checkpoint payload behind a header whose checksum is recomputed, as a
+/// forger would: read back for one of the four engines, it is refused or
+/// becomes a run that goes on to the end within its bounds, never a panic.
+pub fn checkpoint(data: &[u8]) {
+    use hpsoga::AnyEngine;
+    let Some((&which, payload)) = data.split_first() else {
+        return;
+    };
+    let mut bytes = b"HPSOGA-C".to_vec();
+    bytes.extend_from_slice(&2u32.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    // FNV-1a 64, the checkpoint's checksum, computed as a forger would.
+    let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    bytes.extend_from_slice(&checksum.to_le_bytes());
+    bytes.extend_from_slice(payload);
+    let engine: AnyEngine = match which % 4 {
+        0 => Pso::new().population(6).into(),
+        1 => Ga::new().population(6).into(),
+        2 => Hpsoga::new().population(6).into(),
+        _ => De::new().population(6).into(),
+    };
+    let sphere = Sphere::new(3).expect("a dimension of at least 1");
+    let options = RunOptions::new(Termination::new().max_iterations(20), 4);
+    let Ok(mut run) = hpsoga::Run::from_checkpoint_bytes(engine, sphere.bounds(), &options, &bytes)
+    else {
+        return;
+    };
+    let Ok(report) = run.minimize(&sphere, &mut NoObserver) else {
+        return;
+    };
+    if !report.best_point.is_empty() {
+        assert!(
+            sphere.bounds().contains(&report.best_point),
+            "best out of bounds"
+        );
+    }
+}

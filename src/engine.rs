@@ -201,14 +201,15 @@ pub trait Engine {
         self.population(state)
     }
 
-    /// Whether `state` is one these settings make on `dimension`
-    /// coordinates: its arrays of the population's sizes, its indices in
-    /// range. Reading a checkpoint checks it, so that a file whose
-    /// checksum was forged is refused rather than indexed out of bounds.
-    /// The default trusts the state; an engine of one's own overrides it
-    /// to be as safe.
-    fn state_fits(&self, state: &Self::State, dimension: usize) -> bool {
-        let _ = (state, dimension);
+    /// Whether `state` is one these settings could make inside `bounds`:
+    /// its arrays of the population's and the dimension's sizes, its
+    /// indices in range, its points inside the bounds, its numbers
+    /// finite. Reading a checkpoint checks it, so that a file whose
+    /// checksum was forged is refused rather than indexed out of bounds or
+    /// run from impossible values. The default trusts the state; an engine
+    /// of one's own overrides it to be as safe.
+    fn state_fits(&self, state: &Self::State, bounds: &Bounds) -> bool {
+        let _ = (state, bounds);
         true
     }
 

@@ -158,6 +158,13 @@ impl Population {
         Ok(())
     }
 
+    /// Whether every row of `points` (rows of the bounds' dimension, a
+    /// whole number of them) lies inside `bounds`.
+    pub(crate) fn rows_within(bounds: &Bounds, points: &[f64]) -> bool {
+        let dim = bounds.dimension();
+        points.len().is_multiple_of(dim) && points.chunks_exact(dim).all(|x| bounds.contains(x))
+    }
+
     pub(crate) fn from_parts(
         dimension: usize,
         points: Vec<f64>,

@@ -799,11 +799,12 @@ impl<E: Engine> Run<E> {
         let phase = match &self.phase {
             Phase::Initial(points) => {
                 points.len() == self.engine.population_size().saturating_mul(dim)
+                    && Population::rows_within(&self.bounds, points)
             }
-            Phase::Running(state) => self.engine.state_fits(state, dim),
+            Phase::Running(state) => self.engine.state_fits(state, &self.bounds),
         };
         phase
-            && (self.best_point.is_empty() || self.best_point.len() == dim)
+            && (self.best_point.is_empty() || self.bounds.contains(&self.best_point))
             && self
                 .pending
                 .is_none_or(|n| n.saturating_mul(dim) <= self.all_candidates().len())

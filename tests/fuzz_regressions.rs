@@ -44,3 +44,8 @@ fn engines() {
 fn islands() {
     each("islands", checks::islands);
 }
+
+#[test]
+fn checkpoints() {
+    each("checkpoint", checks::checkpoint);
+}

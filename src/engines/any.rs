@@ -152,12 +152,12 @@ impl Engine for AnyEngine {
         dispatch!(self, state, e, s => e.memory(s))
     }
 
-    fn state_fits(&self, state: &AnyState, dimension: usize) -> bool {
+    fn state_fits(&self, state: &AnyState, bounds: &crate::problem::Bounds) -> bool {
         match (self, state) {
-            (AnyEngine::Pso(e), AnyState::Pso(s)) => e.state_fits(s, dimension),
-            (AnyEngine::Ga(e), AnyState::Ga(s)) => e.state_fits(s, dimension),
-            (AnyEngine::Hpsoga(e), AnyState::Hpsoga(s)) => e.state_fits(s, dimension),
-            (AnyEngine::De(e), AnyState::De(s)) => e.state_fits(s, dimension),
+            (AnyEngine::Pso(e), AnyState::Pso(s)) => e.state_fits(s, bounds),
+            (AnyEngine::Ga(e), AnyState::Ga(s)) => e.state_fits(s, bounds),
+            (AnyEngine::Hpsoga(e), AnyState::Hpsoga(s)) => e.state_fits(s, bounds),
+            (AnyEngine::De(e), AnyState::De(s)) => e.state_fits(s, bounds),
             _ => false,
         }
     }
@@ -235,18 +235,20 @@ mod tests {
             let n = engine.candidates(&state).len() / 3;
             engine.tell(&mut state, &mut ctx, &vec![Evaluation::feasible(1.0); n]);
             // The state fits its own settings, and no others' sizes.
-            prop_assert!(engine.state_fits(&state, 3));
-            prop_assert!(!engine.state_fits(&state, 2));
-            prop_assert!(!engine.state_fits(&state, 4));
+            prop_assert!(engine.state_fits(&state, &bounds));
+            prop_assert!(!engine.state_fits(&state, &Bounds::uniform(2, -2.0, 2.0).unwrap()));
+            prop_assert!(!engine.state_fits(&state, &Bounds::uniform(4, -2.0, 2.0).unwrap()));
+            // Points outside a narrower box do not fit it.
+            prop_assert!(!engine.state_fits(&state, &Bounds::uniform(3, -0.0001, 0.0001).unwrap()));
             let bigger = match &engine {
                 AnyEngine::Pso(e) => AnyEngine::Pso(e.clone().population(7)),
                 AnyEngine::Ga(e) => AnyEngine::Ga(e.clone().population(7)),
                 AnyEngine::Hpsoga(e) => AnyEngine::Hpsoga(e.clone().population(7)),
                 AnyEngine::De(e) => AnyEngine::De(e.clone().population(7)),
             };
-            prop_assert!(!bigger.state_fits(&state, 3));
+            prop_assert!(!bigger.state_fits(&state, &bounds));
             let other = engines()[(which + 1) % 4].clone();
-            prop_assert!(!other.state_fits(&state, 3));
+            prop_assert!(!other.state_fits(&state, &bounds));
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::engine::{Context, Engine};
 use crate::error::{Error, Result, check_probability};
 use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
-use crate::problem::Evaluation;
+use crate::problem::{Bounds, Evaluation};
 
 use super::check_population;
 
@@ -233,12 +233,16 @@ impl Engine for De {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
 
-    fn state_fits(&self, s: &DeState, dimension: usize) -> bool {
+    fn state_fits(&self, s: &DeState, bounds: &Bounds) -> bool {
+        let dimension = bounds.dimension();
         let (m, n) = (self.population, self.population.saturating_mul(dimension));
         s.dim == dimension
             && [s.x.len(), s.trials.len()] == [n; 2]
             && s.evals.len() == m
             && [s.f.len(), s.cr.len(), s.trial_f.len(), s.trial_cr.len()] == [m; 4]
+            && Population::rows_within(bounds, &s.x)
+            && Population::rows_within(bounds, &s.trials)
+            && (s.f.iter().chain(&s.cr).chain(&s.trial_f).chain(&s.trial_cr)).all(|v| v.is_finite())
     }
 
     fn takes_migrants(&self) -> bool {

@@ -2,7 +2,7 @@ use crate::engine::{Context, Engine};
 use crate::error::{Error, Result};
 use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
-use crate::problem::Evaluation;
+use crate::problem::{Bounds, Evaluation};
 
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
@@ -203,9 +203,12 @@ impl Engine for Ga {
         PopulationView::new(s.dim, &s.x, &s.evals)
     }
 
-    fn state_fits(&self, s: &GaState, dimension: usize) -> bool {
+    fn state_fits(&self, s: &GaState, bounds: &Bounds) -> bool {
+        let dimension = bounds.dimension();
         let (m, n) = (self.population, self.population.saturating_mul(dimension));
         s.dim == dimension
+            && Population::rows_within(bounds, &s.x)
+            && Population::rows_within(bounds, &s.next)
             && [s.x.len(), s.next.len()] == [n; 2]
             && [s.evals.len(), s.next_evals.len(), s.order.len()] == [m; 3]
             && s.genetic.fits(m, dimension)

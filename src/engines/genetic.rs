@@ -357,7 +357,8 @@ impl GeneticState {
         }
     }
 
-    /// Whether the state is one of `slots` slots of `dim` coordinates.
+    /// Whether the state is one of `slots` slots of `dim` coordinates,
+    /// its step memories finite.
     pub(crate) fn fits(&self, slots: usize, dim: usize) -> bool {
         let n = slots.saturating_mul(dim);
         self.dim == dim
@@ -365,6 +366,12 @@ impl GeneticState {
             && self.mutated.len() == slots
             && self.parent_eval.len() == slots
             && self.spare.len() == dim
+            && (self
+                .memory
+                .iter()
+                .chain(&self.next_memory)
+                .chain(&self.delta))
+            .all(|v| v.is_finite())
     }
 
     /// Forgets the step memory of slot `slot` (a migrant took its place).

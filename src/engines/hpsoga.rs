@@ -4,7 +4,7 @@ use crate::engine::{Context, Engine};
 use crate::error::{Result, check_probability};
 use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
-use crate::problem::Evaluation;
+use crate::problem::{Bounds, Evaluation};
 
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};
@@ -438,11 +438,11 @@ impl Engine for Hpsoga {
         s.swarm.memory()
     }
 
-    fn state_fits(&self, s: &HpsogaState, dimension: usize) -> bool {
-        let m = self.population;
-        s.swarm.fits(m, dimension)
-            && s.genetic.fits(m, dimension)
-            && s.children.len() == m.saturating_mul(dimension)
+    fn state_fits(&self, s: &HpsogaState, bounds: &Bounds) -> bool {
+        let (m, dim) = (self.population, bounds.dimension());
+        s.swarm.fits(&self.swarm, m, bounds)
+            && s.genetic.fits(m, dim)
+            && s.children.len() == m.saturating_mul(dim)
             && s.swarm_side.iter().chain(&s.genetic_side).all(|&i| i < m)
     }
 

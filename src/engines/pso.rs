@@ -2,7 +2,7 @@ use crate::engine::{Context, Engine};
 use crate::error::Result;
 use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
-use crate::problem::Evaluation;
+use crate::problem::{Bounds, Evaluation};
 
 use super::check_population;
 use super::swarm::{Swarm, SwarmMove, Topology};
@@ -160,8 +160,8 @@ impl Engine for Pso {
         s.swarm.memory()
     }
 
-    fn state_fits(&self, s: &PsoState, dimension: usize) -> bool {
-        s.swarm.fits(self.population, dimension)
+    fn state_fits(&self, s: &PsoState, bounds: &Bounds) -> bool {
+        s.swarm.fits(&self.swarm, self.population, bounds)
     }
 
     fn takes_migrants(&self) -> bool {

@@ -438,13 +438,19 @@ impl Swarm {
         PopulationView::new(self.vmax.len(), &self.pbest, &self.pbest_eval)
     }
 
-    /// Whether the swarm is one of `size` particles of `dim` coordinates.
-    pub(crate) fn fits(&self, size: usize, dim: usize) -> bool {
-        let n = size.saturating_mul(dim);
+    /// Whether the swarm is one `moves` makes of `size` particles inside
+    /// `bounds`: positions and personal bests inside, the speed limits its
+    /// own, every velocity within them.
+    pub(crate) fn fits(&self, moves: &SwarmMove, size: usize, bounds: &Bounds) -> bool {
+        let n = size.saturating_mul(bounds.dimension());
         [self.x.len(), self.v.len(), self.pbest.len()] == [n; 3]
             && self.evals.len() == size
             && self.pbest_eval.len() == size
-            && self.vmax.len() == dim
+            && self.vmax == moves.max_speeds(bounds)
+            && Population::rows_within(bounds, &self.x)
+            && Population::rows_within(bounds, &self.pbest)
+            && (self.v.chunks_exact(self.vmax.len().max(1)))
+                .all(|v| v.iter().zip(&self.vmax).all(|(v, m)| v.abs() <= *m))
     }
 
     /// Makes particle `slot` a migrant at rest: its position and personal
