@@ -259,9 +259,7 @@ impl Report {
     /// Whether two reports describe the same run: every field but
     /// `elapsed` equal, floats compared bit for bit.
     pub fn same_outcome(&self, other: &Report) -> bool {
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        let ev_bits = |e: &Evaluation| (e.objective.to_bits(), e.violation.to_bits());
-        let rec_bits = |r: &IterationRecord| (r.evaluations, ev_bits(&r.best));
+        let (bits, ev_bits, rec_bits) = (value_bits, evaluation_bits, record_bits);
         bits(&self.best_point) == bits(&other.best_point)
             && ev_bits(&self.best) == ev_bits(&other.best)
             && self.evaluations == other.evaluations
@@ -281,6 +279,21 @@ impl Report {
                 .map(ev_bits))
             && self.local == other.local
     }
+}
+
+/// The bits of every value: what "the same to the bit" compares.
+pub(crate) fn value_bits(values: &[f64]) -> Vec<u64> {
+    values.iter().map(|x| x.to_bits()).collect()
+}
+
+/// An evaluation's bits.
+pub(crate) fn evaluation_bits(e: &Evaluation) -> (u64, u64) {
+    (e.objective.to_bits(), e.violation.to_bits())
+}
+
+/// A history entry's evaluations and bits.
+pub(crate) fn record_bits(r: &IterationRecord) -> (u64, (u64, u64)) {
+    (r.evaluations, evaluation_bits(&r.best))
 }
 
 impl fmt::Display for Report {

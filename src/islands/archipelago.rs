@@ -201,15 +201,8 @@ pub struct Archipelago<E> {
 }
 
 /// Where an archipelago is: its local islands' runs and what every rank
-/// knows of all islands since the last exchange.
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(bound(
-        serialize = "E: serde::Serialize, E::State: serde::Serialize",
-        deserialize = "E: serde::Deserialize<'de>, E::State: serde::Deserialize<'de>"
-    ))
-)]
+/// knows of all islands since the last exchange. A checkpoint writes its
+/// parts, each island as run-checkpoint bytes.
 pub(crate) struct Islands<E: Engine> {
     /// This rank's islands, from island `first`.
     pub(crate) first: usize,

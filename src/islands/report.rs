@@ -4,7 +4,7 @@
 use std::fmt;
 use std::time::Duration;
 
-use crate::optimizer::{IterationRecord, StopReason};
+use crate::optimizer::{IterationRecord, StopReason, evaluation_bits, record_bits, value_bits};
 use crate::problem::Evaluation;
 
 /// One island at the end of an archipelago run.
@@ -65,9 +65,7 @@ impl ArchipelagoReport {
     /// Whether two reports agree in everything but the wall time, to the
     /// bit: what a seed guarantees, on threads or on ranks.
     pub fn same_outcome(&self, other: &ArchipelagoReport) -> bool {
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        let ev = |e: &Evaluation| (e.objective.to_bits(), e.violation.to_bits());
-        let rec = |r: &IterationRecord| (r.evaluations, ev(&r.best));
+        let (bits, ev, rec) = (value_bits, evaluation_bits, record_bits);
         let island = |s: &IslandSummary| {
             (
                 s.engine.clone(),
