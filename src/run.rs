@@ -900,7 +900,7 @@ impl<E: Engine> Run<E> {
 
 /// The evaluation a result counts as: itself when it is valid, else the
 /// worst, counted in `invalid`.
-fn admit(result: &EvaluationResult, invalid: &mut u64) -> Evaluation {
+pub(crate) fn admit(result: &EvaluationResult, invalid: &mut u64) -> Evaluation {
     match result {
         Ok(e) if e.is_valid() => *e,
         _ => {
@@ -912,7 +912,7 @@ fn admit(result: &EvaluationResult, invalid: &mut u64) -> Evaluation {
 
 /// The rows of `evaluations`, best first under `ranking`; a stable sort,
 /// so the lower row comes first among equals.
-fn ranked_rows(ranking: Ranking, evaluations: &[Evaluation]) -> Vec<usize> {
+pub(crate) fn ranked_rows(ranking: Ranking, evaluations: &[Evaluation]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..evaluations.len()).collect();
     order.sort_by(|&a, &b| ranking.compare(&evaluations[a], &evaluations[b]));
     order
@@ -920,7 +920,7 @@ fn ranked_rows(ranking: Ranking, evaluations: &[Evaluation]) -> Vec<usize> {
 
 /// Makes `(e, x)` the best if there is none yet or it is better under the
 /// ranking; whether it did.
-fn offer(
+pub(crate) fn offer(
     ranking: Ranking,
     (best, best_point): (&mut Evaluation, &mut Vec<f64>),
     e: Evaluation,

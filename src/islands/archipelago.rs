@@ -12,7 +12,7 @@ use crate::parallel::{Evaluator, Parallelism};
 use crate::population::Population;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
-use crate::run::{Run, RunOptions};
+use crate::run::{Run, RunOptions, admit, offer, ranked_rows};
 
 use super::record::{IslandRecord, record_len};
 use super::report::{ArchipelagoReport, IslandSummary};
@@ -133,15 +133,10 @@ struct PooledSink {
 impl Sink for PooledSink {
     fn record(&mut self, x: &[f64], result: &EvaluationResult) {
         self.evaluations += 1;
-        let e = match result {
-            Ok(e) if e.is_valid() => *e,
-            _ => Evaluation::WORST,
-        };
-        if self.best_point.is_empty() || self.ranking.is_better(&e, &self.best) {
-            self.best = e;
-            self.best_point.clear();
-            self.best_point.extend_from_slice(x);
-        }
+        // The run's own rules: an invalid result is the worst, and a point
+        // replaces the best only if strictly better.
+        let e = admit(result, &mut 0);
+        offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
     }
 
     fn step(&mut self) {}
@@ -615,19 +610,20 @@ where
                 continue;
             }
             let senders = &self.senders[st.first + j];
-            let incoming: Vec<(&[f64], Evaluation)> = senders
-                .iter()
-                .flat_map(|&s| {
-                    let e = &st.records[s].emigrants;
-                    (0..e.len()).map(move |m| (e.point(m), e.evaluations()[m]))
-                })
-                .collect();
-            let chosen = best_of(ranking, &incoming, k);
+            let (mut offered, mut offered_evals) = (Vec::new(), Vec::new());
+            for &s in senders {
+                let e = &st.records[s].emigrants;
+                offered.extend((0..e.len()).map(|m| e.point(m)));
+                offered_evals.extend_from_slice(e.evaluations());
+            }
+            // The best k, the earlier sender first among equals.
+            let mut chosen = ranked_rows(ranking, &offered_evals);
+            chosen.truncate(k);
             let mut points = Vec::with_capacity(chosen.len() * dim);
             let mut evaluations = Vec::with_capacity(chosen.len());
             for m in chosen {
-                points.extend_from_slice(incoming[m].0);
-                evaluations.push(incoming[m].1);
+                points.extend_from_slice(offered[m]);
+                evaluations.push(offered_evals[m]);
             }
             let migrants = Population::from_parts(dim, points, evaluations);
             st.taken[j] += run.immigrate(&migrants)? as u64;
@@ -775,15 +771,6 @@ fn advance<E: Engine>(run: &mut Run<E>, problem: &dyn Problem, target: usize) {
         let told = run.tell(results);
         debug_assert!(told.is_ok());
     }
-}
-
-/// The indices of the `k` best of `incoming` under `ranking`, the earlier
-/// among equals.
-fn best_of(ranking: Ranking, incoming: &[(&[f64], Evaluation)], k: usize) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..incoming.len()).collect();
-    order.sort_by(|&a, &b| ranking.compare(&incoming[a].1, &incoming[b].1));
-    order.truncate(k);
-    order
 }
 
 /// `local` on every rank if it is `Ok` on every rank; otherwise an error on
