@@ -94,6 +94,26 @@ proptest! {
     }
 
     #[test]
+    fn a_register_of_small_angles_gives_each_lane_its_own_bits(
+        a in prop::collection::vec(-0.785f64..=0.785, 8),
+        big in prop::option::of((0usize..8, -1e3f64..1e3)),
+    ) {
+        // All eight within 45 degrees take the short kernel; one larger
+        // lane sends the register through the full one. Either way each
+        // lane is the f64 value, and close to the platform's.
+        let mut a = a;
+        if let Some((i, v)) = big {
+            a[i] = v;
+        }
+        let (s, c) = lanes(&a).sin_cos();
+        for (i, &x) in a.iter().enumerate() {
+            let (s1, c1) = <f64 as Real>::sin_cos(x);
+            prop_assert!(same(s.lane(i), s1) && same(c.lane(i), c1), "lane {}: {}", i, x);
+            prop_assert!(ulps(s1, x.sin()) <= 2.0 && ulps(c1, x.cos()) <= 2.0, "{}", x);
+        }
+    }
+
+    #[test]
     fn beyond_two_to_the_26_the_platform_answers(x in prop_oneof![7e7f64..1e300, -1e300f64..-7e7]) {
         prop_assert_eq!(<f64 as Real>::sin_cos(x), x.sin_cos());
         let (s, c) = Lanes::<8>::splat(x).sin_cos();

@@ -13,7 +13,9 @@
 //! value computed in a lane has the same bits as the same value computed on
 //! one `f64`, on every instruction set. [`Real::sin_cos`] is the crate's
 //! own (a Cody-Waite reduction and Cephes' polynomials, branch-free so that
-//! it vectorises), not the platform's `libm`, for the same reason.
+//! it vectorises; a register whose lanes are all within 45 degrees of zero
+//! skips the reduction, with the same bits), not the platform's `libm`, for
+//! the same reason.
 //!
 //! ```
 //! use hpsoga::lanes::{Lanes, Mask, Real};
@@ -222,6 +224,9 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
+        if trig::is_small(self) {
+            return trig::sin_cos_small(self);
+        }
         let (s, c) = trig::sin_cos_kernel(self);
         if trig::needs_platform(self) {
             trig::platform_sin_cos(self)

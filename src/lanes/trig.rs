@@ -80,6 +80,33 @@ pub(crate) fn sin_cos_kernel(x: f64) -> (f64, f64) {
     )
 }
 
+/// Below this magnitude the nearest multiple of pi/2 is 0: `|x| 2/pi`
+/// stays under 0.49975, so the reduction and the quadrant change nothing
+/// and [`sin_cos_small`] gives [`sin_cos_kernel`]'s bits.
+pub(crate) const SMALL_LIMIT: f64 = 0.785;
+
+/// [`sin_cos_kernel`] for |x| <= [`SMALL_LIMIT`] (or NaN): the same
+/// polynomials on the unreduced argument, to the bit (quadrant 0 leaves
+/// `r = |x|` exactly, swaps nothing and gives the sine the sign of `x`).
+/// A flight-path angle within 45 degrees of level, or a heading within 45
+/// degrees of the first, skips half of the kernel's operations.
+#[inline(always)]
+pub(crate) fn sin_cos_small(x: f64) -> (f64, f64) {
+    let r = f64::from_bits(x.to_bits() & !SIGN);
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let s = r + (r * r2) * polynomial(r2, r4, &SIN);
+    let c = (1.0 - 0.5 * r2) + r4 * polynomial(r2, r4, &COS);
+    (f64::from_bits(s.to_bits() ^ (x.to_bits() & SIGN)), c)
+}
+
+/// Whether `x` is small enough for [`sin_cos_small`]. NaN is not (the
+/// full kernel gives NaN as the platform does).
+#[inline(always)]
+pub(crate) fn is_small(x: f64) -> bool {
+    x.abs() <= SMALL_LIMIT
+}
+
 /// The platform's sine and cosine, for the arguments
 /// [`sin_cos_kernel`] does not cover. Kept out of line and cold: the
 /// compiler treats `f64::sin_cos` as free of side effects and would
@@ -130,6 +157,33 @@ mod tests {
             assert!(s.is_nan() && c.is_nan(), "{x}");
         }
         assert!(needs_platform(1e9) && !needs_platform(1e7) && !needs_platform(f64::NAN));
+    }
+
+    #[test]
+    fn the_small_kernel_gives_the_full_kernels_bits() {
+        // Every argument up to the limit on a grid 1e-6 apart, its
+        // negation, the limit itself and the values around zero.
+        let same = |x: f64| {
+            let (a, b) = (sin_cos_small(x), sin_cos_kernel(x));
+            a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits()
+        };
+        let mut k = 0u32;
+        while f64::from(k) * 1e-6 <= SMALL_LIMIT {
+            let x = f64::from(k) * 1e-6;
+            assert!(same(x) && same(-x), "{x}");
+            k += 1;
+        }
+        for x in [
+            SMALL_LIMIT,
+            -SMALL_LIMIT,
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            1e-300,
+        ] {
+            assert!(is_small(x) && same(x), "{x}");
+        }
+        assert!(!is_small(f64::NAN) && !is_small(0.786) && !is_small(f64::INFINITY));
     }
 
     #[test]

@@ -207,6 +207,19 @@ impl<const W: usize> Real for Lanes<W> {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let (mut s, mut c) = ([0.0; W], [0.0; W]);
+        // One test for the whole register: when every lane is within 45
+        // degrees of zero, the reduction and quadrant are skipped, with
+        // the same bits (`trig::sin_cos_small`).
+        let mut small = true;
+        for i in 0..W {
+            small &= trig::is_small(self.0[i]);
+        }
+        if small {
+            for i in 0..W {
+                (s[i], c[i]) = trig::sin_cos_small(self.0[i]);
+            }
+            return (Lanes(s), Lanes(c));
+        }
         let mut large = false;
         for i in 0..W {
             (s[i], c[i]) = trig::sin_cos_kernel(self.0[i]);
