@@ -2,8 +2,12 @@
 //! over several seeds.
 //!
 //! ```sh
-//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10]
+//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10] [--local 0.1]
 //! ```
+//!
+//! With `--local SHARE` every engine runs twice, as it is and followed by
+//! SLSQP on the last `SHARE` of the same budget (the memetic stage,
+//! `LocalSearch`), in rows named `engine + SLSQP`.
 //!
 //! Population 40 for PSO, GA and HPSOGA (5,000 iterations of the default
 //! budget), jDE's own 100 for DE (2,000 generations).
@@ -14,12 +18,15 @@
 use std::process::ExitCode;
 
 use hpsoga::testfns::{Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, Sphere};
-use hpsoga::{De, Ga, Hpsoga, NoObserver, Optimizer, Parallelism, Pso, RunOptions, Termination};
+use hpsoga::{
+    De, Ga, Hpsoga, LocalSearch, NoObserver, Optimizer, Parallelism, Pso, RunOptions, Termination,
+};
 
 struct Args {
     dim: usize,
     evals: u64,
     seeds: u64,
+    local: Option<f64>,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -27,6 +34,7 @@ fn parse_args() -> Result<Args, String> {
         dim: 30,
         evals: 200_000,
         seeds: 10,
+        local: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -49,8 +57,16 @@ fn parse_args() -> Result<Args, String> {
             "--dim" => args.dim = value("--dim")? as usize,
             "--evals" => args.evals = value("--evals")?,
             "--seeds" => args.seeds = value("--seeds")?,
+            "--local" => {
+                let v = it.next().ok_or("--local needs a share of the budget")?;
+                let share: f64 = v.parse().map_err(|e| format!("--local {v}: {e}"))?;
+                args.local = Some(share);
+            }
             "-h" | "--help" => {
-                return Err("usage: benchmark_functions [--dim N] [--evals N] [--seeds N]".into());
+                return Err(
+                    "usage: benchmark_functions [--dim N] [--evals N] [--seeds N] [--local SHARE]"
+                        .into(),
+                );
             }
             other => return Err(format!("unknown argument {other}")),
         }
@@ -104,12 +120,24 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
 
     println!("function | engine | median | min | max | evals/s");
     println!("---|---|---|---|---|---");
+    // Each engine alone, then (with --local) followed by the local stage;
+    // a share outside (0, 1) is the library's error, named, before any run.
+    let stages: Vec<Option<LocalSearch>> = std::iter::once(None)
+        .chain(args.local.map(|s| Some(LocalSearch::new().budget_share(s))))
+        .collect();
     for f in &functions {
-        for engine in &engines {
+        for (engine, local) in engines
+            .iter()
+            .flat_map(|e| stages.iter().map(move |l| (e, l)))
+        {
             let mut best = Vec::new();
             let (mut evals, mut secs) = (0u64, 0.0f64);
             for seed in 0..args.seeds {
-                let options = RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
+                let mut options =
+                    RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
+                if let Some(l) = local {
+                    options = options.local_search(l.clone());
+                }
                 let r = engine.minimize_with(f.as_ref(), &options, &mut NoObserver)?;
                 best.push(r.best.objective - f.minimum());
                 evals += r.evaluations;
@@ -119,7 +147,10 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
             println!(
                 "{} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e}",
                 f.name(),
-                engine.name(),
+                match local {
+                    Some(_) => format!("{} + SLSQP", engine.name()),
+                    None => engine.name().to_string(),
+                },
                 median(&best),
                 best[0],
                 best[best.len() - 1],

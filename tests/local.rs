@@ -223,6 +223,8 @@ fn bad_settings_are_refused_by_name() {
         "budget_share"
     );
     assert_eq!(name_of(LocalSearch::new().starts(0)), "starts");
+    assert_eq!(name_of(LocalSearch::new().screen(Some(0.0))), "screen");
+    assert_eq!(name_of(LocalSearch::new().screen(Some(f64::NAN))), "screen");
     assert_eq!(name_of(LocalSearch::new().margin(-1.0)), "margin");
     assert_eq!(name_of(LocalSearch::new().step(0.0)), "step");
     assert_eq!(name_of(LocalSearch::new().stall(0)), "stall");
@@ -319,4 +321,65 @@ fn an_unconstrained_problem_gets_the_same_bits_on_many_threads() {
         "the local stage improved nothing"
     );
     assert!(serial.same_outcome(&run(Parallelism::Parallel)));
+}
+
+/// Minimise sum x_i subject to x_i >= 1 / 2 (binding at the optimum) and
+/// x_i <= 9 (never binding): the optimum is x = 1/2 everywhere, f = d / 2.
+struct FloorAndCeiling(Bounds);
+
+impl ConstrainedProblem for FloorAndCeiling {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(2 * self.0.dimension(), 0)
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        _h: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        let d = x.len();
+        for (i, v) in x.iter().enumerate() {
+            g[i] = 0.5 - v;
+            g[d + i] = v - 9.0;
+        }
+        Ok(x.iter().sum())
+    }
+}
+
+#[test]
+fn screening_merges_the_far_constraints_and_keeps_the_optimum() {
+    let d = 6;
+    let problem = VectorConstrained::new(FloorAndCeiling(Bounds::uniform(d, 0.0, 10.0).unwrap()));
+    let run = |screen: Option<f64>| {
+        let local = LocalSearch::new()
+            .budget_share(0.8)
+            .margin(1e-9)
+            .starts(1)
+            .screen(screen);
+        minimize(
+            De::new().population(12),
+            &problem,
+            with_local(3_000, 7, local),
+        )
+    };
+    let plain = run(None);
+    let screened = run(Some(1.0));
+    for report in [&plain, &screened] {
+        assert!(report.best.is_feasible(), "{report}");
+        assert!(
+            (report.best.objective - 0.5 * d as f64).abs() < 1e-6,
+            "{} against {}",
+            report.best.objective,
+            0.5 * d as f64
+        );
+    }
+    let first = |r: &Report| r.local.as_ref().unwrap().starts[0].solver_constraints;
+    assert_eq!(first(&plain), 2 * d);
+    // After 600 evaluations of a linear objective the engine's best is
+    // within 1 of every floor (none merged: they are what binds) and far
+    // below every ceiling (all merged into one column).
+    assert_eq!(first(&screened), d + 1, "{screened}");
 }

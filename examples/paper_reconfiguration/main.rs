@@ -52,6 +52,11 @@ struct Args {
     /// The local stage's share of the budget, in (0, 1) (the preset's: 0.4).
     #[arg(long)]
     local_share: Option<f64>,
+    /// Screen the local stage's constraints: those that hold by more than
+    /// this slack at a start reach the solver as one, their maximum (0 for
+    /// none; the preset's otherwise).
+    #[arg(long)]
+    screen: Option<f64>,
     /// HPSOGA as the paper has it with the preset's settings, or the
     /// library's default hybrid with the preset's population.
     #[arg(long, default_value = "paper", value_parser = ["paper", "library"])]
@@ -116,6 +121,11 @@ fn setup(args: &Args) -> Result<Setup, Error> {
     }
     if let Some(share) = args.local_share {
         preset.local = preset.local.map(|l| l.budget_share(share));
+        preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
+    }
+    if let Some(slack) = args.screen {
+        let slack = (slack != 0.0).then_some(slack);
+        preset.local = preset.local.map(|l| l.screen(slack));
         preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
     }
     if let Some(r) = &args.ranking {

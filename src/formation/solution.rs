@@ -277,12 +277,13 @@ impl Solution {
             );
             for (i, st) in local.starts.iter().enumerate() {
                 out += &format!(
-                    "  start {}: {} -> {} ({} evaluations, {} steps, {})\n",
+                    "  start {}: {} -> {} ({} evaluations, {} steps, {} constraints, {})\n",
                     i + 1,
                     describe(&st.from),
                     describe(&st.to),
                     st.evaluations,
                     st.steps,
+                    st.solver_constraints,
                     st.stop
                 );
             }

@@ -63,6 +63,11 @@ pub struct LocalStart {
     pub steps: usize,
     /// Why it ended.
     pub stop: LocalStop,
+    /// Constraints the solver saw: the problem's (each equality as two),
+    /// or fewer where screening merged those far from binding into one
+    /// ([`LocalSearch::screen`](crate::LocalSearch::screen)).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub solver_constraints: usize,
 }
 
 /// What the local stage of a run did.

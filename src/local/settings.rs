@@ -103,6 +103,8 @@ pub struct LocalSearch {
     pub(crate) step: f64,
     pub(crate) stall: usize,
     pub(crate) tolerance: f64,
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub(crate) screen: Option<f64>,
 }
 
 impl Default for LocalSearch {
@@ -127,6 +129,7 @@ impl LocalSearch {
             step: 1e-7,
             stall: 30,
             tolerance: 1e-6,
+            screen: None,
         }
     }
 
@@ -193,6 +196,34 @@ impl LocalSearch {
         self
     }
 
+    /// Constraint screening: the inequalities that hold by more than
+    /// `slack` at a start (value below `-slack`, after the margin) reach
+    /// the solver as one constraint, their maximum, instead of one row
+    /// each, for the whole start. The maximum holds exactly when each of
+    /// them does, so no constraint is dropped; what is lost is only the
+    /// separate linearisation of constraints far from binding, and what is
+    /// gained is a smaller quadratic subproblem at every step (SLSQP's cost
+    /// grows with its rows). Off by default (`None`): the slack is in the
+    /// problem's own constraint units.
+    ///
+    /// ```
+    /// use hpsoga::LocalSearch;
+    ///
+    /// assert!(LocalSearch::new().screen(Some(0.25)).validate().is_ok());
+    /// assert!(LocalSearch::new().screen(Some(-1.0)).validate().is_err());
+    /// assert_eq!(LocalSearch::new().screening(), None);
+    /// ```
+    pub fn screen(mut self, slack: Option<f64>) -> Self {
+        self.screen = slack;
+        self
+    }
+
+    /// The screening slack, if constraints are screened
+    /// ([`screen`](LocalSearch::screen)).
+    pub fn screening(&self) -> Option<f64> {
+        self.screen
+    }
+
     /// The solver.
     pub fn solver(&self) -> LocalSolver {
         self.solver
@@ -256,6 +287,15 @@ impl LocalSearch {
                 "tolerance",
                 self.tolerance,
                 "a finite tolerance >= 0",
+            ));
+        }
+        if let Some(slack) = self.screen
+            && !(slack.is_finite() && slack > 0.0)
+        {
+            return Err(Error::setting(
+                "screen",
+                slack,
+                "a finite slack > 0 (or no screening)",
             ));
         }
         if let LocalSolver::Cobyla { initial_step } = self.solver

@@ -77,6 +77,7 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
             evaluations: tracker.spent,
             steps: tracker.steps,
             stop: tracker.stop.clone().unwrap_or(solver_stop),
+            solver_constraints: tracker.columns(),
         }
     };
     for (k, (x0, e0)) in stage.starts.iter().take(count).enumerate() {
@@ -146,6 +147,7 @@ type Callback<'c> = Box<dyn Fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64 + 'c>
 
 fn slsqp(tracker: &mut Tracker<'_>, x0: &[f64]) -> LocalStop {
     let u0 = tracker.to_unit(x0);
+    tracker.screen_at(&u0);
     let n = u0.len();
     let columns = tracker.columns();
     let max_steps = solver_limit(tracker);
@@ -181,6 +183,7 @@ type PlainCallback<'c> = Box<dyn Fn(&[f64], &mut ()) -> f64 + 'c>;
 
 fn cobyla(tracker: &mut Tracker<'_>, x0: &[f64], initial_step: f64) -> LocalStop {
     let u0 = tracker.to_unit(x0);
+    tracker.screen_at(&u0);
     let n = u0.len();
     let columns = tracker.columns();
     let max_steps = solver_limit(tracker);

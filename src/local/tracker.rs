@@ -62,6 +62,29 @@ pub(crate) struct Tracker<'a> {
     front: Vec<(f64, f64)>,
     pub(crate) steps: usize,
     points: Vec<f64>,
+    /// The columns the solver sees one by one, when constraints are
+    /// screened; the others reach it as one more column, their maximum.
+    screen: Option<Screen>,
+}
+
+/// Which constraint columns a screened start passes on.
+struct Screen {
+    kept: Vec<usize>,
+    merged: Vec<usize>,
+}
+
+impl Screen {
+    /// The solver's columns from all of them: the kept ones, then the
+    /// maximum of the merged ones.
+    fn project(&self, all: &[f64]) -> Vec<f64> {
+        let mut out: Vec<f64> = self.kept.iter().map(|&i| all[i]).collect();
+        out.push(
+            self.merged
+                .iter()
+                .fold(f64::NEG_INFINITY, |m, &i| m.max(all[i])),
+        );
+        out
+    }
 }
 
 impl<'a> Tracker<'a> {
@@ -112,7 +135,48 @@ impl<'a> Tracker<'a> {
             front: Vec::new(),
             steps: 0,
             points: Vec::new(),
+            screen: None,
         }
+    }
+
+    /// Evaluates the start `u0` (with its neighbours) and, when the
+    /// settings screen constraints, merges the inequalities that hold by
+    /// more than the slack there into one column, their maximum, for the
+    /// rest of the start. Call it before asking for
+    /// [`columns`](Tracker::columns); the solver's first request for `u0`
+    /// then costs nothing more.
+    pub(crate) fn screen_at(&mut self, u0: &[f64]) {
+        let Some(slack) = self.settings.screen else {
+            return;
+        };
+        if self.counts.inequality == 0 {
+            return;
+        }
+        self.update(u0);
+        if self.stop.is_some() || self.failures > 0 || !self.have {
+            return;
+        }
+        let (kept, merged): (Vec<usize>, Vec<usize>) =
+            (0..self.c.len()).partition(|&i| i >= self.counts.inequality || self.c[i] > -slack);
+        // One merged column in place of one saves nothing.
+        if merged.len() < 2 {
+            return;
+        }
+        let n = self.problem.dimension();
+        // At the start the maximum's slope is that of the column that
+        // attains it; afterwards the differences of the maximum itself.
+        let top = merged
+            .iter()
+            .copied()
+            .fold(merged[0], |t, i| if self.c[i] > self.c[t] { i } else { t });
+        let mut jacobian = Vec::with_capacity((kept.len() + 1) * n);
+        for &i in kept.iter().chain(std::iter::once(&top)) {
+            jacobian.extend_from_slice(&self.jacobian[i * n..(i + 1) * n]);
+        }
+        let screen = Screen { kept, merged };
+        self.c = screen.project(&self.c);
+        self.jacobian = jacobian;
+        self.screen = Some(screen);
     }
 
     /// Number of constraints the solver sees (each equality as two).
@@ -330,7 +394,13 @@ impl<'a> Tracker<'a> {
             c.push(h - tol);
             c.push(-h - tol);
         }
-        (f.is_finite() && c.iter().all(|v| v.is_finite())).then_some((f, c))
+        if !(f.is_finite() && c.iter().all(|v| v.is_finite())) {
+            return None;
+        }
+        Some(match &self.screen {
+            Some(screen) => (f, screen.project(&c)),
+            None => (f, c),
+        })
     }
 
     /// Whether the solver's point is new on its front: no earlier point
