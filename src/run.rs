@@ -794,6 +794,7 @@ impl<E: Engine> Run<E> {
     /// have made: the initial points or the engine's state of the
     /// population's sizes, a best point of the dimension, a pending ask
     /// within the candidates.
+    #[cfg_attr(not(feature = "serde"), allow(dead_code))]
     pub(crate) fn fits(&self) -> bool {
         let dim = self.bounds.dimension();
         let phase = match &self.phase {
@@ -1001,6 +1002,10 @@ struct RunSink<'r, E: Engine>(&'r mut Run<E>);
 impl<E: Engine> Sink for RunSink<'_, E> {
     fn record(&mut self, x: &[f64], result: &EvaluationResult) {
         self.0.record_local(x, result);
+    }
+    fn count(&mut self, result: &EvaluationResult) {
+        self.0.evaluations += 1;
+        admit(result, &mut self.0.invalid);
     }
     fn step(&mut self) {
         self.0.close_local_step();

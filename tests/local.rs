@@ -122,7 +122,10 @@ fn spends_the_same_budget_and_records_every_step() {
         assert!(!ranking.is_better(&start.from, &start.to));
         assert_eq!(problem.evaluate(&start.point), Ok(start.to));
     }
-    // The run's best is the best of every start.
+    // The run's best is the best of every start, and its point is the
+    // point that gave it (the starts' records reach the run after they
+    // ran, points only where they could be the best).
+    assert_eq!(problem.evaluate(&report.best_point), Ok(report.best));
     assert!(
         local
             .starts
@@ -139,6 +142,8 @@ fn same_bits_on_one_thread_or_many() {
         minimize(Pso::new().population(20), &problem, options)
     };
     let serial = run(Parallelism::Serial);
+    // Several starts, so that they run side by side on the pool.
+    assert!(serial.local.as_ref().is_some_and(|l| l.starts.len() >= 2));
     assert!(serial.same_outcome(&run(Parallelism::Parallel)));
     assert!(serial.same_outcome(&run(Parallelism::Auto)));
     assert!(serial.local.as_ref().is_some_and(|l| l.evaluations > 0));

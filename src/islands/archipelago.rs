@@ -139,6 +139,10 @@ impl Sink for PooledSink {
         offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
     }
 
+    fn count(&mut self, _result: &EvaluationResult) {
+        self.evaluations += 1;
+    }
+
     fn step(&mut self) {}
 }
 

@@ -149,8 +149,9 @@ impl LocalSearch {
 
     /// Most starts: the best point, then the engine's best remembered
     /// points that lie at least [`min_separation`](Self::min_separation)
-    /// from every start already chosen. Each start gets an equal part of
-    /// what is left when it begins.
+    /// from every start already chosen. Each start gets an equal share of
+    /// the stage's budget, and the starts run side by side on rayon's pool
+    /// unless the run is serial (the same result either way).
     pub fn starts(mut self, n: usize) -> Self {
         self.starts = n;
         self

@@ -4,8 +4,9 @@
 use std::cell::RefCell;
 
 use crate::parallel::Parallelism;
-use crate::problem::{Evaluation, Problem};
+use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
+use crate::run::{admit, offer};
 
 use super::tracker::{Sink, Tracker, significant};
 use super::{LocalSearch, LocalSolver, LocalStart, LocalStop};
@@ -22,12 +23,15 @@ pub(crate) struct Stage<'a> {
     pub(crate) starts: Vec<(Vec<f64>, Evaluation)>,
 }
 
-/// Runs the starts in turn, as many as the budget gives `dimension + 1`
-/// solver steps each; each gets an equal part of what is left when it
-/// begins, so that a start that ends early leaves more to the next.
-/// Budget left after the last start goes to restarts from the best point
-/// found (a fresh quasi-Newton model often moves on where the old one had
-/// stalled), for as long as each restart improves it.
+/// Runs the starts, as many as the budget gives `dimension + 1` solver
+/// steps each, each with an equal share of the stage's budget, side by
+/// side on rayon's pool unless the run is serial: the solvers' own work
+/// (SLSQP's subproblem) is serial, so one start alone leaves cores idle.
+/// Each start's evaluations reach the run in start order whatever the
+/// threads ([`Buffer`]). Budget left after them (a start that ended early
+/// leaves some) goes to restarts from the best point found (a fresh
+/// quasi-Newton model often moves on where the old one had stalled), one
+/// after another, for as long as each restart improves it.
 pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart> {
     let s = stage.settings;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
@@ -80,15 +84,30 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
             solver_constraints: tracker.columns(),
         }
     };
-    for (k, (x0, e0)) in stage.starts.iter().take(count).enumerate() {
-        let share = left / (count - k) as u64;
-        if share < step {
-            break;
+    let share = stage.budget / count as u64;
+    if share >= step {
+        let buffered = |(x0, e0): &(Vec<f64>, Evaluation)| {
+            let mut buffer = Buffer::new(stage.ranking);
+            let start = one(x0, *e0, share, &mut buffer);
+            (start, buffer)
+        };
+        let starts = &stage.starts[..count];
+        #[cfg(feature = "parallel")]
+        let done: Vec<(LocalStart, Buffer)> =
+            if stage.parallelism != Parallelism::Serial && count > 1 {
+                use rayon::prelude::*;
+                starts.par_iter().map(buffered).collect()
+            } else {
+                starts.iter().map(buffered).collect()
+            };
+        #[cfg(not(feature = "parallel"))]
+        let done: Vec<(LocalStart, Buffer)> = starts.iter().map(buffered).collect();
+        for (start, buffer) in done {
+            buffer.replay(sink);
+            left -= start.evaluations;
+            keep(&mut best, &start.point, start.to);
+            out.push(start);
         }
-        let start = one(x0, *e0, share, sink);
-        left -= start.evaluations;
-        keep(&mut best, &start.point, start.to);
-        out.push(start);
     }
     // Restarts need room for a few steps, and end when one fails to
     // improve significantly (a neighbour a difference step away that is
@@ -108,6 +127,68 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
         }
     }
     out
+}
+
+/// One start's evaluations, held until the start is over, so that starts
+/// can run side by side and still reach the run in start order: the
+/// run's count, history and best come out the same on any number of
+/// threads.
+///
+/// A point is kept only where its evaluation beat every earlier one of the
+/// start (by the run's own [`offer`]): the run's best, when this start's
+/// records are replayed, is at least as good as each of them, so a record
+/// that did not beat them cannot beat it either, and is only counted.
+pub(crate) struct Buffer {
+    ranking: Ranking,
+    best: Evaluation,
+    best_point: Vec<f64>,
+    entries: Vec<Entry>,
+}
+
+enum Entry {
+    /// An evaluation, with its point where it could become the best.
+    Record(EvaluationResult, Option<Vec<f64>>),
+    /// The end of a solver step.
+    Step,
+}
+
+impl Buffer {
+    fn new(ranking: Ranking) -> Self {
+        Buffer {
+            ranking,
+            best: Evaluation::WORST,
+            best_point: Vec::new(),
+            entries: Vec::new(),
+        }
+    }
+
+    /// Hands every entry to `sink`, in order.
+    fn replay(self, sink: &mut dyn Sink) {
+        for entry in self.entries {
+            match entry {
+                Entry::Record(result, Some(x)) => sink.record(&x, &result),
+                Entry::Record(result, None) => sink.count(&result),
+                Entry::Step => sink.step(),
+            }
+        }
+    }
+}
+
+impl Sink for Buffer {
+    fn record(&mut self, x: &[f64], result: &EvaluationResult) {
+        let e = admit(result, &mut 0);
+        let better = offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
+        self.entries
+            .push(Entry::Record(result.clone(), better.then(|| x.to_vec())));
+    }
+
+    fn count(&mut self, result: &EvaluationResult) {
+        self.entries.push(Entry::Record(result.clone(), None));
+    }
+
+    fn step(&mut self) {
+        self.entries.push(Entry::Step);
+    }
 }
 
 /// Fewest solver steps the budget must still pay for to restart.
@@ -223,4 +304,83 @@ fn cobyla(tracker: &mut Tracker<'_>, x0: &[f64], initial_step: f64) -> LocalStop
 fn solver_limit(tracker: &Tracker<'_>) -> usize {
     let steps = (tracker.budget_left() / tracker.step_cost()).saturating_mul(4);
     usize::try_from(steps.min(i32::MAX as u64 - 2)).unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::EvaluationFailure;
+    use proptest::prelude::*;
+
+    /// A sink with the run's own rules.
+    #[derive(Debug, PartialEq)]
+    struct Direct {
+        ranking: Ranking,
+        evaluations: u64,
+        invalid: u64,
+        steps: Vec<(u64, u64)>,
+        best: Evaluation,
+        best_point: Vec<f64>,
+    }
+
+    impl Sink for Direct {
+        fn record(&mut self, x: &[f64], result: &EvaluationResult) {
+            self.evaluations += 1;
+            let e = admit(result, &mut self.invalid);
+            offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
+        }
+        fn count(&mut self, result: &EvaluationResult) {
+            self.evaluations += 1;
+            admit(result, &mut self.invalid);
+        }
+        fn step(&mut self) {
+            self.steps
+                .push((self.evaluations, self.best.objective.to_bits()));
+        }
+    }
+
+    fn result() -> impl Strategy<Value = EvaluationResult> {
+        // Few distinct values, so that ties are common.
+        prop_oneof![
+            6 => (0u8..6, 0u8..3).prop_map(|(f, v)| Ok(Evaluation::new(f64::from(f), f64::from(v)))),
+            1 => Just(Ok(Evaluation::new(f64::NAN, 0.0))),
+            1 => Just(Err(EvaluationFailure::new("failed"))),
+        ]
+    }
+
+    proptest! {
+        /// Records replayed from a buffer leave the run exactly as the
+        /// same records handed to it directly: count, invalid results,
+        /// history and the best with its point, whatever the run's best
+        /// was before and under either ranking.
+        #[test]
+        fn a_buffer_replays_to_the_same_run(
+            records in prop::collection::vec((result(), any::<bool>()), 0..60),
+            before in prop::option::of((0u8..6, 0u8..3)),
+            feasibility in any::<bool>(),
+        ) {
+            let ranking = if feasibility { Ranking::Feasibility } else { Ranking::Penalty };
+            let fresh = || Direct {
+                ranking,
+                evaluations: 0,
+                invalid: 0,
+                steps: Vec::new(),
+                best: before.map_or(Evaluation::WORST, |(f, v)| Evaluation::new(f64::from(f), f64::from(v))),
+                best_point: before.map_or(Vec::new(), |_| vec![-1.0]),
+            };
+            let (mut direct, mut replayed) = (fresh(), fresh());
+            let mut buffer = Buffer::new(ranking);
+            for (i, (r, step)) in records.iter().enumerate() {
+                let x = [i as f64];
+                direct.record(&x, r);
+                buffer.record(&x, r);
+                if *step {
+                    direct.step();
+                    buffer.step();
+                }
+            }
+            buffer.replay(&mut replayed);
+            prop_assert_eq!(direct, replayed);
+        }
+    }
 }

@@ -16,6 +16,9 @@ use super::{LocalSearch, LocalStop};
 pub(crate) trait Sink {
     /// One evaluation of the point `x`.
     fn record(&mut self, x: &[f64], result: &EvaluationResult);
+    /// One evaluation known not to beat the best (see
+    /// [`Buffer`](super::solve::Buffer)): counted, never ranked.
+    fn count(&mut self, result: &EvaluationResult);
     /// The end of one solver step (a point and its neighbours).
     fn step(&mut self);
 }
