@@ -118,13 +118,17 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
     ];
     let termination = Termination::new().max_evaluations(args.evals);
 
-    println!("function | engine | median | min | max | evals/s");
-    println!("---|---|---|---|---|---");
     // Each engine alone, then (with --local) followed by the local stage;
     // a share outside (0, 1) is the library's error, named, before any run.
     let stages: Vec<Option<LocalSearch>> = std::iter::once(None)
         .chain(args.local.map(|s| Some(LocalSearch::new().budget_share(s))))
         .collect();
+    for local in stages.iter().flatten() {
+        local.validate()?;
+    }
+
+    println!("function | engine | median | min | max | evals/s");
+    println!("---|---|---|---|---|---");
     for f in &functions {
         for (engine, local) in engines
             .iter()
