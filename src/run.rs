@@ -813,14 +813,20 @@ impl<E: Engine> Run<E> {
 
     /// Counts, ranks and records one evaluation of the local stage.
     fn record_local(&mut self, x: &[f64], result: &EvaluationResult) {
-        self.evaluations += 1;
-        let e = admit(result, &mut self.invalid);
+        let e = self.count_local(result);
         offer(
             self.options.ranking,
             (&mut self.best, &mut self.best_point),
             e,
             x,
         );
+    }
+
+    /// Counts one evaluation of the local stage (an invalid one as
+    /// invalid); what it counts as.
+    fn count_local(&mut self, result: &EvaluationResult) -> Evaluation {
+        self.evaluations += 1;
+        admit(result, &mut self.invalid)
     }
 
     /// One step of the local stage in the history.
@@ -1004,8 +1010,7 @@ impl<E: Engine> Sink for RunSink<'_, E> {
         self.0.record_local(x, result);
     }
     fn count(&mut self, result: &EvaluationResult) {
-        self.0.evaluations += 1;
-        admit(result, &mut self.0.invalid);
+        self.0.count_local(result);
     }
     fn step(&mut self) {
         self.0.close_local_step();

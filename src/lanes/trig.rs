@@ -85,11 +85,16 @@ pub(crate) fn sin_cos_kernel(x: f64) -> (f64, f64) {
 /// and [`sin_cos_small`] gives [`sin_cos_kernel`]'s bits.
 pub(crate) const SMALL_LIMIT: f64 = 0.785;
 
-/// [`sin_cos_kernel`] for |x| <= [`SMALL_LIMIT`] (or NaN): the same
-/// polynomials on the unreduced argument, to the bit (quadrant 0 leaves
-/// `r = |x|` exactly, swaps nothing and gives the sine the sign of `x`).
-/// A flight-path angle within 45 degrees of level, or a heading within 45
+/// [`sin_cos_kernel`] for |x| <= [`SMALL_LIMIT`]: the same polynomials
+/// on the unreduced argument, to the bit (quadrant 0 leaves `r = |x|`
+/// exactly, swaps nothing and gives the sine the sign of `x`). A
+/// flight-path angle within 45 degrees of level, or a heading within 45
 /// degrees of the first, skips half of the kernel's operations.
+///
+/// The four polynomial lines repeat the kernel's on purpose: moved into
+/// one function that both call (inlined all the same), they made the
+/// AVX-512 batch 2.7 times slower (54 against 20 us per evaluation): the
+/// compiler stopped vectorising the lanes' loop.
 #[inline(always)]
 pub(crate) fn sin_cos_small(x: f64) -> (f64, f64) {
     let r = f64::from_bits(x.to_bits() & !SIGN);
