@@ -8,6 +8,7 @@
 //! `docs/local-search.md` for the design and the measurements behind its
 //! defaults.
 
+mod kraft;
 mod report;
 mod settings;
 mod solve;

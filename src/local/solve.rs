@@ -1,6 +1,7 @@
 //! The local stage: starts chosen, each handed to the solver with its part
 //! of the budget.
 
+use super::kraft;
 use std::cell::RefCell;
 
 use crate::parallel::Parallelism;
@@ -199,8 +200,8 @@ const MAX_RESTARTS: usize = 10;
 
 /// What SLSQP's own status means, when the tracker did not end the start
 /// first.
-fn slsqp_reason(status: Result<slsqp::SuccessStatus, slsqp::FailStatus>) -> LocalStop {
-    use slsqp::SuccessStatus as S;
+fn slsqp_reason(status: Result<kraft::SuccessStatus, kraft::FailStatus>) -> LocalStop {
+    use kraft::SuccessStatus as S;
     match status {
         Ok(S::MaxEvalReached) => LocalStop::BudgetExhausted,
         Ok(S::Success | S::StopValReached | S::FtolReached | S::XtolReached) => {
@@ -244,11 +245,11 @@ fn slsqp(tracker: &mut Tracker<'_>, x0: &[f64]) -> LocalStop {
         })
         .collect();
     let bounds = vec![(0.0, 1.0); n];
-    let tols = slsqp::StopTols {
+    let tols = kraft::StopTols {
         ftol_rel: cell.borrow().tolerance(),
         ..Default::default()
     };
-    let outcome = slsqp::minimize(
+    let outcome = kraft::minimize(
         objective,
         &u0,
         &bounds,
