@@ -394,13 +394,13 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             for sub in 0..substeps {
                 let step = (interval * substeps + sub) as f64;
                 rk4_fleet(&sc.vehicles, states, prepared, slope, sum, h * step, steps);
-                let ok = sc
-                    .vehicles
-                    .iter()
-                    .zip(states.iter())
-                    .fold(alive, |ok, (vehicle, state)| {
-                        ok & vehicle.is_integrable(state)
-                    });
+                // A loop, not `zip(..).fold(..)`: the compiler kept that
+                // fold out of line, where it lost the batch's instruction
+                // set (5 % of an AVX-512 batch, in SSE2).
+                let mut ok = alive;
+                for (vehicle, state) in sc.vehicles.iter().zip(states.iter()) {
+                    ok = ok & vehicle.is_integrable(state);
+                }
                 let stopped = alive & !ok;
                 if stopped.any() {
                     m.stopped = m.stopped | stopped;

@@ -430,9 +430,9 @@ impl Vehicle<6, 3> for PointMassAircraft {
         let (v, gamma) = (s[0], s[1].abs());
         let (lo, hi) = p.speed;
         let zero = T::splat(0.0);
-        (T::splat(lo) - v).max(zero) / lo
-            + (v - hi).max(zero) / hi
-            + (gamma - p.max_flight_path).max(zero) / p.max_flight_path
+        relative_excess((T::splat(lo) - v).max(zero), lo)
+            + relative_excess((v - hi).max(zero), hi)
+            + relative_excess((gamma - p.max_flight_path).max(zero), p.max_flight_path)
     }
 
     /// Least speed, greatest speed and greatest flight-path angle, each
@@ -482,5 +482,20 @@ impl Vehicle<6, 3> for PointMassAircraft {
 
     fn control_names(&self) -> [&'static str; 3] {
         ["thrust", "load_factor", "bank"]
+    }
+}
+
+/// `excess / limit` for a positive part `excess` (every lane at least 0,
+/// or NaN) and a positive `limit`, with the bits of the division: where
+/// no lane is above 0 it is `excess` itself, since 0 and -0 divided by a
+/// positive number are themselves (and a NaN stays that NaN), and the
+/// division is skipped. Inside the envelope that is every node: three
+/// divisions per aircraft and node were 8 % of an AVX-512 batch.
+#[inline(always)]
+fn relative_excess<T: Real>(excess: T, limit: f64) -> T {
+    if excess.gt(T::splat(0.0)).any() {
+        excess / limit
+    } else {
+        excess
     }
 }
