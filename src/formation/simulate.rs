@@ -142,6 +142,11 @@ fn rk4_fleet<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
     t: T,
     (h, half, sixth): (T, T, T),
 ) {
+    // Slices of the fleet's length, so that the loops below index them
+    // without bounds checks.
+    let n = vehicles.len();
+    let (states, controls) = (&mut states[..n], &controls[..n]);
+    let (slope, sum) = (&mut slope[..n], &mut sum[..n]);
     // The stage times: t, t + h/2 twice, t + h.
     let (mid, end) = (t + half, t + h);
     let along = |s: &SVector<T, S>, k: &SVector<T, S>, a: T| {
@@ -151,21 +156,21 @@ fn rk4_fleet<T: Real, V: Vehicle<S, C>, const S: usize, const C: usize>(
         }
         out
     };
-    for i in 0..vehicles.len() {
+    for i in 0..n {
         let k1 = vehicles[i].derivative(t, &states[i], &controls[i]);
         (slope[i], sum[i]) = (k1, k1);
     }
-    for i in 0..vehicles.len() {
+    for i in 0..n {
         let k2 = vehicles[i].derivative(mid, &along(&states[i], &slope[i], half), &controls[i]);
         slope[i] = k2;
         sum[i] = along(&sum[i], &k2, T::splat(2.0));
     }
-    for i in 0..vehicles.len() {
+    for i in 0..n {
         let k3 = vehicles[i].derivative(mid, &along(&states[i], &slope[i], half), &controls[i]);
         slope[i] = k3;
         sum[i] = along(&sum[i], &k3, T::splat(2.0));
     }
-    for i in 0..vehicles.len() {
+    for i in 0..n {
         let k4 = vehicles[i].derivative(end, &along(&states[i], &slope[i], h), &controls[i]);
         for j in 0..S {
             states[i][j] = states[i][j] + (sum[i][j] + k4[j]) * sixth;
@@ -231,14 +236,18 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
             T::splat(self.d_safe * self.d_safe),
             T::splat(self.d_comm * self.d_comm),
         );
-        let mut p = 0;
-        for i in 0..n {
-            for j in i + 1..n {
+        // Pairs in the order (0, 1), (0, 2), ..., (1, 2), ...: the order of
+        // the extremes' slots. Iterators, not indices, so that the loop
+        // carries no bounds checks (8 % of a batch is this loop).
+        let positions = &*self.positions;
+        let mut extremes = self.pair_min.iter_mut().zip(self.pair_max.iter_mut());
+        for (i, a) in positions.iter().enumerate() {
+            for (b, (lo, hi)) in positions[i + 1..].iter().zip(extremes.by_ref()) {
                 // A stopped lane's positions are frozen, so its distance is
                 // one already counted: the extremes need no mask.
-                let d2 = squared_distance(&self.positions[i], &self.positions[j]);
-                self.pair_min[p] = d2.min(self.pair_min[p]);
-                self.pair_max[p] = d2.max(self.pair_max[p]);
+                let d2 = squared_distance(a, b);
+                *lo = d2.min(*lo);
+                *hi = d2.max(*hi);
                 if let (true, Some(w)) = (self.integral, weight) {
                     let d = d2.sqrt();
                     let inside = alive & d2.lt(safe2);
@@ -251,7 +260,6 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
                         m.communication,
                     );
                 }
-                p += 1;
             }
         }
     }

@@ -242,16 +242,16 @@ impl Default for AircraftParams {
 pub struct PointMassAircraft {
     params: AircraftParams,
     weight: f64,
+    /// `1 / weight`, the same bits as the division: held so that the
+    /// right-hand side does not divide for it (a scalar division there
+    /// queues on the divider with the lanes' one).
+    inverse_weight: f64,
 }
 
 impl Default for PointMassAircraft {
     /// The reference scenario's aircraft.
     fn default() -> Self {
-        let params = AircraftParams::default();
-        PointMassAircraft {
-            params,
-            weight: params.mass * params.gravity,
-        }
+        PointMassAircraft::with_weight(AircraftParams::default())
     }
 }
 
@@ -309,10 +309,17 @@ impl PointMassAircraft {
                 "below pi / 2, where the heading equation is singular",
             ));
         }
-        Ok(PointMassAircraft {
+        Ok(PointMassAircraft::with_weight(params))
+    }
+
+    /// The aircraft of checked `params`, with its weight and inverse.
+    fn with_weight(params: AircraftParams) -> Self {
+        let weight = params.mass * params.gravity;
+        PointMassAircraft {
             params,
-            weight: params.mass * params.gravity,
-        })
+            weight,
+            inverse_weight: 1.0 / weight,
+        }
     }
 
     /// The constants.
@@ -412,7 +419,7 @@ impl Vehicle<6, 3> for PointMassAircraft {
         let drag = v * v * (0.5 * p.air_density * p.wing_area * p.zero_lift_drag)
             + u.induced_drag_v2 * (over_v * over_v);
         SVector::from([
-            g * ((u.thrust - drag) * (1.0 / self.weight) - sin_g),
+            g * ((u.thrust - drag) * self.inverse_weight - sin_g),
             g * over_v * (u.n_cos_bank - cos_g),
             u.g_n_sin_bank * over_v_cos_g,
             v_cos_g * cos_c,
