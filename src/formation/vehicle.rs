@@ -506,3 +506,39 @@ fn relative_excess<T: Real>(excess: T, limit: f64) -> T {
         excess
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lanes::Lanes;
+    use proptest::prelude::*;
+
+    /// A positive part as the envelope forms it: at least 0, sometimes
+    /// exactly 0 or -0 (the `max` of a negative and 0 gives +0; -0 comes
+    /// in as a state component), sometimes NaN.
+    fn excess() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            Just(0.0),
+            Just(-0.0),
+            Just(f64::NAN),
+            0.0f64..1e3,
+            (0.0f64..1.0).prop_map(|x| x * f64::MIN_POSITIVE),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn relative_excess_has_the_divisions_bits(
+            lanes in prop::array::uniform8(excess()),
+            limit in 1e-3f64..1e3,
+        ) {
+            for &x in &lanes {
+                prop_assert_eq!(relative_excess(x, limit).to_bits(), (x / limit).to_bits());
+            }
+            let got = relative_excess(Lanes(lanes), limit);
+            for (g, x) in got.0.iter().zip(&lanes) {
+                prop_assert_eq!(g.to_bits(), (x / limit).to_bits());
+            }
+        }
+    }
+}

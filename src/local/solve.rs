@@ -1,7 +1,6 @@
 //! The local stage: starts chosen, each handed to the solver with its part
 //! of the budget.
 
-use super::kraft;
 use std::cell::RefCell;
 
 use crate::parallel::Parallelism;
@@ -9,6 +8,7 @@ use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 use crate::run::{admit, offer};
 
+use super::kraft;
 use super::tracker::{Sink, Tracker, significant};
 use super::{LocalSearch, LocalSolver, LocalStart, LocalStop};
 
