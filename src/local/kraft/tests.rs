@@ -89,29 +89,31 @@ fn callbacks<'c>(case: &'c Case, log: &'c RefCell<Vec<Vec<u64>>>) -> Vec<Callbac
         .collect()
 }
 
-fn copy_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
+type Objective<'c> = &'c dyn Fn(&[f64], Option<&mut [f64]>, &mut ()) -> f64;
+
+/// How a solver ended: its status, point and value, as bits.
+type End = (String, Vec<u64>, u64);
+
+/// A solver's status with its last point and value, as `minimize` returns
+/// it on either side.
+type Outcome<S> = (S, Vec<f64>, f64);
+
+fn ended<S: std::fmt::Debug, F: std::fmt::Debug>(outcome: Result<Outcome<S>, Outcome<F>>) -> End {
+    match outcome {
+        Ok((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
+        Err((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
+    }
+}
+
+/// Runs `solve` on `case` with callbacks that log every point asked for.
+fn trace(case: &Case, solve: impl FnOnce(Objective<'_>, &[Callback<'_>]) -> End) -> Trace {
     let log = RefCell::new(Vec::new());
     let objective = |x: &[f64], g: Option<&mut [f64]>, _: &mut ()| {
         log.borrow_mut().push(bits(x));
         case.objective(x, g)
     };
     let constraints = callbacks(case, &log);
-    let tols = StopTols {
-        ftol_rel,
-        ..StopTols::default()
-    };
-    let end = match minimize(
-        objective,
-        &case.start,
-        &case.bounds,
-        &constraints,
-        (),
-        evaluations,
-        Some(tols),
-    ) {
-        Ok((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
-        Err((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
-    };
+    let end = solve(&objective, &constraints);
     drop(constraints);
     Trace {
         points: log.into_inner(),
@@ -119,34 +121,40 @@ fn copy_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
     }
 }
 
+fn copy_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
+    trace(case, |objective, constraints| {
+        let tols = StopTols {
+            ftol_rel,
+            ..StopTols::default()
+        };
+        ended(minimize(
+            objective,
+            &case.start,
+            &case.bounds,
+            constraints,
+            (),
+            evaluations,
+            Some(tols),
+        ))
+    })
+}
+
 fn original_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
-    let log = RefCell::new(Vec::new());
-    let objective = |x: &[f64], g: Option<&mut [f64]>, _: &mut ()| {
-        log.borrow_mut().push(bits(x));
-        case.objective(x, g)
-    };
-    let constraints = callbacks(case, &log);
-    let tols = slsqp::StopTols {
-        ftol_rel,
-        ..slsqp::StopTols::default()
-    };
-    let end = match slsqp::minimize(
-        objective,
-        &case.start,
-        &case.bounds,
-        &constraints,
-        (),
-        evaluations,
-        Some(tols),
-    ) {
-        Ok((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
-        Err((s, x, f)) => (format!("{s:?}"), bits(&x), f.to_bits()),
-    };
-    drop(constraints);
-    Trace {
-        points: log.into_inner(),
-        end,
-    }
+    trace(case, |objective, constraints| {
+        let tols = slsqp::StopTols {
+            ftol_rel,
+            ..slsqp::StopTols::default()
+        };
+        ended(slsqp::minimize(
+            objective,
+            &case.start,
+            &case.bounds,
+            constraints,
+            (),
+            evaluations,
+            Some(tols),
+        ))
+    })
 }
 
 fn case_strategy() -> impl Strategy<Value = Case> {
