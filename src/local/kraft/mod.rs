@@ -11,7 +11,9 @@
 //! still summed in its own order, so that every iterate has the same bits
 //! as the crate's (`tests.rs` here checks it against the crate itself).
 //! Everything else is the crate's code, kept as translated so that the two
-//! can be compared line by line.
+//! can be compared line by line. That includes NLopt's timer, a
+//! process-global `static mut`: [`minimize`] always sets no time limit,
+//! so the timer is never read or written, on any thread.
 
 mod side_by_side;
 #[rustfmt::skip]
