@@ -6,7 +6,8 @@
 //! Why a copy: the local stage spends most of its time in the solver's
 //! least-squares subproblem, whose inner products run one after another
 //! (each addition waits for the last) and walk a 653-row matrix across its
-//! rows. `translated.rs` differs from the crate's `src/slsqp.rs` only where
+//! rows. `translated.rs` differs from the crate's `src/slsqp.rs` (beyond
+//! three lint allowances and an import, each marked "Changed") only where
 //! it computes several independent inner products side by side, each
 //! still summed in its own order, so that every iterate has the same bits
 //! as the crate's (`tests.rs` here checks it against the crate itself).

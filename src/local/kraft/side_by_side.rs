@@ -13,8 +13,8 @@
 //! with a leading dimension, and the callers pass pointers to the first
 //! element a sum reads.
 
-/// Sums advanced together. Eight fill four SSE2 registers, or one AVX-512
-/// register, and leave enough for the operands.
+/// Sums advanced together. Eight fill four SSE2 registers (the solver is
+/// built for the build's target) and leave enough for the operands.
 pub(super) const GROUP: usize = 8;
 
 /// `sum_i col_k[i] * v[i]` for `i` in `0..len`, for each of the `GROUP`

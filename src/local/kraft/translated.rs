@@ -27,6 +27,7 @@
 
 use std::slice;
 
+// Changed: the side-by-side loops.
 use super::side_by_side::{GROUP, dot_columns, householder_columns, substitute_rows};
 use std::time::{SystemTime, UNIX_EPOCH};
 
