@@ -28,7 +28,9 @@
 use std::slice;
 
 // Changed: the side-by-side loops.
-use super::side_by_side::{GROUP, dot_columns, householder_columns, substitute_rows};
+use super::side_by_side::{
+    GROUP, dot_columns, householder_columns, indexed_columns, substitute_rows,
+};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 pub(crate) fn nlopt_function_raw_callback<F: Func<T>, T>(
@@ -1191,11 +1193,7 @@ unsafe fn nnls_(
             if iz + GROUP as ::core::ffi::c_int - 1 <= i__1 {
                 let len = (*m - nsetp).max(0) as usize;
                 while iz + GROUP as ::core::ffi::c_int - 1 <= i__1 {
-                    let mut cols = [::core::ptr::null::<f64>(); GROUP];
-                    for (k, col) in cols.iter_mut().enumerate() {
-                        let jk = *indx.offset(iz as isize + k as isize);
-                        *col = a.offset((npp1 + jk * a_dim1) as isize);
-                    }
+                    let cols = indexed_columns(a, a_dim1, indx, iz, npp1).map(|c| c.cast_const());
                     let sums = dot_columns(cols, b.offset(npp1 as isize), len);
                     for (k, sum) in sums.into_iter().enumerate() {
                         *w.offset(*indx.offset(iz as isize + k as isize) as isize) = sum;
@@ -1304,31 +1302,25 @@ unsafe fn nnls_(
             npp1 += 1;
             i__2 = iz2;
             jz = iz1;
-            // Changed: GROUP columns at a time (side_by_side.rs), with
-            // h12_'s own tests for a transformation that changes nothing.
-            if jz + GROUP as ::core::ffi::c_int - 1 <= i__2 {
-                let u = a.offset((j * a_dim1 + 1 as ::core::ffi::c_int) as isize);
-                let pivot = *u.offset((nsetp - 1) as isize);
-                let acts = npp1 <= *m && !(pivot.abs() <= 0.0f64) && !(up * pivot >= 0.0f64);
+            // Changed: GROUP columns at a time (side_by_side.rs) when
+            // h12_'s own tests say the transformation changes something;
+            // otherwise the loop below calls h12_, which returns at once.
+            let u = a.offset((j * a_dim1 + 1 as ::core::ffi::c_int) as isize);
+            let pivot = *u.offset((nsetp - 1) as isize);
+            let acts = npp1 <= *m && !(pivot.abs() <= 0.0f64) && !(up * pivot >= 0.0f64);
+            if acts && jz + GROUP as ::core::ffi::c_int - 1 <= i__2 {
                 let b = 1.0f64 / (up * pivot);
-                let len = (*m - npp1 + 1).max(0) as usize;
+                let len = (*m - npp1 + 1) as usize;
                 while jz + GROUP as ::core::ffi::c_int - 1 <= i__2 {
-                    let mut cols = [::core::ptr::null_mut::<f64>(); GROUP];
-                    for (k, col) in cols.iter_mut().enumerate() {
-                        let jk = *indx.offset(jz as isize + k as isize);
-                        *col = a.offset((jk * a_dim1 + 1 as ::core::ffi::c_int) as isize);
-                    }
-                    if acts {
-                        householder_columns(
-                            cols,
-                            u,
-                            up,
-                            b,
-                            (nsetp - 1) as usize,
-                            (npp1 - 1) as usize,
-                            len,
-                        );
-                    }
+                    householder_columns(
+                        indexed_columns(a, a_dim1, indx, jz, 1 as ::core::ffi::c_int),
+                        u,
+                        up,
+                        b,
+                        (nsetp - 1) as usize,
+                        (npp1 - 1) as usize,
+                        len,
+                    );
                     jz += GROUP as ::core::ffi::c_int;
                 }
                 jj = *indx.offset((jz - 1) as isize);
