@@ -122,12 +122,15 @@ fn evaluate_rows(
 
 /// Evaluates each row of `points` with its constraint vector (`counts`
 /// entries, inequalities first), through
-/// [`Problem::evaluate_with_constraints`], on rayon's pool when `parallel`
-/// is set and the feature is on. Results come back in row order and do not
-/// depend on the threads.
+/// [`Problem::evaluate_batch_with_constraints`], or through
+/// [`Problem::evaluate_neighbours_with_constraints`] when the rows are
+/// neighbours of `near`, on rayon's pool when `parallel` is set and the
+/// feature is on. Results come back in row order and do not depend on the
+/// threads.
 pub(crate) fn evaluate_rows_with_constraints(
     problem: &dyn Problem,
     points: &[f64],
+    near: Option<&[f64]>,
     counts: crate::ConstraintCounts,
     parallel: bool,
 ) -> Vec<(EvaluationResult, Vec<f64>)> {
@@ -136,31 +139,41 @@ pub(crate) fn evaluate_rows_with_constraints(
     let rows = points.len() / dim;
     let mut results = vec![Ok(crate::Evaluation::WORST); rows];
     let mut constraints = vec![0.0; rows * width];
+    let slice = |p: &[f64], c: &mut [f64], r: &mut [EvaluationResult]| match near {
+        Some(base) => problem.evaluate_neighbours_with_constraints(base, p, c, r),
+        None => problem.evaluate_batch_with_constraints(p, c, r),
+    };
     #[cfg(feature = "parallel")]
     if parallel && rows > 1 && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        let per_slice = slice_rows(rows, rayon::current_num_threads());
+        let threads = rayon::current_num_threads();
+        // Neighbours share the work of flying their base once a slice: one
+        // slice a thread.
+        let per_slice = match near {
+            Some(_) => rows.div_ceil(threads).next_multiple_of(8),
+            None => slice_rows(rows, threads),
+        };
         if width == 0 {
             // No constraint rows to slice: zipping an empty buffer's
             // chunks would end the iteration before the first point.
             points
                 .par_chunks(per_slice * dim)
                 .zip(results.par_chunks_mut(per_slice))
-                .for_each(|(p, r)| problem.evaluate_batch_with_constraints(p, &mut [], r));
+                .for_each(|(p, r)| slice(p, &mut [], r));
         } else {
             points
                 .par_chunks(per_slice * dim)
                 .zip(constraints.par_chunks_mut(per_slice * width))
                 .zip(results.par_chunks_mut(per_slice))
-                .for_each(|((p, c), r)| problem.evaluate_batch_with_constraints(p, c, r));
+                .for_each(|((p, c), r)| slice(p, c, r));
         }
     } else {
-        problem.evaluate_batch_with_constraints(points, &mut constraints, &mut results);
+        slice(points, &mut constraints, &mut results);
     }
     #[cfg(not(feature = "parallel"))]
     {
         let _ = parallel;
-        problem.evaluate_batch_with_constraints(points, &mut constraints, &mut results);
+        slice(points, &mut constraints, &mut results);
     }
     results
         .into_iter()

@@ -349,6 +349,69 @@ pub trait Problem: Sync {
         }
     }
 
+    /// Evaluates points near `base`, as
+    /// [`evaluate_batch_with_constraints`](Problem::evaluate_batch_with_constraints)
+    /// would: what a local solver asks for when it takes finite
+    /// differences, each row of `points` being `base` with one coordinate
+    /// moved.
+    ///
+    /// `base` is only a hint: the default ignores it, and an override must
+    /// give each row what
+    /// [`evaluate_with_constraints`](Problem::evaluate_with_constraints)
+    /// gives it, whatever `base` is. A problem that can reuse the work
+    /// `base` shares with its neighbours overrides it: the formation
+    /// problem re-flies only the vehicle whose control moved, from the
+    /// interval it moved in.
+    ///
+    /// ```
+    /// use hpsoga::{Bounds, ConstraintCounts, Evaluation, EvaluationResult, Problem};
+    ///
+    /// struct Circle(Bounds);
+    /// impl Problem for Circle {
+    ///     fn bounds(&self) -> &Bounds {
+    ///         &self.0
+    ///     }
+    ///     fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+    ///         let g = x[0] * x[0] + x[1] * x[1] - 1.0;
+    ///         Ok(Evaluation::new(x[0] + x[1], g.max(0.0)))
+    ///     }
+    ///     fn constraint_counts(&self) -> ConstraintCounts {
+    ///         ConstraintCounts::new(1, 0)
+    ///     }
+    ///     fn constraints(
+    ///         &self,
+    ///         x: &[f64],
+    ///         g: &mut [f64],
+    ///         _h: &mut [f64],
+    ///     ) -> Result<(), hpsoga::EvaluationFailure> {
+    ///         g[0] = x[0] * x[0] + x[1] * x[1] - 1.0;
+    ///         Ok(())
+    ///     }
+    /// }
+    ///
+    /// let p = Circle(Bounds::uniform(2, -2.0, 2.0)?);
+    /// let base = [0.5, 0.5];
+    /// let neighbours = [0.5 + 1e-6, 0.5, 0.5, 0.5 + 1e-6];
+    /// let mut g = [0.0; 2];
+    /// let mut out = vec![Ok(Evaluation::WORST); 2];
+    /// p.evaluate_neighbours_with_constraints(&base, &neighbours, &mut g, &mut out);
+    /// let mut alone = [0.0];
+    /// let first = p.evaluate_with_constraints(&neighbours[..2], &mut alone, &mut []);
+    /// assert_eq!(out[0], first);
+    /// assert_eq!(g[0], alone[0]);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    fn evaluate_neighbours_with_constraints(
+        &self,
+        base: &[f64],
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        let _ = base;
+        self.evaluate_batch_with_constraints(points, constraints, out);
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -403,6 +466,15 @@ impl<P: Problem + ?Sized> Problem for &P {
         out: &mut [EvaluationResult],
     ) {
         (**self).evaluate_batch_with_constraints(points, constraints, out)
+    }
+    fn evaluate_neighbours_with_constraints(
+        &self,
+        base: &[f64],
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        (**self).evaluate_neighbours_with_constraints(base, points, constraints, out)
     }
 }
 

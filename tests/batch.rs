@@ -14,6 +14,9 @@ use proptest::prelude::*;
 mod common;
 use common::{Drifter, GUST};
 
+#[path = "../examples/shared/flights.rs"]
+mod flights;
+
 fn same(a: &EvaluationResult, b: &EvaluationResult) -> bool {
     match (a, b) {
         (Ok(a), Ok(b)) => {
@@ -139,6 +142,144 @@ proptest! {
             }
             check_batches(&problem, &points)?;
         }
+    }
+}
+
+/// Checks every row of `points`, given to the neighbour method with
+/// `base`, against the one-point method.
+fn check_neighbours<P: Problem>(
+    problem: &P,
+    base: &[f64],
+    points: &[f64],
+) -> Result<(), TestCaseError> {
+    let dim = problem.dimension();
+    let rows = points.len() / dim;
+    let width = problem.constraint_counts().total();
+    let mut g = vec![0.0; rows * width];
+    let mut out = vec![Ok(Evaluation::WORST); rows];
+    problem.evaluate_neighbours_with_constraints(base, points, &mut g, &mut out);
+    for (i, x) in points.chunks(dim).enumerate() {
+        let mut alone_g = vec![0.0; width];
+        let alone = problem.evaluate_with_constraints(x, &mut alone_g, &mut []);
+        prop_assert!(
+            same(&out[i], &alone),
+            "row {i}: {:?} as a neighbour, {:?} alone",
+            out[i],
+            alone
+        );
+        if alone.is_ok() {
+            prop_assert!(
+                same_bits(&g[i * width..(i + 1) * width], &alone_g),
+                "row {i}'s constraints as a neighbour"
+            );
+        }
+    }
+    Ok(())
+}
+
+/// A decision from `seed` (a value in [0, 1) per coordinate): most such
+/// decisions loop an aircraft into a singularity before the end.
+fn anywhere(b: &Bounds, seed: &[f64]) -> Vec<f64> {
+    (0..b.dimension())
+        .map(|j| in_bounds(seed[j], b.lower()[j], b.upper()[j]))
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// Neighbours of a decision, each moving one coordinate (a control of
+    /// any aircraft and interval, or the interval length), two, or none,
+    /// and some out of bounds, get the bits each gets alone: those that
+    /// fly only their own aircraft from their own interval on, and those
+    /// that fly in full. A base that stops early, or out of bounds, still
+    /// gives every row its own result.
+    #[test]
+    fn neighbours_agree_with_single_evaluations_to_the_bit(
+        seed in prop::collection::vec(0.0f64..1.0, 151),
+        flight in any::<u64>(),
+        moves in prop::collection::vec((0usize..151, 0.0f64..1.0, 0usize..8), 1..40),
+        wild in any::<bool>(),
+        bad_base in any::<bool>(),
+    ) {
+        for problem in problems() {
+            let b = problem.bounds();
+            // A base that flies to the end, or one that may stop early.
+            let mut base = if wild {
+                anywhere(b, &seed)
+            } else {
+                flights::full_flights(&problem, 1, flight)
+            };
+            let mut points = Vec::new();
+            for &(j, u, kind) in &moves {
+                let mut x = base.clone();
+                match kind {
+                    // Two coordinates.
+                    0 => {
+                        x[j] = in_bounds(u, b.lower()[j], b.upper()[j]);
+                        let i = (j + 40) % 151;
+                        x[i] = in_bounds(1.0 - u, b.lower()[i], b.upper()[i]);
+                    }
+                    // None.
+                    1 => {}
+                    // Out of bounds.
+                    2 => x[j] = b.upper()[j] + 1.0,
+                    // The interval length.
+                    3 => x[150] = in_bounds(u, b.lower()[150], b.upper()[150]),
+                    // A small step, as a finite difference takes.
+                    4 | 5 => x[j] += 1e-7 * (b.upper()[j] - b.lower()[j]) * if u < 0.5 { -1.0 } else { 1.0 },
+                    _ => x[j] = in_bounds(u, b.lower()[j], b.upper()[j]),
+                }
+                if x[j] < b.lower()[j] || x[j] > b.upper()[j] && kind != 2 {
+                    x[j] = base[j];
+                }
+                points.extend_from_slice(&x);
+            }
+            if bad_base {
+                base[3] = f64::NAN;
+            }
+            check_neighbours(&problem, &base, &points)?;
+        }
+    }
+}
+
+/// Every finite-difference neighbour of a decision that flies to the end,
+/// as a local solver asks for them, gets its bits alone, on every level.
+#[test]
+fn a_whole_gradient_of_neighbours_gets_the_bits_of_each_alone() {
+    for problem in problems() {
+        let b = problem.bounds();
+        let base = flights::full_flights(&problem, 1, 7);
+        let mut points = Vec::new();
+        for j in 0..151 {
+            let mut x = base.clone();
+            x[j] += 1e-6 * (b.upper()[j] - b.lower()[j]);
+            points.extend_from_slice(&x);
+        }
+        check_neighbours(&problem, &base, &points).unwrap();
+    }
+}
+
+/// Neighbours of a vehicle of one's own, with time-dependent dynamics,
+/// resume on the right clock.
+#[test]
+fn time_dependent_neighbours_get_the_bits_of_each_alone() {
+    for simd in Simd::available() {
+        let problem = FormationProblem::new(drifters())
+            .unwrap()
+            .with_simd(simd)
+            .unwrap();
+        let b = problem.bounds();
+        let base: Vec<f64> = (0..problem.dimension())
+            .map(|j| in_bounds(((j * 5) % 11) as f64 / 10.0, b.lower()[j], b.upper()[j]))
+            .collect();
+        let mut points = Vec::new();
+        for j in 0..problem.dimension() {
+            let mut x = base.clone();
+            x[j] = in_bounds(((j * 3) % 7) as f64 / 6.0, b.lower()[j], b.upper()[j]);
+            points.extend_from_slice(&x);
+        }
+        check_neighbours(&problem, &base, &points).unwrap();
     }
 }
 

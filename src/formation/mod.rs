@@ -38,6 +38,7 @@
 //! ```
 
 mod cptd;
+mod neighbours;
 mod objective;
 mod preset;
 mod problem;

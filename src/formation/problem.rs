@@ -470,7 +470,10 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// Evaluates rows eight at a time on the instruction set of
     /// [`simd`](FormationProblem::simd), with their constraint vectors.
     fn batch(&self, points: &[f64], constraints: Option<&mut [f64]>, out: &mut [EvaluationResult]) {
-        if S > MAX_BATCH_STATES {
+        // One row alone costs less on `f64` than in lanes it would
+        // repeat in (69 against 120 us for the reference scenario): a
+        // local solver's line search asks for its points one at a time.
+        if S > MAX_BATCH_STATES || out.len() == 1 {
             return self.one_by_one(points, constraints, out);
         }
         match self.simd {
@@ -482,6 +485,29 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             // SAFETY: as above.
             Simd::Avx2 => unsafe { batch_avx2(self, points, constraints, out) },
             _ => self.evaluate_lanes::<BATCH_LANES>(points, constraints, out),
+        }
+    }
+
+    /// The rows of `points` near `base`, with their constraint vectors,
+    /// on the instruction set of [`simd`](FormationProblem::simd).
+    fn neighbours(
+        &self,
+        base: &[f64],
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        if S > MAX_BATCH_STATES {
+            return self.one_by_one(points, Some(constraints), out);
+        }
+        match self.simd {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `batch`.
+            Simd::Avx512 => unsafe { neighbours_avx512(self, base, points, constraints, out) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `batch`.
+            Simd::Avx2 => unsafe { neighbours_avx2(self, base, points, constraints, out) },
+            _ => self.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out),
         }
     }
 
@@ -836,6 +862,39 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         self.refuse_bad_rows(points, rows, out, "constraint buffer too short");
     }
 
+    /// As [`evaluate_batch_with_constraints`](Problem::evaluate_batch_with_constraints),
+    /// with the same bits, at a fraction of the work for rows that differ
+    /// from `base` in one control coordinate: `base` is flown once, and
+    /// such a row integrates only that coordinate's vehicle, from that
+    /// coordinate's interval on, the other vehicles following `base`'s
+    /// flight (the vehicles' dynamics do not act on each other). Rows
+    /// that move the interval length, or more than one coordinate, fly in
+    /// full, as does every row when `base` is not a decision within bounds
+    /// or its flight stops early.
+    fn evaluate_neighbours_with_constraints(
+        &self,
+        base: &[f64],
+        points: &[f64],
+        constraints: &mut [f64],
+        out: &mut [EvaluationResult],
+    ) {
+        if self.check_decision(base).is_err() {
+            return self.evaluate_batch_with_constraints(points, constraints, out);
+        }
+        let (dim, width) = (self.layout.len(), self.constraint_layout().len());
+        let rows = out
+            .len()
+            .min(points.len() / dim)
+            .min(constraints.len() / width);
+        self.neighbours(
+            base,
+            &points[..rows * dim],
+            &mut constraints[..rows * width],
+            &mut out[..rows],
+        );
+        self.refuse_bad_rows(points, rows, out, "constraint buffer too short");
+    }
+
     /// One simulation for both. A simulation that stops early gives the
     /// evaluation [`evaluate`](Problem::evaluate) gives it and NaN
     /// constraints.
@@ -884,4 +943,30 @@ unsafe fn batch_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
     out: &mut [EvaluationResult],
 ) {
     problem.evaluate_lanes::<BATCH_LANES>(points, constraints, out)
+}
+
+/// The neighbours compiled for AVX-512, as [`batch_avx512`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
+unsafe fn neighbours_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
+    problem: &FormationProblem<V, S, C>,
+    base: &[f64],
+    points: &[f64],
+    constraints: &mut [f64],
+    out: &mut [EvaluationResult],
+) {
+    problem.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out)
+}
+
+/// The neighbours compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn neighbours_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
+    problem: &FormationProblem<V, S, C>,
+    base: &[f64],
+    points: &[f64],
+    constraints: &mut [f64],
+    out: &mut [EvaluationResult],
+) {
+    problem.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out)
 }

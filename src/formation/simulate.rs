@@ -50,7 +50,7 @@ pub(super) struct Scratch<'a, T: Real, K, const S: usize, const C: usize> {
 
 /// The buffers of a [`Scratch`], owned, on the heap: for batches, and for
 /// vehicles too large for [`on_stack`](FormationProblem::on_stack).
-struct Buffers<T: Real, K, const S: usize, const C: usize> {
+pub(super) struct Buffers<T: Real, K, const S: usize, const C: usize> {
     states: Vec<SVector<T, S>>,
     slope: Vec<SVector<T, S>>,
     sum: Vec<SVector<T, S>>,
@@ -63,7 +63,7 @@ struct Buffers<T: Real, K, const S: usize, const C: usize> {
 }
 
 impl<T: Real, K: Copy, const S: usize, const C: usize> Buffers<T, K, S, C> {
-    fn new(vehicles: usize, unused: K) -> Self {
+    pub(super) fn new(vehicles: usize, unused: K) -> Self {
         let zero = T::splat(0.0);
         let pairs = vehicles * vehicles.saturating_sub(1) / 2;
         let states = vec![SVector::<T, S>::from([zero; S]); vehicles];
@@ -80,7 +80,7 @@ impl<T: Real, K: Copy, const S: usize, const C: usize> Buffers<T, K, S, C> {
         }
     }
 
-    fn scratch(&mut self) -> Scratch<'_, T, K, S, C> {
+    pub(super) fn scratch(&mut self) -> Scratch<'_, T, K, S, C> {
         Scratch {
             states: &mut self.states,
             slope: &mut self.slope,
@@ -110,6 +110,7 @@ const fn fits_on_stack<K, const S: usize, const C: usize>() -> bool {
 
 /// What one simulation measures, lane by lane. `stopped` marks the lanes
 /// whose model went singular, at `stopped_at`.
+#[derive(Clone, Copy)]
 pub(super) struct Measures<T: Real> {
     terminal_time: T,
     effort: T,
@@ -124,6 +125,108 @@ pub(super) struct Measures<T: Real> {
     max_abs_gamma: T,
     stopped: T::Mask,
     stopped_at: T,
+}
+
+impl<T: Real> Measures<T> {
+    /// Nothing measured yet.
+    fn new(terminal_time: T) -> Self {
+        let zero = T::splat(0.0);
+        Measures {
+            terminal_time,
+            effort: zero,
+            g1: zero,
+            safety: zero,
+            communication: zero,
+            envelope: zero,
+            min_d2: T::splat(f64::INFINITY),
+            max_d2: zero,
+            min_speed: T::splat(f64::INFINITY),
+            max_speed: zero,
+            max_abs_gamma: zero,
+            stopped: <T::Mask as Mask>::splat(false),
+            stopped_at: zero,
+        }
+    }
+
+    /// One decision's measures in every lane.
+    fn splat(m: &Measures<f64>) -> Self {
+        Measures {
+            terminal_time: T::splat(m.terminal_time),
+            effort: T::splat(m.effort),
+            g1: T::splat(m.g1),
+            safety: T::splat(m.safety),
+            communication: T::splat(m.communication),
+            envelope: T::splat(m.envelope),
+            min_d2: T::splat(m.min_d2),
+            max_d2: T::splat(m.max_d2),
+            min_speed: T::splat(m.min_speed),
+            max_speed: T::splat(m.max_speed),
+            max_abs_gamma: T::splat(m.max_abs_gamma),
+            stopped: <T::Mask as Mask>::splat(m.stopped),
+            stopped_at: T::splat(m.stopped_at),
+        }
+    }
+
+    /// Lane 0's measures.
+    fn first_lane(&self) -> Measures<f64> {
+        Measures {
+            terminal_time: self.terminal_time.lane(0),
+            effort: self.effort.lane(0),
+            g1: self.g1.lane(0),
+            safety: self.safety.lane(0),
+            communication: self.communication.lane(0),
+            envelope: self.envelope.lane(0),
+            min_d2: self.min_d2.lane(0),
+            max_d2: self.max_d2.lane(0),
+            min_speed: self.min_speed.lane(0),
+            max_speed: self.max_speed.lane(0),
+            max_abs_gamma: self.max_abs_gamma.lane(0),
+            stopped: self.stopped.lane(0),
+            stopped_at: self.stopped_at.lane(0),
+        }
+    }
+}
+
+/// Where a simulation starts.
+#[derive(Clone, Copy)]
+pub(super) enum Start<'b, 'v, V, const S: usize> {
+    /// At the scenario's initial states.
+    Initial,
+    /// At the start of `interval` of `base`, a flight of a decision that
+    /// differs from every lane's only in `vehicle`'s controls of `interval`
+    /// and later: the other vehicles' states are `base`'s, node by node,
+    /// and only `vehicle` is integrated. Every lane gets the bits a flight
+    /// from [`Start::Initial`] would give it, since the vehicles do not
+    /// act on each other and the intervals before `interval` fly the same.
+    Resume {
+        interval: usize,
+        vehicle: usize,
+        base: &'b BaseFlight<'v, V, S>,
+    },
+}
+
+/// The running measures at the start of an interval, of one decision.
+struct Mark {
+    measures: Measures<f64>,
+    envelope: Vec<f64>,
+    pair_min: Vec<f64>,
+    pair_max: Vec<f64>,
+}
+
+/// What a simulation records for flights resumed along it.
+pub(super) struct Recording<const S: usize> {
+    /// Every vehicle's state at every node, node after node.
+    track: Vec<SVector<f64, S>>,
+    /// The running measures at the start of each interval.
+    marks: Vec<Mark>,
+}
+
+/// A flight of one decision that flew to the end, recorded, with what
+/// the constraint vector's sink gathered: what [`Start::Resume`] starts
+/// from.
+pub(super) struct BaseFlight<'v, V, const S: usize> {
+    recording: Recording<S>,
+    sink: IntervalSink<'v, V, f64>,
 }
 
 /// One classical RK4 step of size `h` (`half = h / 2`, `sixth = h / 6`)
@@ -323,12 +426,17 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     /// `DETAIL` adds the speed and flight-path extremes, which cost a
     /// square root and an arcsine per vehicle and node and which the
     /// engines do not need.
+    ///
+    /// `start` says where the flight begins; `record`, when given, keeps
+    /// lane 0's states and running measures for flights resumed along it.
     #[inline(always)]
-    pub(super) fn run<T: Real, const DETAIL: bool>(
+    pub(super) fn run<T: Real, const DETAIL: bool, const RESUME: bool>(
         &self,
         rows: &[&[f64]],
         w: &mut Scratch<'_, T, V::Control<T>, S, C>,
         sink: &mut impl Sink<T, S, C>,
+        start: Start<'_, '_, V, S>,
+        mut record: Option<&mut Recording<S>>,
     ) -> Measures<T> {
         let sc = &self.scenario;
         let n = sc.vehicles.len();
@@ -353,28 +461,54 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             pair_min,
             pair_max,
         } = w;
-        for (state, initial) in states.iter_mut().zip(&sc.initial) {
-            *state = initial.map(T::splat);
-        }
-        envelope.fill(zero);
-        pair_min.fill(T::splat(f64::INFINITY));
-        pair_max.fill(zero);
-
-        let mut m = Measures {
-            terminal_time: dt * sc.intervals as f64,
-            effort: zero,
-            g1: zero,
-            safety: zero,
-            communication: zero,
-            envelope: zero,
-            min_d2: T::splat(f64::INFINITY),
-            max_d2: zero,
-            min_speed: T::splat(f64::INFINITY),
-            max_speed: zero,
-            max_abs_gamma: zero,
-            stopped: <T::Mask as Mask>::splat(false),
-            stopped_at: zero,
+        // The vehicles integrated; the others, when resuming, follow the
+        // base flight's track. `RESUME` is a constant so that a flight from
+        // the start compiles without the branches resuming takes (they
+        // cost 2 to 4 % of a batch).
+        let (first, live, track) = match start {
+            Start::Resume {
+                interval,
+                vehicle,
+                base,
+            } if RESUME => (
+                interval,
+                vehicle..vehicle + 1,
+                Some(&base.recording.track[..]),
+            ),
+            _ => (0, 0..n, None),
         };
+        let mut m = Measures::new(dt * sc.intervals as f64);
+        match start {
+            Start::Resume { base, .. } if RESUME && first > 0 => {
+                let node = first * substeps * n;
+                for (i, state) in states.iter_mut().enumerate() {
+                    *state = base.recording.track[node + i].map(T::splat);
+                    positions[i] = sc.vehicles[i].position(state);
+                }
+                let mark = &base.recording.marks[first];
+                m = Measures {
+                    terminal_time: m.terminal_time,
+                    ..Measures::splat(&mark.measures)
+                };
+                for (to, &from) in envelope.iter_mut().zip(&mark.envelope) {
+                    *to = T::splat(from);
+                }
+                for (to, &from) in pair_min.iter_mut().zip(&mark.pair_min) {
+                    *to = T::splat(from);
+                }
+                for (to, &from) in pair_max.iter_mut().zip(&mark.pair_max) {
+                    *to = T::splat(from);
+                }
+            }
+            _ => {
+                for (state, initial) in states.iter_mut().zip(&sc.initial) {
+                    *state = initial.map(T::splat);
+                }
+                envelope.fill(zero);
+                pair_min.fill(T::splat(f64::INFINITY));
+                pair_max.fill(zero);
+            }
+        }
         let mut alive = <T::Mask as Mask>::splat(true);
 
         let mut nodes = NodeCheck {
@@ -387,12 +521,26 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             pair_min,
             pair_max,
         };
-        self.load(rows, 0, controls, prepared);
-        nodes.check::<DETAIL, S, C>(None, alive, states, controls, &mut m);
-        sink.node(zero, states, controls);
+        if first == 0 {
+            self.load(rows, 0, controls, prepared);
+            nodes.check::<DETAIL, S, C>(None, alive, states, controls, &mut m);
+            sink.node(zero, states, controls);
+            if let Some(r) = record.as_deref_mut() {
+                r.track.extend(states.iter().map(|s| s.map(|v| v.lane(0))));
+            }
+        }
 
-        'run: for interval in 0..sc.intervals {
+        'run: for interval in first..sc.intervals {
             self.load(rows, interval, controls, prepared);
+            if let Some(r) = record.as_deref_mut() {
+                let first_lane = |v: &[T]| v.iter().map(|e| e.lane(0)).collect();
+                r.marks.push(Mark {
+                    measures: m.first_lane(),
+                    envelope: first_lane(nodes.envelope),
+                    pair_min: first_lane(nodes.pair_min),
+                    pair_max: first_lane(nodes.pair_max),
+                });
+            }
             for u in controls.iter() {
                 for (k, &scale) in self.control_scale.iter().enumerate() {
                     let r = u[k] / scale;
@@ -401,13 +549,35 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             }
             for sub in 0..substeps {
                 let step = (interval * substeps + sub) as f64;
-                rk4_fleet(&sc.vehicles, states, prepared, slope, sum, h * step, steps);
-                // A loop, not `zip(..).fold(..)`: the compiler kept that
-                // fold out of line, where it lost the batch's instruction
-                // set (5 % of an AVX-512 batch, in SSE2).
                 let mut ok = alive;
-                for (vehicle, state) in sc.vehicles.iter().zip(states.iter()) {
-                    ok = ok & vehicle.is_integrable(state);
+                if let (true, Some(track)) = (RESUME, track) {
+                    let l = live.clone();
+                    rk4_fleet(
+                        &sc.vehicles[l.clone()],
+                        &mut states[l.clone()],
+                        &prepared[l.clone()],
+                        &mut slope[l.clone()],
+                        &mut sum[l],
+                        h * step,
+                        steps,
+                    );
+                    let node = (interval * substeps + sub + 1) * n;
+                    for (i, state) in states.iter_mut().enumerate() {
+                        if live.contains(&i) {
+                            ok = ok & sc.vehicles[i].is_integrable(state);
+                        } else {
+                            // It flew the track to the end.
+                            *state = track[node + i].map(T::splat);
+                        }
+                    }
+                } else {
+                    rk4_fleet(&sc.vehicles, states, prepared, slope, sum, h * step, steps);
+                    // A loop, not `zip(..).fold(..)`: the compiler kept that
+                    // fold out of line, where it lost the batch's instruction
+                    // set (5 % of an AVX-512 batch, in SSE2).
+                    for (vehicle, state) in sc.vehicles.iter().zip(states.iter()) {
+                        ok = ok & vehicle.is_integrable(state);
+                    }
                 }
                 let stopped = alive & !ok;
                 if stopped.any() {
@@ -420,6 +590,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 }
                 nodes.check::<DETAIL, S, C>(Some(h), alive, states, controls, &mut m);
                 sink.node(h * (step + 1.0), states, controls);
+                if let Some(r) = record.as_deref_mut() {
+                    r.track.extend(states.iter().map(|s| s.map(|v| v.lane(0))));
+                }
             }
         }
 
@@ -474,7 +647,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
 
     /// Lane `lane` of what [`run`](Self::run) measured, with the terminal
     /// alignment of a lane that flew to the end.
-    fn outcome<T: Real>(
+    pub(super) fn outcome<T: Real>(
         &self,
         m: &Measures<T>,
         w: &Scratch<'_, T, V::Control<T>, S, C>,
@@ -569,7 +742,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         sink: &mut impl Sink<f64, S, C>,
     ) -> Outcome {
         self.on_stack(|w| {
-            let m = self.run::<f64, DETAIL>(&[x], w, sink);
+            let m = self.run::<f64, DETAIL, false>(&[x], w, sink, Start::Initial, None);
             self.outcome(&m, w, 0)
         })
     }
@@ -580,7 +753,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     pub(super) fn simulate_constraints(&self, x: &[f64], g: &mut [f64]) -> Outcome {
         let mut sink = IntervalSink::<V, f64>::new(self);
         self.on_stack(|w| {
-            let m = self.run::<f64, false>(&[x], w, &mut sink);
+            let m = self.run::<f64, false, false>(&[x], w, &mut sink, Start::Initial, None);
             let o = self.outcome(&m, w, 0);
             self.fill_constraints(&sink, &o, 0, g);
             o
@@ -618,14 +791,26 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             });
             match constraints.as_mut() {
                 None => {
-                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, &mut Quiet);
+                    let m = self.run::<Lanes<W>, false, false>(
+                        &rows,
+                        &mut w,
+                        &mut Quiet,
+                        Start::Initial,
+                        None,
+                    );
                     for (lane, slot) in results.iter_mut().enumerate() {
                         *slot = Ok(self.evaluation(rows[lane], &self.outcome(&m, &w, lane)));
                     }
                 }
                 Some((g, sink)) => {
                     sink.reset();
-                    let m = self.run::<Lanes<W>, false>(&rows, &mut w, sink);
+                    let m = self.run::<Lanes<W>, false, false>(
+                        &rows,
+                        &mut w,
+                        sink,
+                        Start::Initial,
+                        None,
+                    );
                     for (lane, slot) in results.iter_mut().enumerate() {
                         let o = self.outcome(&m, &w, lane);
                         let at = (first + lane) * width;
@@ -639,7 +824,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
 
     /// Lane `lane`'s constraint vector from what `sink` gathered and the
     /// lane's outcome `o`.
-    fn fill_constraints<T: Real>(
+    pub(super) fn fill_constraints<T: Real>(
         &self,
         sink: &IntervalSink<'_, V, T>,
         o: &Outcome,
@@ -702,7 +887,9 @@ pub(super) struct IntervalSink<'v, V, T> {
 }
 
 impl<'v, V, T: Real> IntervalSink<'v, V, T> {
-    fn new<const S: usize, const C: usize>(problem: &'v FormationProblem<V, S, C>) -> Self
+    pub(super) fn new<const S: usize, const C: usize>(
+        problem: &'v FormationProblem<V, S, C>,
+    ) -> Self
     where
         V: Vehicle<S, C>,
     {
@@ -726,11 +913,87 @@ impl<'v, V, T: Real> IntervalSink<'v, V, T> {
         sink
     }
 
-    fn reset(&mut self) {
+    pub(super) fn reset(&mut self) {
         self.node = 0;
         self.pair_min.fill(T::splat(f64::INFINITY));
         self.pair_max.fill(T::splat(0.0));
         self.envelope.fill(T::splat(f64::NEG_INFINITY));
+    }
+
+    /// As after `base`'s nodes before `interval`: its intervals before
+    /// `interval` in every lane, the later ones reset.
+    fn resume(&mut self, base: &IntervalSink<'_, V, f64>, interval: usize) {
+        self.reset();
+        if interval == 0 {
+            return;
+        }
+        // Node 0 and the nodes of intervals 0 to interval - 1.
+        self.node = 1 + interval * self.substeps;
+        let k = self.intervals;
+        let earlier = |slot: usize, per_interval: usize| (slot / per_interval) % k < interval;
+        for (slot, (to, &from)) in self.pair_min.iter_mut().zip(&base.pair_min).enumerate() {
+            if earlier(slot, 1) {
+                *to = T::splat(from);
+            }
+        }
+        for (slot, (to, &from)) in self.pair_max.iter_mut().zip(&base.pair_max).enumerate() {
+            if earlier(slot, 1) {
+                *to = T::splat(from);
+            }
+        }
+        let limits = self.limits;
+        for (slot, (to, &from)) in self.envelope.iter_mut().zip(&base.envelope).enumerate() {
+            if earlier(slot, limits) {
+                *to = T::splat(from);
+            }
+        }
+    }
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
+    /// Flies `x` on `f64` with the constraint vector's sink, recording
+    /// what flights resumed along it need; `None` when the flight stopped
+    /// early (nothing after the stop is known).
+    pub(super) fn fly_base(&self, x: &[f64]) -> Option<BaseFlight<'_, V, S>> {
+        let sc = &self.scenario;
+        let nodes = sc.intervals * sc.substeps + 1;
+        let mut recording = Recording {
+            track: Vec::with_capacity(nodes * sc.vehicles.len()),
+            marks: Vec::with_capacity(sc.intervals),
+        };
+        let mut sink = IntervalSink::<V, f64>::new(self);
+        let m = self.on_stack(|w| {
+            self.run::<f64, false, false>(&[x], w, &mut sink, Start::Initial, Some(&mut recording))
+        });
+        (!m.stopped).then_some(BaseFlight { recording, sink })
+    }
+
+    /// Flies the decisions `rows` (one per lane), each differing from
+    /// `base`'s only in `vehicle`'s controls of `interval` and later,
+    /// from `base`'s state at `interval` (see [`Start::Resume`]), and
+    /// writes lane `l`'s result and constraint vector through `write(l,
+    /// evaluation, outcome-filled constraints)`.
+    #[inline(always)]
+    pub(super) fn resume_lanes<const W: usize>(
+        &self,
+        base: &BaseFlight<'_, V, S>,
+        (vehicle, interval): (usize, usize),
+        rows: &[&[f64]; W],
+        w: &mut Scratch<'_, Lanes<W>, V::Control<Lanes<W>>, S, C>,
+        sink: &mut IntervalSink<'_, V, Lanes<W>>,
+        mut write: impl FnMut(usize, &Outcome, &IntervalSink<'_, V, Lanes<W>>),
+    ) {
+        sink.resume(&base.sink, interval);
+        let start = Start::Resume {
+            interval,
+            vehicle,
+            base,
+        };
+        let m = self.run::<Lanes<W>, false, true>(rows, w, sink, start, None);
+        for lane in 0..W {
+            let o = self.outcome(&m, w, lane);
+            write(lane, &o, sink);
+        }
     }
 }
 

@@ -368,12 +368,14 @@ impl<'a> Tracker<'a> {
     fn evaluate(&mut self, from: usize, to: usize) -> Vec<(EvaluationResult, Vec<f64>)> {
         let n = self.problem.dimension();
         let points = &self.points[from * n..to * n];
+        // Rows after the first are its neighbours.
+        let near = (from > 0).then(|| &self.points[..n]);
         if to - from == 1 {
-            return evaluate_rows_with_constraints(self.problem, points, self.counts, false);
+            return evaluate_rows_with_constraints(self.problem, points, near, self.counts, false);
         }
         let clock = Instant::now();
         let threads = self.use_threads.unwrap_or(false);
-        let rows = evaluate_rows_with_constraints(self.problem, points, self.counts, threads);
+        let rows = evaluate_rows_with_constraints(self.problem, points, near, self.counts, threads);
         if self.use_threads.is_none() {
             self.use_threads = Some(clock.elapsed() >= AUTO_PARALLEL_BATCH_TIME);
         }
