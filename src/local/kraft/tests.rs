@@ -2,11 +2,32 @@
 //! `translated.rs` copies, must visit the same points, bit for bit, and
 //! end with the same point, value and status.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use proptest::prelude::*;
 
 use super::*;
+use crate::lanes::Simd;
+
+thread_local! {
+    /// The instruction set this thread's kernels run on, when a test
+    /// forces one.
+    static FORCED: Cell<Option<Simd>> = const { Cell::new(None) };
+}
+
+/// The level a test forced on this thread, if any.
+pub(super) fn forced() -> Option<Simd> {
+    FORCED.with(|f| f.get())
+}
+
+/// Runs `f` with the kernels on each level this CPU has.
+fn on_every_level(mut f: impl FnMut(Simd)) {
+    for simd in Simd::available() {
+        FORCED.with(|c| c.set(Some(simd)));
+        f(simd);
+        FORCED.with(|c| c.set(None));
+    }
+}
 
 /// A smooth problem with coupled variables and a mix of linear and
 /// quadratic inequality constraints, some violated at the start, with
@@ -196,10 +217,16 @@ proptest! {
 
     #[test]
     fn the_copy_visits_the_originals_points_to_the_bit(case in case_strategy()) {
-        let copy = copy_trace(&case, 300, 1e-10);
         let original = original_trace(&case, 300, 1e-10);
         prop_assert!(!original.points.is_empty());
-        prop_assert_eq!(copy, original);
+        let mut result = Ok(());
+        on_every_level(|simd| {
+            let copy = copy_trace(&case, 300, 1e-10);
+            if result.is_ok() && copy != original {
+                result = Err(TestCaseError::fail(format!("{simd:?}: the copy took another path")));
+            }
+        });
+        result?;
     }
 }
 
@@ -223,7 +250,6 @@ fn the_copy_matches_the_original_at_the_reference_size() {
         start: vec![0.0; n],
         bounds: vec![(-1.0, 1.0); n],
     };
-    let copy = copy_trace(&case, 150, 1e-12);
     let original = original_trace(&case, 150, 1e-12);
     // Each step asks for the objective and all 351 constraints.
     assert!(
@@ -231,5 +257,8 @@ fn the_copy_matches_the_original_at_the_reference_size() {
         "{}",
         original.points.len()
     );
-    assert_eq!(copy, original);
+    on_every_level(|simd| {
+        let copy = copy_trace(&case, 150, 1e-12);
+        assert!(copy == original, "{simd:?}: the copy took another path");
+    });
 }

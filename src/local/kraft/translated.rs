@@ -29,7 +29,7 @@ use std::slice;
 
 // Changed: the side-by-side loops.
 use super::side_by_side::{
-    GROUP, dot_columns, householder_columns, indexed_columns, substitute_rows,
+    GROUP, dot_columns, householder_columns, indexed_columns, substitute_row_groups,
 };
 use std::time::{SystemTime, UNIX_EPOCH};
 
@@ -1733,24 +1733,22 @@ unsafe fn lsi_(
     *mode = 5 as ::core::ffi::c_int;
     i__2 = *mg;
     i__ = 1 as ::core::ffi::c_int;
-    // Changed: GROUP rows at a time (side_by_side.rs) when no diagonal
-    // element is tiny; the loop below then goes on from the first row
-    // left, and finds none either.
+    // Changed: groups of rows at a time (side_by_side.rs) when no
+    // diagonal element is tiny; the loop below then goes on from the
+    // first row left, and finds none either.
     if i__2 >= GROUP as ::core::ffi::c_int
         && (1..=*n).all(|j| (*e.offset((j + j * e_dim1) as isize)).abs() >= epmach)
     {
-        while i__ + GROUP as ::core::ffi::c_int - 1 <= i__2 {
-            substitute_rows(
-                g.offset((i__ + g_dim1) as isize),
-                *lg as usize,
-                e.offset((1 as ::core::ffi::c_int + e_dim1) as isize),
-                *le as usize,
-                f.offset(1 as ::core::ffi::c_int as isize),
-                h__.offset(i__ as isize),
-                *n as usize,
-            );
-            i__ += GROUP as ::core::ffi::c_int;
-        }
+        i__ += substitute_row_groups(
+            g.offset((i__ + g_dim1) as isize),
+            *lg as usize,
+            e.offset((1 as ::core::ffi::c_int + e_dim1) as isize),
+            *le as usize,
+            f.offset(1 as ::core::ffi::c_int as isize),
+            h__.offset(i__ as isize),
+            *n as usize,
+            i__2 as usize,
+        ) as ::core::ffi::c_int;
     }
     's_92: loop {
         if !(i__ <= i__2) {
