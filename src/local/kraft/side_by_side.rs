@@ -17,9 +17,11 @@ use core::ffi::c_int;
 
 use crate::lanes::Simd;
 
-/// Sums advanced together. Eight fill four SSE2 registers (the solver is
-/// built for the build's target) and leave enough for the operands.
-pub(super) const GROUP: usize = 8;
+/// Sums advanced together. Sixteen fill eight SSE2 registers (the solver
+/// is built for the build's target) and leave enough for the operands,
+/// and on AVX-512 two registers, two chains of additions that overlap
+/// ([`column_sums_avx512`]).
+pub(super) const GROUP: usize = 16;
 
 /// The instruction set the kernels that have wider copies run on: the
 /// CPU's, detected once. Rust never fuses a multiplication into an
@@ -70,15 +72,122 @@ pub(super) unsafe fn dot_columns(
     v: *const f64,
     len: usize,
 ) -> [f64; GROUP] {
-    let mut sums = [0.0; GROUP];
-    for i in 0..len {
-        // SAFETY: `i < len`, within every column and `v`.
+    let zeros = [0.0; GROUP];
+    match level() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the level is the CPU's; the caller's promises.
+        Simd::Avx512 => unsafe { column_sums_avx512(cols, v, 0..len, zeros) },
+        // SAFETY: the caller's promises.
+        _ => unsafe { column_sums(cols, v, 0..len, zeros) },
+    }
+}
+
+/// `start[k] + sum_i col_k[i] * v[i]` for `i` in `rows`, each column's
+/// sum adding its products in the order of `i`.
+///
+/// # Safety
+/// Each column and `v` hold the elements of `rows`.
+#[inline(always)]
+unsafe fn column_sums(
+    cols: [*const f64; GROUP],
+    v: *const f64,
+    rows: std::ops::Range<usize>,
+    start: [f64; GROUP],
+) -> [f64; GROUP] {
+    let mut sums = start;
+    for i in rows {
+        // SAFETY: `i` is one of `rows`, within every column and `v`.
         let vi = unsafe { *v.add(i) };
         for (sum, col) in sums.iter_mut().zip(&cols) {
             *sum += unsafe { *col.add(i) } * vi;
         }
     }
     sums
+}
+
+/// [`column_sums`] on AVX-512, with the same bits: eight rows of each
+/// column are loaded at once and transposed, so that one register holds
+/// one row of eight columns, and each row's products are added to the
+/// eight sums in one instruction, the rows in order. Scalar loads of
+/// sixteen columns, one row at a time, cost twice as long.
+///
+/// # Safety
+/// As [`column_sums`], on a CPU with AVX-512 F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
+#[inline]
+unsafe fn column_sums_avx512(
+    cols: [*const f64; GROUP],
+    v: *const f64,
+    rows: std::ops::Range<usize>,
+    start: [f64; GROUP],
+) -> [f64; GROUP] {
+    use core::arch::x86_64::{__m512d, _mm512_storeu_pd};
+    use core::arch::x86_64::{_mm512_add_pd, _mm512_loadu_pd, _mm512_mul_pd, _mm512_set1_pd};
+    const HALF: usize = GROUP / 2;
+    let mut sums = start;
+    // SAFETY (all blocks): every row read is one of `rows`, within every
+    // column and `v`; `sums` holds two registers' worth.
+    let mut low = unsafe { _mm512_loadu_pd(sums.as_ptr()) };
+    let mut high = unsafe { _mm512_loadu_pd(sums.as_ptr().add(HALF)) };
+    let mut i = rows.start;
+    while i + 8 <= rows.end {
+        let load = |k: usize| unsafe { _mm512_loadu_pd(cols[k].add(i)) };
+        let a: [__m512d; HALF] = transpose8(std::array::from_fn(load));
+        let b: [__m512d; HALF] = transpose8(std::array::from_fn(|k| load(HALF + k)));
+        for r in 0..8 {
+            let vi = _mm512_set1_pd(unsafe { *v.add(i + r) });
+            low = _mm512_add_pd(low, _mm512_mul_pd(a[r], vi));
+            high = _mm512_add_pd(high, _mm512_mul_pd(b[r], vi));
+        }
+        i += 8;
+    }
+    unsafe {
+        _mm512_storeu_pd(sums.as_mut_ptr(), low);
+        _mm512_storeu_pd(sums.as_mut_ptr().add(HALF), high);
+        column_sums(cols, v, i..rows.end, sums)
+    }
+}
+
+/// The transpose of an 8 x 8 block: row `r` of the result holds element
+/// `r` of each input, in the inputs' order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
+#[inline]
+fn transpose8(m: [core::arch::x86_64::__m512d; 8]) -> [core::arch::x86_64::__m512d; 8] {
+    use core::arch::x86_64::{
+        _mm512_shuffle_f64x2 as lanes, _mm512_unpackhi_pd, _mm512_unpacklo_pd,
+    };
+    // Pairs of elements, then 128-bit lanes: t0 holds elements 0, 2, 4, 6
+    // of m0 and m1, interleaved.
+    let t0 = _mm512_unpacklo_pd(m[0], m[1]);
+    let t1 = _mm512_unpackhi_pd(m[0], m[1]);
+    let t2 = _mm512_unpacklo_pd(m[2], m[3]);
+    let t3 = _mm512_unpackhi_pd(m[2], m[3]);
+    let t4 = _mm512_unpacklo_pd(m[4], m[5]);
+    let t5 = _mm512_unpackhi_pd(m[4], m[5]);
+    let t6 = _mm512_unpacklo_pd(m[6], m[7]);
+    let t7 = _mm512_unpackhi_pd(m[6], m[7]);
+    const EVEN: i32 = 0b10_00_10_00;
+    const ODD: i32 = 0b11_01_11_01;
+    let u0 = lanes::<EVEN>(t0, t2);
+    let u1 = lanes::<ODD>(t0, t2);
+    let u2 = lanes::<EVEN>(t1, t3);
+    let u3 = lanes::<ODD>(t1, t3);
+    let u4 = lanes::<EVEN>(t4, t6);
+    let u5 = lanes::<ODD>(t4, t6);
+    let u6 = lanes::<EVEN>(t5, t7);
+    let u7 = lanes::<ODD>(t5, t7);
+    [
+        lanes::<EVEN>(u0, u4),
+        lanes::<EVEN>(u2, u6),
+        lanes::<EVEN>(u1, u5),
+        lanes::<EVEN>(u3, u7),
+        lanes::<ODD>(u0, u4),
+        lanes::<ODD>(u2, u6),
+        lanes::<ODD>(u1, u5),
+        lanes::<ODD>(u3, u7),
+    ]
 }
 
 /// Applies one Householder transformation, as `h12_` in mode 2 with
@@ -114,7 +223,7 @@ pub(super) unsafe fn householder_columns(
         // SAFETY: as above.
         Simd::Avx2 => unsafe { householder_avx2(cols, u, up, b, pivot, rest, len) },
         // SAFETY: the caller's promises.
-        _ => unsafe { householder(cols, u, up, b, pivot, rest, len) },
+        _ => unsafe { householder::<false>(cols, u, up, b, pivot, rest, len) },
     }
 }
 
@@ -131,7 +240,7 @@ unsafe fn householder_avx512(
     len: usize,
 ) {
     // SAFETY: the caller's promises.
-    unsafe { householder(cols, u, up, b, pivot, rest, len) }
+    unsafe { householder::<true>(cols, u, up, b, pivot, rest, len) }
 }
 
 /// [`householder_columns`] compiled for AVX2.
@@ -147,12 +256,13 @@ unsafe fn householder_avx2(
     len: usize,
 ) {
     // SAFETY: the caller's promises.
-    unsafe { householder(cols, u, up, b, pivot, rest, len) }
+    unsafe { householder::<false>(cols, u, up, b, pivot, rest, len) }
 }
 
-/// What [`householder_columns`] does, inlined into each copy.
+/// What [`householder_columns`] does, inlined into each copy; `AVX512`
+/// sums with [`column_sums_avx512`].
 #[inline(always)]
-unsafe fn householder(
+unsafe fn householder<const AVX512: bool>(
     cols: [*mut f64; GROUP],
     u: *const f64,
     up: f64,
@@ -161,18 +271,24 @@ unsafe fn householder(
     rest: usize,
     len: usize,
 ) {
-    let mut sums = [0.0; GROUP];
-    for (sum, col) in sums.iter_mut().zip(&cols) {
+    let mut start = [0.0; GROUP];
+    for (sum, col) in start.iter_mut().zip(&cols) {
         // SAFETY: `pivot` lies within the column.
         *sum = unsafe { *col.add(pivot) } * up;
     }
-    for i in rest..rest + len {
-        // SAFETY: `i < rest + len`, within every column and `u`.
-        let ui = unsafe { *u.add(i) };
-        for (sum, col) in sums.iter_mut().zip(&cols) {
-            *sum += unsafe { *col.add(i) } * ui;
-        }
-    }
+    let readable = cols.map(|c| c.cast_const());
+    // SAFETY: `rest..rest + len` lies within every column and `u`.
+    let rows = rest..rest + len;
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: as above; `AVX512` only in the AVX-512 copy.
+    let sums = if AVX512 {
+        unsafe { column_sums_avx512(readable, u, rows, start) }
+    } else {
+        unsafe { column_sums(readable, u, rows, start) }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    // SAFETY: as above.
+    let sums = unsafe { column_sums(readable, u, rows, start) };
     for (&sum, &col) in sums.iter().zip(&cols) {
         if sum == 0.0 {
             continue;
@@ -310,5 +426,44 @@ unsafe fn substitute_rows<const R: usize>(
     }
     for (l, sum) in sums.iter().enumerate() {
         unsafe { *h.add(l) -= sum };
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod kernel_tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        /// Sixteen columns at random offsets of one matrix, any range of
+        /// rows (shorter than a block, whole blocks, a tail): the AVX-512
+        /// sums have the portable sums' bits.
+        #[test]
+        fn avx512_column_sums_have_the_portable_bits(
+            values in prop::collection::vec(-1e3f64..1e3, 64 * 40),
+            offsets in prop::collection::vec(0usize..64 * 39, GROUP),
+            from in 0usize..20,
+            len in 0usize..40,
+            start in prop::collection::vec(-1.0f64..1.0, GROUP),
+        ) {
+            if Simd::detected() != Simd::Avx512 {
+                return Ok(());
+            }
+            let rows = from..(from + len).min(64);
+            let cols: [*const f64; GROUP] =
+                std::array::from_fn(|k| values[offsets[k]..].as_ptr());
+            let v = &values[64 * 39..];
+            let start: [f64; GROUP] = std::array::from_fn(|k| start[k]);
+            // SAFETY: every column has 64 elements from its offset, as has
+            // `v`, and the rows stay below 64.
+            let (portable, wide) = unsafe {
+                (
+                    column_sums(cols, v.as_ptr(), rows.clone(), start),
+                    column_sums_avx512(cols, v.as_ptr(), rows, start),
+                )
+            };
+            prop_assert_eq!(portable.map(f64::to_bits), wide.map(f64::to_bits));
+        }
     }
 }
