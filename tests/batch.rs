@@ -4,7 +4,7 @@
 //! of a batch stop early.
 
 use hpsoga::formation::{
-    Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario, Vehicle,
+    AircraftParams, Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario, Vehicle,
 };
 use hpsoga::lanes::{Real, Simd};
 use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
@@ -85,6 +85,40 @@ fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
         let mut b = Scenario::builder().alignment(Alignment::fly_on()).centre(2);
         for i in 0..5 {
             b = b.vehicle(a, sc.initial_states()[i], sc.slots()[i]);
+        }
+        all.push(
+            FormationProblem::new(b.build().unwrap())
+                .unwrap()
+                .with_simd(simd)
+                .unwrap(),
+        );
+        // The tightest distances the formation admits, which the flights
+        // break: every pair's closest and farthest approach, whenever it
+        // comes, weighs in the violation.
+        let slots = sc.slots();
+        let spacing = |f: fn(f64, f64) -> f64, from: f64| {
+            let mut d = from;
+            for i in 0..5 {
+                for j in i + 1..5 {
+                    d = f(d, (slots[i] - slots[j]).norm());
+                }
+            }
+            d
+        };
+        // And an envelope they leave: a speed within 1 cm/s of the
+        // initial 200 m/s.
+        assert!((0..5).all(|i| sc.initial_states()[i][0] == 200.0));
+        let strict = PointMassAircraft::new(AircraftParams {
+            speed: (199.99, 200.01),
+            ..AircraftParams::default()
+        })
+        .unwrap();
+        let mut b = Scenario::builder()
+            .safety_distance(spacing(f64::min, f64::INFINITY))
+            .communication_distance(spacing(f64::max, 0.0))
+            .centre(2);
+        for i in 0..5 {
+            b = b.vehicle(strict, sc.initial_states()[i], sc.slots()[i]);
         }
         all.push(
             FormationProblem::new(b.build().unwrap())

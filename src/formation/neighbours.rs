@@ -14,7 +14,8 @@
 //! neighbours of one vehicle share a batch of SIMD lanes).
 //!
 //! Neighbours that move the interval length, more than one coordinate or
-//! none, and every neighbour of a base that stops early, fly in full.
+//! none, neighbours whose own flight stops early, and every neighbour of a
+//! base that stops early, fly in full.
 
 use nalgebra::SVector;
 
@@ -102,6 +103,13 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                         let Some(&(_, _, r)) = batch.get(lane) else {
                             return;
                         };
+                        if o.aborted_at.is_some() {
+                            // The other vehicles' measures were restored as
+                            // the base ended them, not as they stood at the
+                            // stop.
+                            full.push(r);
+                            return;
+                        }
                         self.fill_constraints(
                             sink,
                             o,

@@ -23,6 +23,28 @@ const MAX_PAIRS: usize = MAX_VEHICLES * (MAX_VEHICLES - 1) / 2;
 /// inlined there).
 pub(super) trait Sink<T, const S: usize, const C: usize> {
     fn node(&mut self, t: T, states: &[SVector<T, S>], controls: &[SVector<T, C>]);
+
+    /// A node at which only `vehicle` moved off a recorded flight whose
+    /// values the sink already holds (see [`Start::Resume`]): a sink may
+    /// update only what `vehicle` touches.
+    #[inline(always)]
+    fn vehicle_node(
+        &mut self,
+        vehicle: usize,
+        t: T,
+        states: &[SVector<T, S>],
+        controls: &[SVector<T, C>],
+    ) {
+        let _ = vehicle;
+        self.node(t, states, controls);
+    }
+}
+
+/// The index of pair `(a, b)`, `a < b`, among `n` vehicles' pairs in the
+/// order (0, 1), (0, 2), ..., (1, 2), ...
+#[inline(always)]
+fn pair_index(n: usize, a: usize, b: usize) -> usize {
+    a * n - a * (a + 1) / 2 + (b - a - 1)
 }
 
 impl<T, F, const S: usize, const C: usize> Sink<T, S, C> for F
@@ -217,7 +239,7 @@ struct Mark {
 pub(super) struct Recording<const S: usize> {
     /// Every vehicle's state at every node, node after node.
     track: Vec<SVector<f64, S>>,
-    /// The running measures at the start of each interval.
+    /// The running measures at the start of each interval, and at the end.
     marks: Vec<Mark>,
 }
 
@@ -364,6 +386,46 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
                     );
                 }
             }
+        }
+    }
+}
+
+impl<V, T: Real> NodeCheck<'_, '_, V, T> {
+    /// [`check`](Self::check) of the pairs `vehicle` is in and of its
+    /// envelope, for a flight resumed off a recorded one (see
+    /// [`Start::Resume`]) whose other values are restored at the end:
+    /// only with the worst-value path measure, whose measures are kept
+    /// pair by pair and vehicle by vehicle.
+    #[inline(always)]
+    fn check_vehicle<const S: usize, const C: usize>(
+        &mut self,
+        vehicle: usize,
+        alive: T::Mask,
+        states: &[SVector<T, S>],
+    ) where
+        V: Vehicle<S, C>,
+    {
+        let n = self.vehicles.len();
+        for ((v, state), at) in self
+            .vehicles
+            .iter()
+            .zip(states)
+            .zip(self.positions.iter_mut())
+        {
+            let p = v.position(state);
+            for a in 0..3 {
+                at[a] = T::select(alive, p[a], at[a]);
+            }
+        }
+        let e = self.vehicles[vehicle].envelope_violation(&states[vehicle]);
+        let old = self.envelope[vehicle];
+        self.envelope[vehicle] = T::select(alive, e.max(old), old);
+        let here = self.positions[vehicle];
+        for other in (0..n).filter(|&j| j != vehicle) {
+            let p = pair_index(n, vehicle.min(other), vehicle.max(other));
+            let d2 = squared_distance(&here, &self.positions[other]);
+            self.pair_min[p] = d2.min(self.pair_min[p]);
+            self.pair_max[p] = d2.max(self.pair_max[p]);
         }
     }
 }
@@ -533,13 +595,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         'run: for interval in first..sc.intervals {
             self.load(rows, interval, controls, prepared);
             if let Some(r) = record.as_deref_mut() {
-                let first_lane = |v: &[T]| v.iter().map(|e| e.lane(0)).collect();
-                r.marks.push(Mark {
-                    measures: m.first_lane(),
-                    envelope: first_lane(nodes.envelope),
-                    pair_min: first_lane(nodes.pair_min),
-                    pair_max: first_lane(nodes.pair_max),
-                });
+                r.marks.push(self.mark(&m, &nodes));
             }
             for u in controls.iter() {
                 for (k, &scale) in self.control_scale.iter().enumerate() {
@@ -588,14 +644,48 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                         break 'run;
                     }
                 }
-                nodes.check::<DETAIL, S, C>(Some(h), alive, states, controls, &mut m);
-                sink.node(h * (step + 1.0), states, controls);
+                let t_node = h * (step + 1.0);
+                if RESUME && track.is_some() {
+                    if integral {
+                        // The integrals run over every pair in turn.
+                        nodes.check::<DETAIL, S, C>(Some(h), alive, states, controls, &mut m);
+                    } else {
+                        nodes.check_vehicle::<S, C>(live.start, alive, states);
+                    }
+                    sink.vehicle_node(live.start, t_node, states, controls);
+                } else {
+                    nodes.check::<DETAIL, S, C>(Some(h), alive, states, controls, &mut m);
+                    sink.node(t_node, states, controls);
+                }
                 if let Some(r) = record.as_deref_mut() {
                     r.track.extend(states.iter().map(|s| s.map(|v| v.lane(0))));
                 }
             }
         }
 
+        if let Some(r) = record {
+            r.marks.push(self.mark(&m, &nodes));
+        }
+        if let (true, Start::Resume { vehicle, base, .. }) = (RESUME && !integral, start) {
+            // What only the other vehicles touch is the base's, as it
+            // ended; a lane that stopped early is flown again in full.
+            let end = &base.recording.marks[sc.intervals];
+            for (i, e) in nodes.envelope.iter_mut().enumerate() {
+                if i != vehicle {
+                    *e = T::splat(end.envelope[i]);
+                }
+            }
+            let mut p = 0;
+            for a in 0..n {
+                for b in a + 1..n {
+                    if a != vehicle && b != vehicle {
+                        nodes.pair_min[p] = T::splat(end.pair_min[p]);
+                        nodes.pair_max[p] = T::splat(end.pair_max[p]);
+                    }
+                    p += 1;
+                }
+            }
+        }
         for p in 0..pairs {
             m.min_d2 = nodes.pair_min[p].min(m.min_d2);
             m.max_d2 = nodes.pair_max[p].max(m.max_d2);
@@ -624,6 +714,17 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             m.g1 = m.g1 + (dx * dx + dy * dy + dz * dz);
         }
         m
+    }
+
+    /// Lane 0's running measures.
+    fn mark<T: Real>(&self, m: &Measures<T>, nodes: &NodeCheck<'_, '_, V, T>) -> Mark {
+        let first_lane = |v: &[T]| v.iter().map(|e| e.lane(0)).collect();
+        Mark {
+            measures: m.first_lane(),
+            envelope: first_lane(nodes.envelope),
+            pair_min: first_lane(nodes.pair_min),
+            pair_max: first_lane(nodes.pair_max),
+        }
     }
 
     /// The controls of `interval`, lane by lane, and what the vehicles
@@ -920,32 +1021,40 @@ impl<'v, V, T: Real> IntervalSink<'v, V, T> {
         self.envelope.fill(T::splat(f64::NEG_INFINITY));
     }
 
-    /// As after `base`'s nodes before `interval`: its intervals before
-    /// `interval` in every lane, the later ones reset.
-    fn resume(&mut self, base: &IntervalSink<'_, V, f64>, interval: usize) {
-        self.reset();
-        if interval == 0 {
-            return;
-        }
-        // Node 0 and the nodes of intervals 0 to interval - 1.
-        self.node = 1 + interval * self.substeps;
-        let k = self.intervals;
-        let earlier = |slot: usize, per_interval: usize| (slot / per_interval) % k < interval;
-        for (slot, (to, &from)) in self.pair_min.iter_mut().zip(&base.pair_min).enumerate() {
-            if earlier(slot, 1) {
-                *to = T::splat(from);
+    /// As after `base`'s nodes before `interval`, for a flight in which
+    /// only `vehicle` departs from `base` from `interval` on: `vehicle`'s
+    /// slots (its envelope's and its pairs') of `interval` and later are
+    /// reset, every other slot is `base`'s in every lane.
+    fn resume(&mut self, base: &IntervalSink<'_, V, f64>, interval: usize, vehicle: usize) {
+        self.node = if interval == 0 {
+            0
+        } else {
+            // Node 0 and the nodes of intervals 0 to interval - 1.
+            1 + interval * self.substeps
+        };
+        let (n, k, limits) = (self.positions.len(), self.intervals, self.limits);
+        let mut p = 0;
+        for a in 0..n {
+            for b in a + 1..n {
+                let departs = a == vehicle || b == vehicle;
+                for j in 0..k {
+                    let at = p * k + j;
+                    (self.pair_min[at], self.pair_max[at]) = if departs && j >= interval {
+                        (T::splat(f64::INFINITY), T::splat(0.0))
+                    } else {
+                        (T::splat(base.pair_min[at]), T::splat(base.pair_max[at]))
+                    };
+                }
+                p += 1;
             }
         }
-        for (slot, (to, &from)) in self.pair_max.iter_mut().zip(&base.pair_max).enumerate() {
-            if earlier(slot, 1) {
-                *to = T::splat(from);
-            }
-        }
-        let limits = self.limits;
         for (slot, (to, &from)) in self.envelope.iter_mut().zip(&base.envelope).enumerate() {
-            if earlier(slot, limits) {
-                *to = T::splat(from);
-            }
+            let (i, j) = (slot / (k * limits), (slot / limits) % k);
+            *to = if i == vehicle && j >= interval {
+                T::splat(f64::NEG_INFINITY)
+            } else {
+                T::splat(from)
+            };
         }
     }
 }
@@ -959,7 +1068,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let nodes = sc.intervals * sc.substeps + 1;
         let mut recording = Recording {
             track: Vec::with_capacity(nodes * sc.vehicles.len()),
-            marks: Vec::with_capacity(sc.intervals),
+            marks: Vec::with_capacity(sc.intervals + 1),
         };
         let mut sink = IntervalSink::<V, f64>::new(self);
         let m = self.on_stack(|w| {
@@ -983,7 +1092,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         sink: &mut IntervalSink<'_, V, Lanes<W>>,
         mut write: impl FnMut(usize, &Outcome, &IntervalSink<'_, V, Lanes<W>>),
     ) {
-        sink.resume(&base.sink, interval);
+        sink.resume(&base.sink, interval, vehicle);
         let start = Start::Resume {
             interval,
             vehicle,
@@ -1025,6 +1134,35 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
                 self.pair_max[at] = d2.max(self.pair_max[at]);
                 p += 1;
             }
+        }
+    }
+
+    #[inline(always)]
+    fn vehicle_node(
+        &mut self,
+        vehicle: usize,
+        _t: T,
+        states: &[SVector<T, S>],
+        _controls: &[SVector<T, C>],
+    ) {
+        let interval = self.node.saturating_sub(1) / self.substeps;
+        self.node += 1;
+        let (n, k, limits) = (states.len(), self.intervals, self.limits);
+        for (i, (state, v)) in states.iter().zip(self.vehicles).enumerate() {
+            self.positions[i] = v.position(state);
+        }
+        self.vehicles[vehicle].envelope_limits(&states[vehicle], &mut self.values);
+        for (l, &v) in self.values.iter().enumerate() {
+            let slot = &mut self.envelope[(vehicle * k + interval) * limits + l];
+            *slot = v.max(*slot);
+        }
+        let here = self.positions[vehicle];
+        for other in (0..n).filter(|&j| j != vehicle) {
+            let p = pair_index(n, vehicle.min(other), vehicle.max(other));
+            let d2 = squared_distance(&here, &self.positions[other]);
+            let at = p * k + interval;
+            self.pair_min[at] = d2.min(self.pair_min[at]);
+            self.pair_max[at] = d2.max(self.pair_max[at]);
         }
     }
 }
