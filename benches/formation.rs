@@ -2,7 +2,9 @@
 //! RK4 sub-steps: 4,000 right-hand sides each) on full flights, one
 //! decision at a time and in batches of SIMD lanes on each instruction set
 //! this CPU has; plus a 40-aircraft scenario, where the pair checks grow as
-//! N^2, and an assessment. Throughput is in evaluations per second.
+//! N^2, and an assessment; and a finite-difference gradient's 151
+//! neighbours with their constraint vectors, flown in full and as
+//! neighbours of their base. Throughput is in evaluations per second.
 
 use std::hint::black_box;
 
@@ -54,7 +56,49 @@ fn forty() -> AircraftFormation {
     FormationProblem::new(scenario).unwrap()
 }
 
+/// One forward-difference gradient of a full flight, as the local stage
+/// asks for it: the 151 neighbours with their constraint vectors, flown
+/// in full (`evaluate_batch_with_constraints`) and from where each departs
+/// from the base (`evaluate_neighbours_with_constraints`).
+fn bench_gradient(c: &mut Criterion) {
+    let mut group = c.benchmark_group("formation_duan2013_gradient");
+    for simd in Simd::available() {
+        let problem = FormationProblem::new(Scenario::duan2013())
+            .unwrap()
+            .with_simd(simd)
+            .unwrap();
+        let base = flights::full_flights(&problem, 1, 1);
+        let (lower, upper) = (problem.bounds().lower(), problem.bounds().upper());
+        let dim = base.len();
+        let mut points = Vec::with_capacity(dim * dim);
+        for j in 0..dim {
+            let mut x = base.clone();
+            x[j] += 1e-7 * (upper[j] - lower[j]);
+            points.extend_from_slice(&x);
+        }
+        let width = problem.constraint_counts().total();
+        let mut g = vec![0.0; dim * width];
+        let mut out = vec![Ok(Evaluation::WORST); dim];
+        group.throughput(Throughput::Elements(dim as u64));
+        group.bench_function(BenchmarkId::new("full", simd), |b| {
+            b.iter(|| problem.evaluate_batch_with_constraints(black_box(&points), &mut g, &mut out))
+        });
+        group.bench_function(BenchmarkId::new("neighbours", simd), |b| {
+            b.iter(|| {
+                problem.evaluate_neighbours_with_constraints(
+                    &base,
+                    black_box(&points),
+                    &mut g,
+                    &mut out,
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
 fn formation(c: &mut Criterion) {
+    bench_gradient(c);
     bench_problem(c, "formation_duan2013", || {
         FormationProblem::new(Scenario::duan2013()).unwrap()
     });
