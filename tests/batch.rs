@@ -4,7 +4,8 @@
 //! of a batch stop early.
 
 use hpsoga::formation::{
-    AircraftParams, Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario, Vehicle,
+    AircraftParams, Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario,
+    ScenarioBuilder, Vehicle,
 };
 use hpsoga::lanes::{Real, Simd};
 use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
@@ -68,6 +69,19 @@ fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
     let mut all = Vec::new();
     let a = PointMassAircraft::default();
     let sc = Scenario::duan2013();
+    // The reference scenario's five aircraft on `builder`'s settings.
+    let on_level = |builder: ScenarioBuilder<PointMassAircraft, 6, 3>,
+                    aircraft: PointMassAircraft,
+                    simd: Simd| {
+        let mut b = builder.centre(2);
+        for i in 0..5 {
+            b = b.vehicle(aircraft, sc.initial_states()[i], sc.slots()[i]);
+        }
+        FormationProblem::new(b.build().unwrap())
+            .unwrap()
+            .with_simd(simd)
+            .unwrap()
+    };
     for simd in Simd::available() {
         all.push(
             FormationProblem::new(Scenario::duan2013())
@@ -82,16 +96,11 @@ fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
                 .with_simd(simd)
                 .unwrap(),
         );
-        let mut b = Scenario::builder().alignment(Alignment::fly_on()).centre(2);
-        for i in 0..5 {
-            b = b.vehicle(a, sc.initial_states()[i], sc.slots()[i]);
-        }
-        all.push(
-            FormationProblem::new(b.build().unwrap())
-                .unwrap()
-                .with_simd(simd)
-                .unwrap(),
-        );
+        all.push(on_level(
+            Scenario::builder().alignment(Alignment::fly_on()),
+            a,
+            simd,
+        ));
         // The tightest distances the formation admits, which the flights
         // break: every pair's closest and farthest approach, whenever it
         // comes, weighs in the violation.
@@ -113,19 +122,13 @@ fn problems() -> Vec<FormationProblem<PointMassAircraft, 6, 3>> {
             ..AircraftParams::default()
         })
         .unwrap();
-        let mut b = Scenario::builder()
-            .safety_distance(spacing(f64::min, f64::INFINITY))
-            .communication_distance(spacing(f64::max, 0.0))
-            .centre(2);
-        for i in 0..5 {
-            b = b.vehicle(strict, sc.initial_states()[i], sc.slots()[i]);
-        }
-        all.push(
-            FormationProblem::new(b.build().unwrap())
-                .unwrap()
-                .with_simd(simd)
-                .unwrap(),
-        );
+        all.push(on_level(
+            Scenario::builder()
+                .safety_distance(spacing(f64::min, f64::INFINITY))
+                .communication_distance(spacing(f64::max, 0.0)),
+            strict,
+            simd,
+        ));
     }
     all
 }

@@ -467,47 +467,44 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         self.simd
     }
 
-    /// Evaluates rows eight at a time on the instruction set of
-    /// [`simd`](FormationProblem::simd), with their constraint vectors.
-    fn batch(&self, points: &[f64], constraints: Option<&mut [f64]>, out: &mut [EvaluationResult]) {
+    /// Evaluates a batch eight rows at a time on the instruction set of
+    /// [`simd`](FormationProblem::simd).
+    fn batch(&self, work: Batch<'_>) {
         // One row alone costs less on `f64` than in lanes it would
         // repeat in (69 against 120 us for the reference scenario): a
         // local solver's line search asks for its points one at a time.
-        if S > MAX_BATCH_STATES || out.len() == 1 {
+        if S > MAX_BATCH_STATES || work.rows() == 1 {
+            let (points, constraints, out) = work.into_rows();
             return self.one_by_one(points, constraints, out);
         }
         match self.simd {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `with_simd` and `Simd::detected` admit a level only
             // when the CPU has its features.
-            Simd::Avx512 => unsafe { batch_avx512(self, points, constraints, out) },
+            Simd::Avx512 => unsafe { batch_avx512(self, work) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            Simd::Avx2 => unsafe { batch_avx2(self, points, constraints, out) },
-            _ => self.evaluate_lanes::<BATCH_LANES>(points, constraints, out),
+            Simd::Avx2 => unsafe { batch_avx2(self, work) },
+            _ => self.lanes::<BATCH_LANES>(work),
         }
     }
 
-    /// The rows of `points` near `base`, with their constraint vectors,
-    /// on the instruction set of [`simd`](FormationProblem::simd).
-    fn neighbours(
-        &self,
-        base: &[f64],
-        points: &[f64],
-        constraints: &mut [f64],
-        out: &mut [EvaluationResult],
-    ) {
-        if S > MAX_BATCH_STATES {
-            return self.one_by_one(points, Some(constraints), out);
-        }
-        match self.simd {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as in `batch`.
-            Simd::Avx512 => unsafe { neighbours_avx512(self, base, points, constraints, out) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as in `batch`.
-            Simd::Avx2 => unsafe { neighbours_avx2(self, base, points, constraints, out) },
-            _ => self.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out),
+    /// A batch in [`Lanes<W>`](crate::lanes::Lanes), inlined into each
+    /// instruction set's copy.
+    #[inline(always)]
+    fn lanes<const W: usize>(&self, work: Batch<'_>) {
+        match work {
+            Batch::Rows {
+                points,
+                constraints,
+                out,
+            } => self.evaluate_lanes::<W>(points, constraints, out),
+            Batch::Neighbours {
+                base,
+                points,
+                constraints,
+                out,
+            } => self.neighbour_lanes::<W>(base, points, constraints, out),
         }
     }
 
@@ -813,7 +810,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     fn evaluate_batch(&self, points: &[f64], out: &mut [EvaluationResult]) {
         let dim = self.layout.len();
         let rows = out.len().min(points.len() / dim);
-        self.batch(&points[..rows * dim], None, &mut out[..rows]);
+        self.batch(Batch::Rows {
+            points: &points[..rows * dim],
+            constraints: None,
+            out: &mut out[..rows],
+        });
         self.refuse_bad_rows(points, rows, out, "points buffer too short");
     }
 
@@ -854,11 +855,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
             .len()
             .min(points.len() / dim)
             .min(constraints.len() / width);
-        self.batch(
-            &points[..rows * dim],
-            Some(&mut constraints[..rows * width]),
-            &mut out[..rows],
-        );
+        self.batch(Batch::Rows {
+            points: &points[..rows * dim],
+            constraints: Some(&mut constraints[..rows * width]),
+            out: &mut out[..rows],
+        });
         self.refuse_bad_rows(points, rows, out, "constraint buffer too short");
     }
 
@@ -886,12 +887,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
             .len()
             .min(points.len() / dim)
             .min(constraints.len() / width);
-        self.neighbours(
+        self.batch(Batch::Neighbours {
             base,
-            &points[..rows * dim],
-            &mut constraints[..rows * width],
-            &mut out[..rows],
-        );
+            points: &points[..rows * dim],
+            constraints: &mut constraints[..rows * width],
+            out: &mut out[..rows],
+        });
         self.refuse_bad_rows(points, rows, out, "constraint buffer too short");
     }
 
@@ -920,17 +921,57 @@ const BATCH_LANES: usize = 8;
 /// decision at a time, with the same bits.
 pub const MAX_BATCH_STATES: usize = 64;
 
+/// What a batch evaluates: rows (with their constraint vectors when
+/// asked), or rows near a base decision
+/// ([`evaluate_neighbours_with_constraints`](Problem::evaluate_neighbours_with_constraints)).
+enum Batch<'a> {
+    Rows {
+        points: &'a [f64],
+        constraints: Option<&'a mut [f64]>,
+        out: &'a mut [EvaluationResult],
+    },
+    Neighbours {
+        base: &'a [f64],
+        points: &'a [f64],
+        constraints: &'a mut [f64],
+        out: &'a mut [EvaluationResult],
+    },
+}
+
+impl<'a> Batch<'a> {
+    fn rows(&self) -> usize {
+        match self {
+            Batch::Rows { out, .. } | Batch::Neighbours { out, .. } => out.len(),
+        }
+    }
+
+    /// The rows, their constraint buffer if any, and their results.
+    fn into_rows(self) -> (&'a [f64], Option<&'a mut [f64]>, &'a mut [EvaluationResult]) {
+        match self {
+            Batch::Rows {
+                points,
+                constraints,
+                out,
+            } => (points, constraints, out),
+            Batch::Neighbours {
+                points,
+                constraints,
+                out,
+                ..
+            } => (points, Some(constraints), out),
+        }
+    }
+}
+
 /// The batch compiled for AVX-512: the simulation is inlined here, so the
 /// lane loops become 512-bit instructions whatever the build's target.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
 unsafe fn batch_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
     problem: &FormationProblem<V, S, C>,
-    points: &[f64],
-    constraints: Option<&mut [f64]>,
-    out: &mut [EvaluationResult],
+    work: Batch<'_>,
 ) {
-    problem.evaluate_lanes::<BATCH_LANES>(points, constraints, out)
+    problem.lanes::<BATCH_LANES>(work)
 }
 
 /// The batch compiled for AVX2.
@@ -938,35 +979,7 @@ unsafe fn batch_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
 #[target_feature(enable = "avx2,avx")]
 unsafe fn batch_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
     problem: &FormationProblem<V, S, C>,
-    points: &[f64],
-    constraints: Option<&mut [f64]>,
-    out: &mut [EvaluationResult],
+    work: Batch<'_>,
 ) {
-    problem.evaluate_lanes::<BATCH_LANES>(points, constraints, out)
-}
-
-/// The neighbours compiled for AVX-512, as [`batch_avx512`].
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
-unsafe fn neighbours_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
-    problem: &FormationProblem<V, S, C>,
-    base: &[f64],
-    points: &[f64],
-    constraints: &mut [f64],
-    out: &mut [EvaluationResult],
-) {
-    problem.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out)
-}
-
-/// The neighbours compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-unsafe fn neighbours_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
-    problem: &FormationProblem<V, S, C>,
-    base: &[f64],
-    points: &[f64],
-    constraints: &mut [f64],
-    out: &mut [EvaluationResult],
-) {
-    problem.neighbour_lanes::<BATCH_LANES>(base, points, constraints, out)
+    problem.lanes::<BATCH_LANES>(work)
 }
