@@ -145,8 +145,11 @@ proptest! {
             let i = layout.index(v, k, j);
             prop_assert!(!seen[i]);
             seen[i] = true;
+            prop_assert_eq!(layout.locate(i), Some((v, k, j)));
         }}}
         prop_assert!(!seen[layout.interval_length_index()]);
+        prop_assert_eq!(layout.locate(layout.interval_length_index()), None);
+        prop_assert_eq!(layout.locate(layout.len()), None);
         prop_assert_eq!(seen.iter().filter(|s| **s).count(), layout.len() - 1);
     }
 

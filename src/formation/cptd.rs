@@ -90,6 +90,26 @@ impl DecisionLayout {
         (vehicle * self.intervals + interval) * self.controls + control
     }
 
+    /// The vehicle, interval and control of decision entry `index`, the
+    /// inverse of [`index`](DecisionLayout::index); `None` for the
+    /// interval length and beyond the decision.
+    ///
+    /// ```
+    /// use hpsoga::formation::DecisionLayout;
+    ///
+    /// let layout = DecisionLayout::new(5, 10, 3)?;
+    /// assert_eq!(layout.locate(layout.index(3, 7, 2)), Some((3, 7, 2)));
+    /// assert_eq!(layout.locate(layout.interval_length_index()), None);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn locate(&self, index: usize) -> Option<(usize, usize, usize)> {
+        if index >= self.interval_length_index() {
+            return None;
+        }
+        let (slot, control) = (index / self.controls, index % self.controls);
+        Some((slot / self.intervals, slot % self.intervals, control))
+    }
+
     /// Index of the interval length `dt_p` (the last).
     pub fn interval_length_index(&self) -> usize {
         self.len() - 1

@@ -41,12 +41,8 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 moved = Some(j);
             }
         }
-        let j = moved?;
-        if j == self.layout.interval_length_index() {
-            return None;
-        }
-        let (k, c) = (self.scenario.intervals, C);
-        Some((j / (k * c), (j / c) % k))
+        let (vehicle, interval, _) = self.layout.locate(moved?)?;
+        Some((vehicle, interval))
     }
 
     /// Evaluates the rows of `points`, each with its constraint vector
