@@ -4,14 +4,18 @@
 //! this CPU has; plus a 40-aircraft scenario, where the pair checks grow as
 //! N^2, and an assessment; and a finite-difference gradient's 151
 //! neighbours with their constraint vectors, flown in full and as
-//! neighbours of their base. Throughput is in evaluations per second.
+//! neighbours of their base; and a run that is mostly its local stage
+//! (SLSQP's gradients and least-squares subproblems). Throughput is in
+//! evaluations per second.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
+use hpsoga::formation::{
+    AircraftFormation, Algorithm, FormationProblem, PointMassAircraft, Preset, Scenario,
+};
 use hpsoga::lanes::Simd;
-use hpsoga::{Evaluation, Problem};
+use hpsoga::{Evaluation, NoObserver, Parallelism, Problem};
 use nalgebra::{SVector, Vector3};
 
 #[path = "../examples/shared/flights.rs"]
@@ -97,7 +101,28 @@ fn bench_gradient(c: &mut Criterion) {
     group.finish();
 }
 
+/// The default preset's HPSOGA on 3,000 evaluations, 90 % of them for
+/// SLSQP, on one thread: 300 for the engine, then one start of about 24
+/// steps, each a gradient (151 neighbours) and a least-squares subproblem
+/// on 151 variables and 653 rows (351 constraints and the bounds).
+fn bench_local_stage(c: &mut Criterion) {
+    let mut preset = Preset::memetic();
+    preset.population = 100;
+    preset.iterations = 29;
+    preset.local = preset.local.map(|l| l.budget_share(0.9));
+    let problem = preset.problem(Scenario::duan2013()).unwrap();
+    let engine = preset.engine(Algorithm::Hpsoga);
+    let options = (preset.options(2013).unwrap()).parallelism(Parallelism::Serial);
+    let mut group = c.benchmark_group("formation_duan2013_local_stage");
+    group.sample_size(20);
+    group.bench_function("hpsoga_3000", |b| {
+        b.iter(|| engine.minimize_with(&problem, &options, &mut NoObserver).unwrap())
+    });
+    group.finish();
+}
+
 fn formation(c: &mut Criterion) {
+    bench_local_stage(c);
     bench_gradient(c);
     bench_problem(c, "formation_duan2013", || {
         FormationProblem::new(Scenario::duan2013()).unwrap()
