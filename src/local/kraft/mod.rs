@@ -16,6 +16,7 @@
 //! process-global `static mut`: [`minimize`] always sets no time limit,
 //! so the timer is never read or written, on any thread.
 
+mod givens;
 mod side_by_side;
 #[rustfmt::skip]
 mod translated;

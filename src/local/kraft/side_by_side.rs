@@ -308,9 +308,10 @@ unsafe fn householder<const AVX512: bool>(
 /// LSI's change of variables on consecutive rows of `G`: `G := G E^-1`
 /// by forward substitution, then `h -= G f`, as the translation does row
 /// by row with `ddot_sl__` (the rows are independent, and in column-major
-/// storage they lie side by side). Does as many of the `rows` rows as
-/// fill whole groups, and returns how many: 64 at a time on AVX-512 (eight
-/// registers of sums), 32 on AVX2, then `GROUP` at a time.
+/// storage they lie side by side). Does all `rows` rows: 32 at a time on
+/// AVX-512, 16 on AVX2, then `GROUP` at a time, and what is left in
+/// groups of 8, 4, 2 and 1 (a row left to the translation's loop reads
+/// `G` across its columns, a cache line per element).
 ///
 /// `g` points at `G(first, 1)`, `lg` is its leading dimension, `e` at
 /// `E(1, 1)` with leading dimension `le`, `f` at `f(1)`, `h` at
@@ -353,10 +354,26 @@ pub(super) unsafe fn substitute_row_groups(
         unsafe { substitute_rows::<GROUP>(g.add(done), lg, e, le, f, h.add(done), n) };
         done += GROUP;
     }
+    if rows - done >= 8 {
+        unsafe { substitute_rows::<8>(g.add(done), lg, e, le, f, h.add(done), n) };
+        done += 8;
+    }
+    if rows - done >= 4 {
+        unsafe { substitute_rows::<4>(g.add(done), lg, e, le, f, h.add(done), n) };
+        done += 4;
+    }
+    if rows - done >= 2 {
+        unsafe { substitute_rows::<2>(g.add(done), lg, e, le, f, h.add(done), n) };
+        done += 2;
+    }
+    if rows - done >= 1 {
+        unsafe { substitute_rows::<1>(g.add(done), lg, e, le, f, h.add(done), n) };
+        done += 1;
+    }
     done
 }
 
-/// 64 rows of [`substitute_row_groups`], compiled for AVX-512.
+/// 32 rows of [`substitute_row_groups`], compiled for AVX-512.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
 unsafe fn substitute_avx512(
@@ -372,7 +389,7 @@ unsafe fn substitute_avx512(
     unsafe { substitute_rows::<32>(g, lg, e, le, f, h, n) }
 }
 
-/// 32 rows of [`substitute_row_groups`], compiled for AVX2.
+/// 16 rows of [`substitute_row_groups`], compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx")]
 unsafe fn substitute_avx2(

@@ -27,7 +27,8 @@
 
 use std::slice;
 
-// Changed: the side-by-side loops.
+// Changed: the side-by-side loops, and the rotations column by column.
+use super::givens::Givens;
 use super::side_by_side::{
     GROUP, dot_columns, householder_columns, indexed_columns, substitute_row_groups,
 };
@@ -1411,6 +1412,15 @@ unsafe fn nnls_(
                     *x.offset(i__ as isize) = 0.0f64;
                     jj += 1;
                     i__2 = nsetp;
+                    // Changed: the translation applied each Givens rotation
+                    // to rows j - 1 and j of every column before computing
+                    // the next, reading a cache line per column per
+                    // rotation. Here only the columns that define the
+                    // rotations take each one at once; the others take
+                    // them all in turn at the end (givens.rs). The same
+                    // operations in the same order give the same bits.
+                    let defining = (jj..=i__2).map(|j| *indx.offset(j as isize)).collect();
+                    let mut givens = Givens::new(a, a_dim1, *n, jj, defining);
                     j = jj;
                     while j <= i__2 {
                         ii = *indx.offset(j as isize);
@@ -1421,19 +1431,8 @@ unsafe fn nnls_(
                             &mut c__,
                             &mut s,
                         );
-                        t = *a.offset((j - 1 as ::core::ffi::c_int + ii * a_dim1) as isize);
-                        dsrot_(
-                            *n,
-                            a.offset((j - 1 as ::core::ffi::c_int + a_dim1) as isize)
-                                as *mut ::core::ffi::c_double,
-                            *mda,
-                            a.offset((j + a_dim1) as isize) as *mut ::core::ffi::c_double,
-                            *mda,
-                            &raw mut c__,
-                            &raw mut s,
-                        );
-                        *a.offset((j - 1 as ::core::ffi::c_int + ii * a_dim1) as isize) = t;
                         *a.offset((j + ii * a_dim1) as isize) = 0.0f64;
+                        givens.push(ii, c__, s);
                         dsrot_(
                             1 as ::core::ffi::c_int,
                             b.offset((j - 1 as ::core::ffi::c_int) as isize)
@@ -1446,6 +1445,7 @@ unsafe fn nnls_(
                         );
                         j += 1;
                     }
+                    givens.finish();
                     npp1 = nsetp;
                     nsetp -= 1;
                     iz1 -= 1;
@@ -1517,7 +1517,6 @@ unsafe fn ldp_(
     let mut g_dim1: ::core::ffi::c_int = 0;
     let mut g_offset: ::core::ffi::c_int = 0;
     let mut i__1: ::core::ffi::c_int = 0;
-    let mut i__2: ::core::ffi::c_int = 0;
     let mut d__1: ::core::ffi::c_double = 0.;
     let mut i__: ::core::ffi::c_int = 0;
     let mut j: ::core::ffi::c_int = 0;
@@ -1549,21 +1548,26 @@ unsafe fn ldp_(
         );
         *xnorm = 0.0f64;
         if !(*m == 0 as ::core::ffi::c_int) {
-            iw = 0 as ::core::ffi::c_int;
-            i__1 = *m;
-            j = 1 as ::core::ffi::c_int;
-            while j <= i__1 {
-                i__2 = *n;
-                i__ = 1 as ::core::ffi::c_int;
-                while i__ <= i__2 {
-                    iw += 1;
-                    *w.offset(iw as isize) = *g.offset((j + i__ * g_dim1) as isize);
-                    i__ += 1;
+            // Changed: `[G h]` is transposed into `w` eight rows of `G`
+            // at a time, so that each read of `G` takes a whole cache
+            // line, where the translation read `G` across its columns, a
+            // line per element. The same values land in the same places.
+            let width = (*n + 1 as ::core::ffi::c_int) as isize;
+            let mut j0 = 1 as ::core::ffi::c_int;
+            while j0 <= *m {
+                let j1 = (j0 + 8 as ::core::ffi::c_int).min(*m + 1 as ::core::ffi::c_int);
+                for i in 1..=*n {
+                    for row in j0..j1 {
+                        *w.offset((row - 1) as isize * width + i as isize) =
+                            *g.offset((row + i * g_dim1) as isize);
+                    }
                 }
-                iw += 1;
-                *w.offset(iw as isize) = *h__.offset(j as isize);
-                j += 1;
+                for row in j0..j1 {
+                    *w.offset(row as isize * width) = *h__.offset(row as isize);
+                }
+                j0 = j1;
             }
+            iw = *m * (*n + 1 as ::core::ffi::c_int);
             if__ = iw + 1 as ::core::ffi::c_int;
             i__1 = *n;
             i__ = 1 as ::core::ffi::c_int;
@@ -1734,9 +1738,9 @@ unsafe fn lsi_(
     i__2 = *mg;
     i__ = 1 as ::core::ffi::c_int;
     // Changed: groups of rows at a time (side_by_side.rs) when no
-    // diagonal element is tiny; the loop below then goes on from the
-    // first row left, and finds none either.
-    if i__2 >= GROUP as ::core::ffi::c_int
+    // diagonal element is tiny; that does every row, and the loop below
+    // finds none left.
+    if i__2 >= 1 as ::core::ffi::c_int
         && (1..=*n).all(|j| (*e.offset((j + j * e_dim1) as isize)).abs() >= epmach)
     {
         i__ += substitute_row_groups(
@@ -2646,34 +2650,27 @@ unsafe fn lsq_(
         );
     }
     ig = id + *meq;
+    // Changed: the inequality rows are copied column by column, and the
+    // bound rows below them zeroed column by column (here for the lower
+    // and the upper bounds at once), where the translation copied and
+    // filled row by row, a cache line per element. The same values land
+    // in the same places.
     if mineq > 0 as ::core::ffi::c_int {
-        i__1 = mineq;
-        i__ = 1 as ::core::ffi::c_int;
-        while i__ <= i__1 {
-            dcopy___(
-                n,
-                a.offset((*meq + i__ + a_dim1) as isize) as *mut ::core::ffi::c_double,
-                *la,
-                w.offset((ig - 1 as ::core::ffi::c_int + i__) as isize)
-                    as *mut ::core::ffi::c_double,
-                m1,
+        for j in 1..=*n {
+            core::ptr::copy_nonoverlapping(
+                a.offset((*meq + 1 as ::core::ffi::c_int + j * a_dim1) as isize),
+                w.offset((ig + (j - 1 as ::core::ffi::c_int) * m1) as isize),
+                mineq as usize,
             );
-            i__ += 1;
         }
     }
     ip = ig + mineq;
-    i__1 = *n;
-    i__ = 1 as ::core::ffi::c_int;
-    while i__ <= i__1 {
-        *w.offset((ip - 1 as ::core::ffi::c_int + i__) as isize) = 0.0f64;
-        dcopy___(
-            n,
-            w.offset((ip - 1 as ::core::ffi::c_int + i__) as isize) as *mut ::core::ffi::c_double,
-            0 as ::core::ffi::c_int,
-            w.offset((ip - 1 as ::core::ffi::c_int + i__) as isize) as *mut ::core::ffi::c_double,
-            m1,
+    for j in 1..=*n {
+        core::ptr::write_bytes(
+            w.offset((ip + (j - 1 as ::core::ffi::c_int) * m1) as isize),
+            0,
+            2 * *n as usize,
         );
-        i__ += 1;
     }
     i__1 = m1 + 1 as ::core::ffi::c_int;
     i__ = 1 as ::core::ffi::c_int;
@@ -2684,19 +2681,6 @@ unsafe fn lsq_(
         i__ += 1;
     }
     im = ip + *n;
-    i__1 = *n;
-    i__ = 1 as ::core::ffi::c_int;
-    while i__ <= i__1 {
-        *w.offset((im - 1 as ::core::ffi::c_int + i__) as isize) = 0.0f64;
-        dcopy___(
-            n,
-            w.offset((im - 1 as ::core::ffi::c_int + i__) as isize) as *mut ::core::ffi::c_double,
-            0 as ::core::ffi::c_int,
-            w.offset((im - 1 as ::core::ffi::c_int + i__) as isize) as *mut ::core::ffi::c_double,
-            m1,
-        );
-        i__ += 1;
-    }
     i__1 = m1 + 1 as ::core::ffi::c_int;
     i__ = 1 as ::core::ffi::c_int;
     while i__ <= *n {
