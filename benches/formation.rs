@@ -116,7 +116,11 @@ fn bench_local_stage(c: &mut Criterion) {
     let mut group = c.benchmark_group("formation_duan2013_local_stage");
     group.sample_size(20);
     group.bench_function("hpsoga_3000", |b| {
-        b.iter(|| engine.minimize_with(&problem, &options, &mut NoObserver).unwrap())
+        b.iter(|| {
+            engine
+                .minimize_with(&problem, &options, &mut NoObserver)
+                .unwrap()
+        })
     });
     group.finish();
 }
