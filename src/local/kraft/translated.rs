@@ -2293,31 +2293,23 @@ unsafe fn lsei_(
                             );
                         i__ += 1;
                     }
-                    i__2 = *me;
-                    i__ = 1 as ::core::ffi::c_int;
-                    while i__ <= i__2 {
-                        dcopy___(
-                            &raw mut l,
-                            e.offset((i__ + mc1 * e_dim1) as isize) as *mut ::core::ffi::c_double,
-                            *le,
-                            w.offset((ie - 1 as ::core::ffi::c_int + i__) as isize)
-                                as *mut ::core::ffi::c_double,
-                            *me,
+                    // Changed: E's and G's last l columns are copied
+                    // column by column, where the translation copied them
+                    // row by row, a cache line per element. The same values
+                    // land in the same places.
+                    for k in 0..l {
+                        core::ptr::copy(
+                            e.offset((1 as ::core::ffi::c_int + (mc1 + k) * e_dim1) as isize),
+                            w.offset((ie + k * *me) as isize),
+                            (*me).max(0) as usize,
                         );
-                        i__ += 1;
                     }
-                    i__2 = *mg;
-                    i__ = 1 as ::core::ffi::c_int;
-                    while i__ <= i__2 {
-                        dcopy___(
-                            &raw mut l,
-                            g.offset((i__ + mc1 * g_dim1) as isize) as *mut ::core::ffi::c_double,
-                            *lg,
-                            w.offset((ig - 1 as ::core::ffi::c_int + i__) as isize)
-                                as *mut ::core::ffi::c_double,
-                            *mg,
+                    for k in 0..l {
+                        core::ptr::copy(
+                            g.offset((1 as ::core::ffi::c_int + (mc1 + k) * g_dim1) as isize),
+                            w.offset((ig + k * *mg) as isize),
+                            (*mg).max(0) as usize,
                         );
-                        i__ += 1;
                     }
                     if *mg > 0 as ::core::ffi::c_int {
                         i__2 = *mg;
