@@ -612,6 +612,16 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 expected: self.layout.len(),
             });
         }
+        // Every row of every batch passes here: one pass without early
+        // exits (which vectorises) says whether any entry is bad, and only
+        // then the loop below finds the first to name.
+        let (lower, upper) = (self.bounds.lower(), self.bounds.upper());
+        let fine = (x.iter().zip(lower).zip(upper)).fold(true, |fine, ((v, l), u)| {
+            fine & v.is_finite() & (v >= l) & (v <= u)
+        });
+        if fine {
+            return Ok(());
+        }
         for (index, (&value, (&lower, &upper))) in x
             .iter()
             .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
