@@ -482,6 +482,45 @@ fn bad_decision_vectors_are_refused_with_their_index() {
     assert!(problem.evaluate(&x[..3]).is_err());
 }
 
+proptest! {
+    /// A decision is refused exactly when an entry is not finite or lies
+    /// outside its bounds, by the smallest representable step, and the
+    /// error names the first such entry; a bound itself is fine.
+    #[test]
+    fn check_decision_names_the_first_bad_entry(
+        fill in 0.0f64..=1.0,
+        changes in prop::collection::vec((0usize..151, 0u8..6), 0..4),
+    ) {
+        let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+        let (lower, upper) = (problem.bounds().lower(), problem.bounds().upper());
+        let mut x: Vec<f64> =
+            lower.iter().zip(upper).map(|(l, u)| l + fill * (u - l)).collect();
+        for &(i, kind) in &changes {
+            x[i] = match kind {
+                0 => f64::NAN,
+                1 => f64::INFINITY,
+                2 => lower[i].next_down(),
+                3 => upper[i].next_up(),
+                4 => lower[i],
+                _ => upper[i],
+            };
+        }
+        let first = (0..x.len()).find(|&i| !(x[i] >= lower[i] && x[i] <= upper[i]));
+        match (problem.check_decision(&x), first) {
+            (Ok(()), None) => {}
+            (Err(Error::NonFiniteInput { index, .. }), Some(f)) => {
+                prop_assert_eq!(index, f);
+                prop_assert!(!x[f].is_finite());
+            }
+            (Err(Error::OutOfBounds { index, .. }), Some(f)) => {
+                prop_assert_eq!(index, f);
+                prop_assert!(x[f].is_finite());
+            }
+            (result, first) => prop_assert!(false, "{result:?} with the first bad entry {first:?}"),
+        }
+    }
+}
+
 /// An objective of one's own sees the decision it scores: here the mean
 /// thrust, which is the decision's own average over its thrust entries.
 #[test]
