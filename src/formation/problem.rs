@@ -159,10 +159,11 @@ pub struct Assessment {
 /// 2. if the scenario asks for a terminal alignment, its error beyond the
 ///    tolerances (each relative to its tolerance, summed; 0 when met);
 /// 3. for each pair and interval, the safety distance minus the pair's
-///    smallest distance over the interval's sub-step nodes, relative to the
-///    safety distance (eq. 20);
+///    smallest distance (eq. 11) over the interval's sub-step nodes,
+///    relative to the safety distance (eq. 12);
 /// 4. for each pair and interval, the pair's largest distance minus the
-///    communication distance, relative to the communication distance;
+///    communication distance, relative to the communication distance
+///    (eq. 13, whose inequality the paper prints the wrong way round);
 /// 5. for each vehicle, interval and envelope limit, the largest value of
 ///    that limit over the interval's nodes
 ///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)).
