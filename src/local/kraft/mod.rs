@@ -9,8 +9,11 @@
 //! rows. `translated.rs` differs from the crate's `src/slsqp.rs` (beyond
 //! three lint allowances and an import, each marked "Changed") only where
 //! it computes several independent inner products side by side, each
-//! still summed in its own order, so that every iterate has the same bits
-//! as the crate's (`tests.rs` here checks it against the crate itself).
+//! still summed in its own order (`side_by_side.rs`), and where it copies
+//! and rotates its matrices along their columns instead of across them
+//! (`givens.rs`), each element still getting the same operations in the
+//! same order, so that every iterate has the same bits as the crate's
+//! (`tests.rs` here checks it against the crate itself).
 //! Everything else is the crate's code, kept as translated so that the two
 //! can be compared line by line. That includes NLopt's timer, a
 //! process-global `static mut`: [`minimize`] always sets no time limit,
