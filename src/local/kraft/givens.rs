@@ -80,17 +80,20 @@ impl Givens {
     }
 
     /// Applies every rotation, in order, to each column that does not
-    /// define one, `LOCKSTEP` columns at a time.
+    /// define one, except those `skip` names, `LOCKSTEP` columns at a
+    /// time, and returns `first` and the rotations, for the skipped
+    /// columns to take later.
     ///
     /// # Safety
     /// Every column has the rows the rotations act on.
-    pub(super) unsafe fn finish(self) {
+    pub(super) unsafe fn finish(self, skip: impl Fn(c_int) -> bool) -> (c_int, Vec<(f64, f64)>) {
         if self.rotations.is_empty() {
-            return;
+            return (self.first, self.rotations);
         }
         let mut group = [core::ptr::null_mut(); LOCKSTEP];
         let mut filled = 0;
-        for col in (1..=self.columns).filter(|&col| !self.is_defining[col as usize]) {
+        let columns = 1..=self.columns;
+        for col in columns.filter(|&col| !self.is_defining[col as usize] && !skip(col)) {
             group[filled] = self.a.wrapping_offset((col * self.lda) as isize);
             filled += 1;
             if filled == LOCKSTEP {
@@ -101,6 +104,7 @@ impl Givens {
         }
         // SAFETY: as above.
         unsafe { self.rotate_all(&group[..filled]) };
+        (self.first, self.rotations)
     }
 
     /// Every rotation on each of `columns`, rotation by rotation.
