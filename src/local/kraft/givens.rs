@@ -80,20 +80,17 @@ impl Givens {
     }
 
     /// Applies every rotation, in order, to each column that does not
-    /// define one, except those `skip` names, `LOCKSTEP` columns at a
-    /// time, and returns `first` and the rotations, for the skipped
-    /// columns to take later.
+    /// define one, `LOCKSTEP` columns at a time.
     ///
     /// # Safety
     /// Every column has the rows the rotations act on.
-    pub(super) unsafe fn finish(self, skip: impl Fn(c_int) -> bool) -> (c_int, Vec<(f64, f64)>) {
+    pub(super) unsafe fn finish(self) {
         if self.rotations.is_empty() {
-            return (self.first, self.rotations);
+            return;
         }
         let mut group = [core::ptr::null_mut(); LOCKSTEP];
         let mut filled = 0;
-        let columns = 1..=self.columns;
-        for col in columns.filter(|&col| !self.is_defining[col as usize] && !skip(col)) {
+        for col in (1..=self.columns).filter(|&col| !self.is_defining[col as usize]) {
             group[filled] = self.a.wrapping_offset((col * self.lda) as isize);
             filled += 1;
             if filled == LOCKSTEP {
@@ -104,7 +101,6 @@ impl Givens {
         }
         // SAFETY: as above.
         unsafe { self.rotate_all(&group[..filled]) };
-        (self.first, self.rotations)
     }
 
     /// Every rotation on each of `columns`, rotation by rotation.

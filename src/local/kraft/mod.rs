@@ -11,20 +11,15 @@
 //! it computes several independent inner products side by side, each
 //! still summed in its own order (`side_by_side.rs`), and where it copies
 //! and rotates its matrices along their columns instead of across them
-//! (`givens.rs`), and where NNLS leaves the free columns that cannot enter
-//! its positive set untransformed (`lazy.rs`: a bounded estimate of their
-//! dual values says which may, and those take every transformation they
-//! missed, in order, before they are read), each element read still
-//! getting the same operations in the same order, so that every iterate
-//! has the same bits as the crate's (`tests.rs` here checks it against
-//! the crate itself).
+//! (`givens.rs`), each element still getting the same operations in the
+//! same order, so that every iterate has the same bits as the crate's
+//! (`tests.rs` here checks it against the crate itself).
 //! Everything else is the crate's code, kept as translated so that the two
 //! can be compared line by line. That includes NLopt's timer, a
 //! process-global `static mut`: [`minimize`] always sets no time limit,
 //! so the timer is never read or written, on any thread.
 
 mod givens;
-mod lazy;
 mod side_by_side;
 #[rustfmt::skip]
 mod translated;

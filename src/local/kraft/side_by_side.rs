@@ -13,6 +13,8 @@
 //! with a leading dimension, and the callers pass pointers to the first
 //! element a sum reads.
 
+use core::ffi::c_int;
+
 use crate::lanes::Simd;
 
 /// Sums advanced together. Sixteen fill eight SSE2 registers (the solver
@@ -24,13 +26,38 @@ pub(super) const GROUP: usize = 16;
 /// The instruction set the kernels that have wider copies run on: the
 /// CPU's, detected once. Rust never fuses a multiplication into an
 /// addition, so every copy gives the same bits.
-pub(super) fn level() -> Simd {
+fn level() -> Simd {
     #[cfg(test)]
     if let Some(forced) = super::tests::forced() {
         return forced;
     }
     static LEVEL: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
     *LEVEL.get_or_init(Simd::detected)
+}
+
+/// Pointers to row `row` of the `GROUP` columns listed at
+/// `indx[first..first + GROUP]`, with the translation's indexing: row
+/// `r` of column `j` at `a.offset(r + j * lda)`, both counted from 1
+/// (NNLS's free columns, which its index array lists in no fixed order).
+///
+/// # Safety
+/// Those entries of `indx` are readable and name columns of `a`, and
+/// `row` lies within them.
+#[inline]
+pub(super) unsafe fn indexed_columns(
+    a: *mut f64,
+    lda: c_int,
+    indx: *const c_int,
+    first: c_int,
+    row: c_int,
+) -> [*mut f64; GROUP] {
+    let mut cols = [core::ptr::null_mut(); GROUP];
+    for (k, col) in cols.iter_mut().enumerate() {
+        // SAFETY: as the caller promises.
+        let j = unsafe { *indx.offset(first as isize + k as isize) };
+        *col = unsafe { a.offset((row + j * lda) as isize) };
+    }
+    cols
 }
 
 /// `sum_i col_k[i] * v[i]` for `i` in `0..len`, for each of the `GROUP`

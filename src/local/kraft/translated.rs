@@ -29,9 +29,8 @@ use std::slice;
 
 // Changed: the side-by-side loops, and the rotations column by column.
 use super::givens::Givens;
-use super::lazy::LazyColumns;
 use super::side_by_side::{
-    GROUP, householder_columns, substitute_row_groups,
+    GROUP, dot_columns, householder_columns, indexed_columns, substitute_row_groups,
 };
 use std::time::{SystemTime, UNIX_EPOCH};
 
@@ -1184,8 +1183,6 @@ unsafe fn nnls_(
             x.offset(1 as ::core::ffi::c_int as isize) as *mut ::core::ffi::c_double,
             1 as ::core::ffi::c_int,
         );
-        // Changed: free columns are transformed only when needed (lazy.rs).
-        let mut lazy = LazyColumns::new(a, a_dim1, *m, *n);
         '_L110: loop {
             if iz1 > iz2 || nsetp >= *m {
                 current_block = 1598957747739433155;
@@ -1193,23 +1190,38 @@ unsafe fn nnls_(
             }
             i__1 = iz2;
             iz = iz1;
-            // Changed: the dual value of each free column that has taken
-            // the transformations so far, and an estimate for each that
-            // has not (lazy.rs).
-            let free = slice::from_raw_parts(indx.offset(iz1 as isize), (iz2 - iz1 + 1) as usize);
-            lazy.duals(b, npp1, free, w);
-            j = *indx.offset(iz2 as isize);
+            // Changed: GROUP of the loop's sums at a time (side_by_side.rs).
+            if iz + GROUP as ::core::ffi::c_int - 1 <= i__1 {
+                let len = (*m - nsetp).max(0) as usize;
+                while iz + GROUP as ::core::ffi::c_int - 1 <= i__1 {
+                    let cols = indexed_columns(a, a_dim1, indx, iz, npp1).map(|c| c.cast_const());
+                    let sums = dot_columns(cols, b.offset(npp1 as isize), len);
+                    for (k, sum) in sums.into_iter().enumerate() {
+                        *w.offset(*indx.offset(iz as isize + k as isize) as isize) = sum;
+                    }
+                    iz += GROUP as ::core::ffi::c_int;
+                }
+                j = *indx.offset((iz - 1) as isize);
+            }
+            while iz <= i__1 {
+                j = *indx.offset(iz as isize);
+                i__2 = *m - nsetp;
+                *w.offset(j as isize) = ddot_sl__(
+                    &raw mut i__2,
+                    a.offset((npp1 + j * a_dim1) as isize) as *mut ::core::ffi::c_double,
+                    1 as ::core::ffi::c_int,
+                    b.offset(npp1 as isize) as *mut ::core::ffi::c_double,
+                    1 as ::core::ffi::c_int,
+                );
+                iz += 1;
+            }
             loop {
-                // Changed: every column that may have the largest dual
-                // value takes the transformations so far (lazy.rs); the
-                // scan then skips the others, which cannot.
-                lazy.reveal(b, npp1, free, w);
                 wmax = 0.0f64;
                 i__2 = iz2;
                 iz = iz1;
                 while iz <= i__2 {
                     j = *indx.offset(iz as isize);
-                    if !lazy.is_pristine(j) && !(*w.offset(j as isize) <= wmax) {
+                    if !(*w.offset(j as isize) <= wmax) {
                         wmax = *w.offset(j as isize);
                         izmax = iz;
                     }
@@ -1291,17 +1303,47 @@ unsafe fn nnls_(
             npp1 += 1;
             i__2 = iz2;
             jz = iz1;
-            // Changed: when h12_'s own tests say the transformation
-            // changes something (otherwise h12_ returns at once), the free
-            // columns that took the transformations so far take it,
-            // GROUP at a time (side_by_side.rs); it is logged for the
-            // others (lazy.rs).
+            // Changed: GROUP columns at a time (side_by_side.rs) when
+            // h12_'s own tests say the transformation changes something;
+            // otherwise the loop below calls h12_, which returns at once.
             let u = a.offset((j * a_dim1 + 1 as ::core::ffi::c_int) as isize);
             let pivot = *u.offset((nsetp - 1) as isize);
             let acts = npp1 <= *m && !(pivot.abs() <= 0.0f64) && !(up * pivot >= 0.0f64);
-            if acts {
-                let free = slice::from_raw_parts(indx.offset(jz as isize), (i__2 - jz + 1).max(0) as usize);
-                lazy.reflect_free(j, nsetp, up, 1.0f64 / (up * pivot), free);
+            if acts && jz + GROUP as ::core::ffi::c_int - 1 <= i__2 {
+                let b = 1.0f64 / (up * pivot);
+                let len = (*m - npp1 + 1) as usize;
+                while jz + GROUP as ::core::ffi::c_int - 1 <= i__2 {
+                    householder_columns(
+                        indexed_columns(a, a_dim1, indx, jz, 1 as ::core::ffi::c_int),
+                        u,
+                        up,
+                        b,
+                        (nsetp - 1) as usize,
+                        (npp1 - 1) as usize,
+                        len,
+                    );
+                    jz += GROUP as ::core::ffi::c_int;
+                }
+                jj = *indx.offset((jz - 1) as isize);
+            }
+            while jz <= i__2 {
+                jj = *indx.offset(jz as isize);
+                h12_(
+                    &raw const c__2,
+                    &raw mut nsetp,
+                    &raw mut npp1,
+                    m,
+                    a.offset((j * a_dim1 + 1 as ::core::ffi::c_int) as isize)
+                        as *mut ::core::ffi::c_double,
+                    &raw const c__1,
+                    &raw mut up,
+                    a.offset((jj * a_dim1 + 1 as ::core::ffi::c_int) as isize)
+                        as *mut ::core::ffi::c_double,
+                    &raw const c__1,
+                    mda,
+                    &raw const c__1,
+                );
+                jz += 1;
             }
             k = if npp1 <= *mda { npp1 } else { *mda };
             *w.offset(j as isize) = 0.0f64;
@@ -1403,8 +1445,7 @@ unsafe fn nnls_(
                         );
                         j += 1;
                     }
-                    let (first, rotations) = givens.finish(|c| lazy.is_pristine(c));
-                    lazy.log_rotations(first, rotations);
+                    givens.finish();
                     npp1 = nsetp;
                     nsetp -= 1;
                     iz1 -= 1;
