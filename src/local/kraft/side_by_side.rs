@@ -354,22 +354,16 @@ pub(super) unsafe fn substitute_row_groups(
         unsafe { substitute_rows::<GROUP>(g.add(done), lg, e, le, f, h.add(done), n) };
         done += GROUP;
     }
-    if rows - done >= 8 {
-        unsafe { substitute_rows::<8>(g.add(done), lg, e, le, f, h.add(done), n) };
-        done += 8;
+    // The rest (fewer than GROUP rows) in groups of 8, 4, 2 and 1.
+    macro_rules! rest_in {
+        ($($r:literal),*) => {$(
+            if rows - done >= $r {
+                unsafe { substitute_rows::<$r>(g.add(done), lg, e, le, f, h.add(done), n) };
+                done += $r;
+            }
+        )*};
     }
-    if rows - done >= 4 {
-        unsafe { substitute_rows::<4>(g.add(done), lg, e, le, f, h.add(done), n) };
-        done += 4;
-    }
-    if rows - done >= 2 {
-        unsafe { substitute_rows::<2>(g.add(done), lg, e, le, f, h.add(done), n) };
-        done += 2;
-    }
-    if rows - done >= 1 {
-        unsafe { substitute_rows::<1>(g.add(done), lg, e, le, f, h.add(done), n) };
-        done += 1;
-    }
+    rest_in!(8, 4, 2, 1);
     done
 }
 
