@@ -309,6 +309,40 @@ fn squared_distance<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> T {
     dx * dx + dy * dy + dz * dz
 }
 
+/// `*slot = value.min(*slot)`, and [`raise`] its `max` twin: a running
+/// extreme, written back whole.
+///
+/// Written plainly, the compiler sees a store of a blend of the value just
+/// loaded from the same address and makes it a masked store of the lanes
+/// that change. On AMD's processors before Zen 4 a 256-bit masked store is
+/// microcoded: 3.5 to 3.9 ns against 0.5 to 0.6 for a minimum and a plain
+/// store, measured on this crate's Zen 2 machine, and a batch has 60 of
+/// them per node. Passing the address through [`std::hint::black_box`]
+/// hides that it is the one loaded, so the store stays a plain one. That
+/// changes no value: the barrier is a hint to the optimiser only, and a
+/// single `f64` (no blend to fold) is stored plainly.
+#[inline(always)]
+fn lower<T: Real>(slot: &mut T, value: T) {
+    let new = value.min(*slot);
+    store_whole(slot, new);
+}
+
+/// `*slot = value.max(*slot)`, written back whole (see [`lower`]).
+#[inline(always)]
+fn raise<T: Real>(slot: &mut T, value: T) {
+    let new = value.max(*slot);
+    store_whole(slot, new);
+}
+
+#[inline(always)]
+fn store_whole<T: Real>(slot: &mut T, value: T) {
+    if T::LANES == 1 {
+        *slot = value;
+    } else {
+        *std::hint::black_box(slot) = value;
+    }
+}
+
 /// What the check of a node needs: the constants, and the measures it
 /// keeps up to date in the lanes still flying.
 struct NodeCheck<'s, 'w, V, T> {
@@ -371,8 +405,8 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
                 // A stopped lane's positions are frozen, so its distance is
                 // one already counted: the extremes need no mask.
                 let d2 = squared_distance(a, b);
-                *lo = d2.min(*lo);
-                *hi = d2.max(*hi);
+                lower(lo, d2);
+                raise(hi, d2);
                 if let (true, Some(w)) = (self.integral, weight) {
                     let d = d2.sqrt();
                     let inside = alive & d2.lt(safe2);
@@ -424,8 +458,8 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
         for other in (0..n).filter(|&j| j != vehicle) {
             let p = pair_index(n, vehicle.min(other), vehicle.max(other));
             let d2 = squared_distance(&here, &self.positions[other]);
-            self.pair_min[p] = d2.min(self.pair_min[p]);
-            self.pair_max[p] = d2.max(self.pair_max[p]);
+            lower(&mut self.pair_min[p], d2);
+            raise(&mut self.pair_max[p], d2);
         }
     }
 }
@@ -1121,7 +1155,7 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
             vehicle.envelope_limits(state, &mut self.values);
             for (l, &v) in self.values.iter().enumerate() {
                 let slot = &mut self.envelope[(i * k + interval) * limits + l];
-                *slot = v.max(*slot);
+                raise(slot, v);
             }
         }
         let n = states.len();
@@ -1130,8 +1164,8 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
             for j in i + 1..n {
                 let d2 = squared_distance(&self.positions[i], &self.positions[j]);
                 let at = p * k + interval;
-                self.pair_min[at] = d2.min(self.pair_min[at]);
-                self.pair_max[at] = d2.max(self.pair_max[at]);
+                lower(&mut self.pair_min[at], d2);
+                raise(&mut self.pair_max[at], d2);
                 p += 1;
             }
         }
@@ -1154,15 +1188,15 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
         self.vehicles[vehicle].envelope_limits(&states[vehicle], &mut self.values);
         for (l, &v) in self.values.iter().enumerate() {
             let slot = &mut self.envelope[(vehicle * k + interval) * limits + l];
-            *slot = v.max(*slot);
+            raise(slot, v);
         }
         let here = self.positions[vehicle];
         for other in (0..n).filter(|&j| j != vehicle) {
             let p = pair_index(n, vehicle.min(other), vehicle.max(other));
             let d2 = squared_distance(&here, &self.positions[other]);
             let at = p * k + interval;
-            self.pair_min[at] = d2.min(self.pair_min[at]);
-            self.pair_max[at] = d2.max(self.pair_max[at]);
+            lower(&mut self.pair_min[at], d2);
+            raise(&mut self.pair_max[at], d2);
         }
     }
 }
