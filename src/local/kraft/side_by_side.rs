@@ -19,8 +19,8 @@ use crate::lanes::Simd;
 
 /// Sums advanced together. Sixteen fill eight SSE2 registers (the solver
 /// is built for the build's target) and leave enough for the operands,
-/// and on AVX-512 two registers, two chains of additions that overlap
-/// ([`column_sums_avx512`]).
+/// on AVX2 four registers ([`column_sums_avx2`]), and on AVX-512 two,
+/// two chains of additions that overlap ([`column_sums_avx512`]).
 pub(super) const GROUP: usize = 16;
 
 /// The instruction set the kernels that have wider copies run on: the
@@ -77,6 +77,9 @@ pub(super) unsafe fn dot_columns(
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the level is the CPU's; the caller's promises.
         Simd::Avx512 => unsafe { column_sums_avx512(cols, v, 0..len, zeros) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Simd::Avx2 => unsafe { column_sums_avx2(cols, v, 0..len, zeros) },
         // SAFETY: the caller's promises.
         _ => unsafe { column_sums(cols, v, 0..len, zeros) },
     }
@@ -190,6 +193,69 @@ fn transpose8(m: [core::arch::x86_64::__m512d; 8]) -> [core::arch::x86_64::__m51
     ]
 }
 
+/// [`column_sums`] on AVX2, with the same bits: four rows of four columns
+/// are loaded as two halves each and interleaved, so that one register
+/// holds one row of four columns, and each row's products are added to
+/// four sums in one instruction, the rows in order. Scalar loads, one
+/// row of sixteen columns at a time, make the loads the limit: 64 of
+/// them per four rows against 32 here, and the sixteen column pointers
+/// reloaded from the stack at every row.
+///
+/// # Safety
+/// As [`column_sums`], on a CPU with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+#[inline]
+unsafe fn column_sums_avx2(
+    cols: [*const f64; GROUP],
+    v: *const f64,
+    rows: std::ops::Range<usize>,
+    start: [f64; GROUP],
+) -> [f64; GROUP] {
+    use core::arch::x86_64::{__m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_loadu2_m128d};
+    use core::arch::x86_64::{_mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    use core::arch::x86_64::{_mm256_unpackhi_pd, _mm256_unpacklo_pd};
+    const QUARTER: usize = GROUP / 4;
+    let mut sums = start;
+    // SAFETY (all blocks): every row read is one of `rows`, within every
+    // column and `v`; `sums` holds four registers' worth.
+    let mut acc: [__m256d; QUARTER] =
+        std::array::from_fn(|g| unsafe { _mm256_loadu_pd(sums.as_ptr().add(4 * g)) });
+    let mut i = rows.start;
+    while i + 4 <= rows.end {
+        let vi: [__m256d; 4] = std::array::from_fn(|r| _mm256_set1_pd(unsafe { *v.add(i + r) }));
+        for (g, sum) in acc.iter_mut().enumerate() {
+            let c = |k: usize| cols[4 * g + k];
+            // Rows i and i + 1 of columns 0 and 2, of 1 and 3; then rows
+            // i + 2 and i + 3. Unpacking pairs them into whole rows.
+            let (a, b, c2, d) = unsafe {
+                (
+                    _mm256_loadu2_m128d(c(2).add(i), c(0).add(i)),
+                    _mm256_loadu2_m128d(c(3).add(i), c(1).add(i)),
+                    _mm256_loadu2_m128d(c(2).add(i + 2), c(0).add(i + 2)),
+                    _mm256_loadu2_m128d(c(3).add(i + 2), c(1).add(i + 2)),
+                )
+            };
+            let row = [
+                _mm256_unpacklo_pd(a, b),
+                _mm256_unpackhi_pd(a, b),
+                _mm256_unpacklo_pd(c2, d),
+                _mm256_unpackhi_pd(c2, d),
+            ];
+            for r in 0..4 {
+                *sum = _mm256_add_pd(*sum, _mm256_mul_pd(row[r], vi[r]));
+            }
+        }
+        i += 4;
+    }
+    unsafe {
+        for (g, sum) in acc.iter().enumerate() {
+            _mm256_storeu_pd(sums.as_mut_ptr().add(4 * g), *sum);
+        }
+        column_sums(cols, v, i..rows.end, sums)
+    }
+}
+
 /// Applies one Householder transformation, as `h12_` in mode 2 with
 /// `ice = 1` and `ncv = 1` does to one column, to `GROUP` columns.
 ///
@@ -223,7 +289,7 @@ pub(super) unsafe fn householder_columns(
         // SAFETY: as above.
         Simd::Avx2 => unsafe { householder_avx2(cols, u, up, b, pivot, rest, len) },
         // SAFETY: the caller's promises.
-        _ => unsafe { householder::<false>(cols, u, up, b, pivot, rest, len) },
+        _ => unsafe { householder::<PORTABLE>(cols, u, up, b, pivot, rest, len) },
     }
 }
 
@@ -240,7 +306,7 @@ unsafe fn householder_avx512(
     len: usize,
 ) {
     // SAFETY: the caller's promises.
-    unsafe { householder::<true>(cols, u, up, b, pivot, rest, len) }
+    unsafe { householder::<AVX512>(cols, u, up, b, pivot, rest, len) }
 }
 
 /// [`householder_columns`] compiled for AVX2.
@@ -256,13 +322,19 @@ unsafe fn householder_avx2(
     len: usize,
 ) {
     // SAFETY: the caller's promises.
-    unsafe { householder::<false>(cols, u, up, b, pivot, rest, len) }
+    unsafe { householder::<AVX2>(cols, u, up, b, pivot, rest, len) }
 }
 
-/// What [`householder_columns`] does, inlined into each copy; `AVX512`
-/// sums with [`column_sums_avx512`].
+/// Which sums a copy of [`householder`] takes: [`column_sums`],
+/// [`column_sums_avx2`] or [`column_sums_avx512`].
+const PORTABLE: u8 = 0;
+const AVX2: u8 = 1;
+const AVX512: u8 = 2;
+
+/// What [`householder_columns`] does, inlined into each copy; `SUMS`
+/// says which sums (above) it takes.
 #[inline(always)]
-unsafe fn householder<const AVX512: bool>(
+unsafe fn householder<const SUMS: u8>(
     cols: [*mut f64; GROUP],
     u: *const f64,
     up: f64,
@@ -280,11 +352,11 @@ unsafe fn householder<const AVX512: bool>(
     // SAFETY: `rest..rest + len` lies within every column and `u`.
     let rows = rest..rest + len;
     #[cfg(target_arch = "x86_64")]
-    // SAFETY: as above; `AVX512` only in the AVX-512 copy.
-    let sums = if AVX512 {
-        unsafe { column_sums_avx512(readable, u, rows, start) }
-    } else {
-        unsafe { column_sums(readable, u, rows, start) }
+    // SAFETY: as above; each wide level only in its own copy.
+    let sums = match SUMS {
+        AVX512 => unsafe { column_sums_avx512(readable, u, rows, start) },
+        AVX2 => unsafe { column_sums_avx2(readable, u, rows, start) },
+        _ => unsafe { column_sums(readable, u, rows, start) },
     };
     #[cfg(not(target_arch = "x86_64"))]
     // SAFETY: as above.
@@ -448,33 +520,34 @@ mod kernel_tests {
 
     proptest! {
         /// Sixteen columns at random offsets of one matrix, any range of
-        /// rows (shorter than a block, whole blocks, a tail): the AVX-512
-        /// sums have the portable sums' bits.
+        /// rows (shorter than a block, whole blocks, a tail): the AVX2 and
+        /// AVX-512 sums have the portable sums' bits, where the CPU has
+        /// them.
         #[test]
-        fn avx512_column_sums_have_the_portable_bits(
+        fn wide_column_sums_have_the_portable_bits(
             values in prop::collection::vec(-1e3f64..1e3, 64 * 40),
             offsets in prop::collection::vec(0usize..64 * 39, GROUP),
             from in 0usize..20,
             len in 0usize..40,
             start in prop::collection::vec(-1.0f64..1.0, GROUP),
         ) {
-            if Simd::detected() != Simd::Avx512 {
-                return Ok(());
-            }
             let rows = from..(from + len).min(64);
             let cols: [*const f64; GROUP] =
                 std::array::from_fn(|k| values[offsets[k]..].as_ptr());
             let v = &values[64 * 39..];
             let start: [f64; GROUP] = std::array::from_fn(|k| start[k]);
-            // SAFETY: every column has 64 elements from its offset, as has
-            // `v`, and the rows stay below 64.
-            let (portable, wide) = unsafe {
-                (
-                    column_sums(cols, v.as_ptr(), rows.clone(), start),
-                    column_sums_avx512(cols, v.as_ptr(), rows, start),
-                )
-            };
-            prop_assert_eq!(portable.map(f64::to_bits), wide.map(f64::to_bits));
+            // SAFETY (all blocks): every column has 64 elements from its
+            // offset, as has `v`, and the rows stay below 64; each wide
+            // kernel runs only where the CPU has its level.
+            let portable = unsafe { column_sums(cols, v.as_ptr(), rows.clone(), start) };
+            if Simd::Avx2.is_available() {
+                let wide = unsafe { column_sums_avx2(cols, v.as_ptr(), rows.clone(), start) };
+                prop_assert_eq!(portable.map(f64::to_bits), wide.map(f64::to_bits));
+            }
+            if Simd::Avx512.is_available() {
+                let wide = unsafe { column_sums_avx512(cols, v.as_ptr(), rows, start) };
+                prop_assert_eq!(portable.map(f64::to_bits), wide.map(f64::to_bits));
+            }
         }
     }
 }
