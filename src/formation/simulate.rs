@@ -316,8 +316,8 @@ fn squared_distance<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> T {
 /// loaded from the same address and makes it a masked store of the lanes
 /// that change. On AMD's processors before Zen 4 a 256-bit masked store is
 /// microcoded: 3.5 to 3.9 ns against 0.5 to 0.6 for a minimum and a plain
-/// store, measured on this crate's Zen 2 machine, and a batch has 60 of
-/// them per node. Passing the address through [`std::hint::black_box`]
+/// store, measured on a Zen 2 (EPYC 7002), and every node of a batch has
+/// two of them per pair. Passing the address through [`std::hint::black_box`]
 /// hides that it is the one loaded, so the store stays a plain one. That
 /// changes no value: the barrier is a hint to the optimiser only, and a
 /// single `f64` (no blend to fold) is stored plainly.
