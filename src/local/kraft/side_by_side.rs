@@ -328,7 +328,9 @@ unsafe fn householder_avx2(
 /// Which sums a copy of [`householder`] takes: [`column_sums`],
 /// [`column_sums_avx2`] or [`column_sums_avx512`].
 const PORTABLE: u8 = 0;
+#[cfg(target_arch = "x86_64")]
 const AVX2: u8 = 1;
+#[cfg(target_arch = "x86_64")]
 const AVX512: u8 = 2;
 
 /// What [`householder_columns`] does, inlined into each copy; `SUMS`
