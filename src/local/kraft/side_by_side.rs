@@ -225,22 +225,22 @@ unsafe fn column_sums_avx2(
     while i + 4 <= rows.end {
         let vi: [__m256d; 4] = std::array::from_fn(|r| _mm256_set1_pd(unsafe { *v.add(i + r) }));
         for (g, sum) in acc.iter_mut().enumerate() {
-            let c = |k: usize| cols[4 * g + k];
+            let col = |k: usize| cols[4 * g + k];
             // Rows i and i + 1 of columns 0 and 2, of 1 and 3; then rows
             // i + 2 and i + 3. Unpacking pairs them into whole rows.
-            let (a, b, c2, d) = unsafe {
+            let (a, b, c, d) = unsafe {
                 (
-                    _mm256_loadu2_m128d(c(2).add(i), c(0).add(i)),
-                    _mm256_loadu2_m128d(c(3).add(i), c(1).add(i)),
-                    _mm256_loadu2_m128d(c(2).add(i + 2), c(0).add(i + 2)),
-                    _mm256_loadu2_m128d(c(3).add(i + 2), c(1).add(i + 2)),
+                    _mm256_loadu2_m128d(col(2).add(i), col(0).add(i)),
+                    _mm256_loadu2_m128d(col(3).add(i), col(1).add(i)),
+                    _mm256_loadu2_m128d(col(2).add(i + 2), col(0).add(i + 2)),
+                    _mm256_loadu2_m128d(col(3).add(i + 2), col(1).add(i + 2)),
                 )
             };
             let row = [
                 _mm256_unpacklo_pd(a, b),
                 _mm256_unpackhi_pd(a, b),
-                _mm256_unpacklo_pd(c2, d),
-                _mm256_unpackhi_pd(c2, d),
+                _mm256_unpacklo_pd(c, d),
+                _mm256_unpackhi_pd(c, d),
             ];
             for r in 0..4 {
                 *sum = _mm256_add_pd(*sum, _mm256_mul_pd(row[r], vi[r]));
