@@ -140,7 +140,7 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
                 let mut options =
                     RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
                 if let Some(l) = local {
-                    options = options.local_search(l.clone());
+                    options = options.stage(l.clone());
                 }
                 let r = engine.minimize_with(f.as_ref(), &options, &mut NoObserver)?;
                 best.push(r.best.objective - f.minimum());

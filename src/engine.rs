@@ -12,10 +12,10 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::error::Result;
-use crate::optimizer::Termination;
 use crate::population::PopulationView;
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
+use crate::termination::Termination;
 
 /// The random generator of every run: xoshiro256++ (Blackman and Vigna),
 /// seeded through SplitMix64.

@@ -85,8 +85,6 @@
 //!   nothing.
 #![warn(missing_docs)]
 
-#[cfg(feature = "serde")]
-pub mod checkpoint;
 mod constraints;
 mod engine;
 pub mod engines;
@@ -106,6 +104,7 @@ mod problem;
 mod ranking;
 mod run;
 pub mod stats;
+mod termination;
 pub mod testfns;
 
 /// The `nalgebra` this crate is built on: its `SVector` and `Vector3` are in
@@ -113,8 +112,6 @@ pub mod testfns;
 /// dependency of their own, at the version that matches.
 pub use nalgebra;
 
-#[cfg(feature = "serde")]
-pub use checkpoint::Checkpointing;
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
@@ -122,18 +119,21 @@ pub use engines::{
     Topology, VelocityAfterGa,
 };
 pub use error::{Error, Result};
-pub use local::{LocalReport, LocalSearch, LocalSolver, LocalStart, LocalStop};
-pub use optimizer::{
-    Control, IterationRecord, NoObserver, Observer, Optimizer, Progress, Report, StopReason,
-    Termination,
-};
+pub use local::{BasinHopping, LocalSearch, LocalSolver};
+pub use optimizer::Optimizer;
 pub use parallel::Parallelism;
 pub use population::{Population, PopulationView};
 pub use problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
 };
 pub use ranking::Ranking;
-pub use run::{MAX_POPULATION_VALUES, Run, RunOptions};
+#[cfg(feature = "serde")]
+pub use run::checkpoint::{self, Checkpointing};
+pub use run::{
+    Control, IterationRecord, LocalReport, LocalStart, LocalStop, MAX_POPULATION_VALUES,
+    NoObserver, Observer, Progress, Report, Run, RunOptions, Stage, StageInput, StageSink,
+};
+pub use termination::{StopReason, Termination};
 
 /// The README's code, compiled and run as a doctest so that it stays true.
 #[doc = include_str!("../README.md")]

@@ -2,7 +2,7 @@
 
 use std::cmp::Ordering;
 
-use crate::problem::Evaluation;
+use crate::problem::{Evaluation, EvaluationResult};
 
 /// The rule that decides which of two [`Evaluation`]s is better.
 ///
@@ -144,4 +144,41 @@ impl Ranking {
             }
         }
     }
+}
+
+/// The evaluation a result counts as: itself when it is valid, else the
+/// worst, counted in `invalid`.
+pub(crate) fn admit(result: &EvaluationResult, invalid: &mut u64) -> Evaluation {
+    match result {
+        Ok(e) if e.is_valid() => *e,
+        _ => {
+            *invalid += 1;
+            Evaluation::WORST
+        }
+    }
+}
+
+/// The rows of `evaluations`, best first under `ranking`; a stable sort,
+/// so the lower row comes first among equals.
+pub(crate) fn ranked_rows(ranking: Ranking, evaluations: &[Evaluation]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..evaluations.len()).collect();
+    order.sort_by(|&a, &b| ranking.compare(&evaluations[a], &evaluations[b]));
+    order
+}
+
+/// Makes `(e, x)` the best if there is none yet or it is better under the
+/// ranking; whether it did.
+pub(crate) fn offer(
+    ranking: Ranking,
+    (best, best_point): (&mut Evaluation, &mut Vec<f64>),
+    e: Evaluation,
+    x: &[f64],
+) -> bool {
+    let better = best_point.is_empty() || ranking.is_better(&e, best);
+    if better {
+        *best = e;
+        best_point.clear();
+        best_point.extend_from_slice(x);
+    }
+    better
 }

@@ -181,7 +181,7 @@ fn checkpoint_files_are_written_atomically_and_resume_a_finished_run_to_its_repo
 fn a_run_with_a_local_stage_resumes_to_the_same_bits() {
     let p = hpsoga::testfns::Rosenbrock::new(4).unwrap();
     let options = RunOptions::new(Termination::new().max_evaluations(3_000), 8)
-        .local_search(hpsoga::LocalSearch::new());
+        .stage(hpsoga::LocalSearch::new());
     let whole = Run::new(Pso::new().population(10), p.bounds(), options.clone())
         .unwrap()
         .minimize(&p, &mut NoObserver)
@@ -207,10 +207,8 @@ fn a_run_with_a_local_stage_resumes_to_the_same_bits() {
         .unwrap();
     assert!(done.report().same_outcome(&whole));
 
-    // Another local search is another run.
-    let other = options
-        .clone()
-        .local_search(hpsoga::LocalSearch::new().starts(1));
+    // Another stage is another run.
+    let other = options.clone().stage(hpsoga::LocalSearch::new().starts(1));
     let refused = Run::from_checkpoint_bytes(Pso::new().population(10), p.bounds(), &other, &bytes);
-    assert!(refusal(refused).contains("local searches differ"));
+    assert!(refusal(refused).contains("stages differ"));
 }

@@ -528,8 +528,8 @@ fn a_pooled_local_stage_spends_what_the_islands_left_and_agrees_on_every_rank() 
     use hpsoga::LocalSearch;
     use hpsoga::islands::LocalPlacement;
     let problem = hpsoga::testfns::Rosenbrock::new(8).unwrap();
-    let options = RunOptions::new(Termination::new().max_evaluations(4_000), 3)
-        .local_search(LocalSearch::new());
+    let options =
+        RunOptions::new(Termination::new().max_evaluations(4_000), 3).stage(LocalSearch::new());
     let islands = Archipelago::new(
         vec![De::new().population(20); 4],
         MigrationTopology::Ring,

@@ -38,7 +38,7 @@ fn hyperbola() -> VectorConstrained<Hyperbola> {
 }
 
 fn with_local(limit: u64, seed: u64, local: LocalSearch) -> RunOptions {
-    RunOptions::new(Termination::new().max_evaluations(limit), seed).local_search(local)
+    RunOptions::new(Termination::new().max_evaluations(limit), seed).stage(local)
 }
 
 fn minimize<E: hpsoga::Engine>(engine: E, problem: &dyn Problem, options: RunOptions) -> Report {
@@ -78,7 +78,7 @@ fn solves_rosenbrock_from_an_engine_that_has_not() {
         .unwrap()
         .best
         .objective;
-    let options = RunOptions::new(budget, 9).local_search(LocalSearch::new());
+    let options = RunOptions::new(budget, 9).stage(LocalSearch::new());
     let report = minimize(Pso::new(), &problem, options);
     // Forward differences limit how close to 0 it gets: about 1e-7.
     assert!(report.best.objective < 1e-5, "{report}");
@@ -247,13 +247,10 @@ fn bad_settings_are_refused_by_name() {
     );
     // A local stage takes a share of an evaluation limit: it needs one.
     let by_iterations =
-        RunOptions::new(Termination::new().max_iterations(10), 1).local_search(LocalSearch::new());
+        RunOptions::new(Termination::new().max_iterations(10), 1).stage(LocalSearch::new());
     assert!(matches!(
         Run::new(Pso::new(), &bounds, by_iterations),
-        Err(Error::InvalidSetting {
-            name: "local_search",
-            ..
-        })
+        Err(Error::InvalidSetting { name: "stage", .. })
     ));
 }
 
@@ -279,10 +276,7 @@ fn refine_by_hand_after_an_ask_tell_loop() {
     let mut run = Run::new(De::new().population(10), problem.bounds(), plain).unwrap();
     assert!(matches!(
         run.refine(&problem).map(|_| ()),
-        Err(Error::InvalidSetting {
-            name: "local_search",
-            ..
-        })
+        Err(Error::InvalidSetting { name: "stage", .. })
     ));
 }
 

@@ -4,9 +4,9 @@
 
 use crate::engine::{Context, Engine};
 use crate::error::Result;
-use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
 use crate::problem::Evaluation;
+use crate::termination::Termination;
 
 use super::{De, DeState, Ga, GaState, Hpsoga, HpsogaState, Pso, PsoState};
 

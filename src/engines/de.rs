@@ -5,9 +5,9 @@ use rand::RngExt;
 
 use crate::engine::{Context, Engine};
 use crate::error::{Error, Result, check_probability};
-use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
+use crate::termination::Termination;
 
 use super::check_population;
 

@@ -1,8 +1,8 @@
 use crate::engine::{Context, Engine};
 use crate::error::{Error, Result};
-use crate::optimizer::Termination;
 use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
+use crate::termination::Termination;
 
 use super::check_population;
 use super::genetic::{GeneticState, GeneticStep, Parents};

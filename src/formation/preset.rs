@@ -8,10 +8,12 @@ use crate::engines::{
 use crate::error::{Error, Result};
 use crate::local::{LocalSearch, LocalSolver};
 use crate::operators::{AccelerationMutation, Selection};
-use crate::optimizer::{Observer, Optimizer, Report, Termination};
+use crate::optimizer::Optimizer;
 use crate::parallel::Parallelism;
 use crate::ranking::Ranking;
 use crate::run::RunOptions;
+use crate::run::{Observer, Report};
+use crate::termination::Termination;
 
 use super::problem::{FormationProblem, Penalties};
 use super::scenario::Scenario;
@@ -307,7 +309,7 @@ impl Preset {
             .ranking(self.ranking)
             .parallelism(Parallelism::Auto);
         Ok(match &self.local {
-            Some(local) => options.local_search(local.clone()),
+            Some(local) => options.stage(local.clone()),
             None => options,
         })
     }

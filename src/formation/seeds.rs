@@ -2,8 +2,8 @@
 //! show: success rates, spreads, and whether one engine beats another.
 
 use crate::error::{Error, Result};
-use crate::optimizer::NoObserver;
 use crate::parallel::Parallelism;
+use crate::run::NoObserver;
 use crate::stats::{MannWhitney, mann_whitney_u, median};
 
 use super::preset::{Algorithm, Preset};

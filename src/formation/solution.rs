@@ -7,9 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::files::{MAX_INPUT_BYTES, read_text, write_atomic};
-use crate::local::LocalReport;
-use crate::optimizer::Report;
 use crate::problem::{Bounds, Problem};
+use crate::run::{LocalReport, Report};
 
 use super::problem::{Assessment, FormationProblem};
 use super::vehicle::Vehicle;

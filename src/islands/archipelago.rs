@@ -6,13 +6,16 @@ use std::time::Instant;
 
 use crate::engine::Engine;
 use crate::error::{Error, Result};
-use crate::local::{LocalReport, Sink, Stage, choose_starts, run_stage};
-use crate::optimizer::{Control, IterationRecord, NoObserver, Observer, Progress, StopReason};
 use crate::parallel::{Evaluator, Parallelism};
 use crate::population::Population;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
-use crate::run::{Run, RunOptions, admit, offer, ranked_rows};
+use crate::ranking::{admit, offer, ranked_rows};
+use crate::run::{
+    Control, IterationRecord, LocalReport, NoObserver, Observer, Progress, StageInput, StageSink,
+};
+use crate::run::{Run, RunOptions};
+use crate::termination::StopReason;
 
 use super::record::{IslandRecord, record_len};
 use super::report::{ArchipelagoReport, IslandSummary};
@@ -130,7 +133,7 @@ struct PooledSink {
     evaluations: u64,
 }
 
-impl Sink for PooledSink {
+impl StageSink for PooledSink {
     fn record(&mut self, x: &[f64], result: &EvaluationResult) {
         self.evaluations += 1;
         // The run's own rules: an invalid result is the worst, and a point
@@ -498,7 +501,7 @@ where
         }
         if !st.refined {
             st.refined = true;
-            if self.options.local().is_some() && !st.stopped {
+            if self.options.stage_settings().is_some() && !st.stopped {
                 match self.placement {
                     LocalPlacement::EachIsland => {
                         self.each_island(&mut st.runs, &|run| {
@@ -510,7 +513,7 @@ where
                         self.exchange(&mut st, transport)?;
                     }
                     LocalPlacement::Pooled => {
-                        st.pooled = Some(self.refine_pooled(&st, problem));
+                        st.pooled = Some(self.refine_pooled(&st, problem)?);
                         let (_, best, _) = self.overall_best(&st);
                         st.history.push(IterationRecord {
                             evaluations: self.total_evaluations(&st),
@@ -635,10 +638,12 @@ where
         Ok(())
     }
 
-    /// The pooled local stage ([`LocalPlacement::Pooled`]), from the
-    /// records every rank has: the same on every rank.
-    fn refine_pooled(&self, st: &Islands<E>, problem: &dyn Problem) -> PooledLocal {
-        let settings = self.options.local().cloned().unwrap_or_default();
+    /// The pooled stage ([`LocalPlacement::Pooled`]), from the records
+    /// every rank has: the same on every rank.
+    fn refine_pooled(&self, st: &Islands<E>, problem: &dyn Problem) -> Result<PooledLocal> {
+        let Some(stage) = self.options.stage_settings() else {
+            return Err(Error::setting("stage", "none", "RunOptions::stage"));
+        };
         let ranking = self.options.ranking_rule();
         let spent: u64 = st.records.iter().map(|r| r.evaluations).sum();
         let limit = self
@@ -650,30 +655,24 @@ where
             .saturating_mul(self.islands() as u64)
             .saturating_sub(spent);
         let (best_point, best, _) = self.overall_best(st);
-        let starts = choose_starts(
-            problem.bounds(),
-            ranking,
-            (best_point, best),
-            st.pool.view(),
-            settings.start_count(),
-            settings.min_separation,
-        );
         let mut sink = PooledSink {
             ranking,
             best_point: best_point.to_vec(),
             best,
             evaluations: 0,
         };
-        let stage = Stage {
+        let input = StageInput {
             problem,
-            settings: &settings,
             ranking,
             parallelism: self.options.parallelism_choice(),
             budget,
-            starts,
+            best_point,
+            best,
+            memory: st.pool.view(),
+            seed: crate::run::stage_seed(self.options.seed()),
         };
-        let starts = run_stage(stage, &mut sink);
-        PooledLocal {
+        let starts = stage.run(input, &mut sink)?;
+        Ok(PooledLocal {
             report: LocalReport {
                 starts,
                 evaluations: sink.evaluations,
@@ -681,7 +680,7 @@ where
             },
             best_point: sink.best_point,
             best: sink.best,
-        }
+        })
     }
 
     /// The best point of all islands and of the pooled local stage, its

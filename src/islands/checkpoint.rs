@@ -19,10 +19,10 @@ use crate::checkpoint::{
 };
 use crate::engine::Engine;
 use crate::error::{Error, Result};
-use crate::optimizer::{IterationRecord, Observer};
 use crate::population::Population;
 use crate::problem::Problem;
 use crate::run::Run;
+use crate::run::{IterationRecord, Observer};
 
 use super::archipelago::{Archipelago, Islands, PooledLocal, agree};
 use super::record::IslandRecord;

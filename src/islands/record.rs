@@ -4,9 +4,9 @@
 //! Fixed lengths let one all-gather carry every island's record; counts
 //! are split into two 32-bit halves so that each is an exact `f64`.
 
-use crate::optimizer::StopReason;
 use crate::population::Population;
 use crate::problem::Evaluation;
+use crate::termination::StopReason;
 
 /// One island's state as the others see it.
 #[derive(Debug, Clone, PartialEq)]

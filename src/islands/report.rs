@@ -4,8 +4,9 @@
 use std::fmt;
 use std::time::Duration;
 
-use crate::optimizer::{IterationRecord, StopReason, evaluation_bits, record_bits, value_bits};
 use crate::problem::Evaluation;
+use crate::run::{IterationRecord, evaluation_bits, record_bits, value_bits};
+use crate::termination::StopReason;
 
 /// One island at the end of an archipelago run.
 #[derive(Debug, Clone, PartialEq)]

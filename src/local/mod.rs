@@ -1,5 +1,6 @@
-//! A local, constraint-aware refinement after an engine: the memetic
-//! stage ([`LocalSearch`]).
+//! Stages after an engine: a local, constraint-aware refinement (the
+//! memetic stage, [`LocalSearch`]) and monotonic basin hopping around any
+//! stage ([`BasinHopping`]), each a [`Stage`](crate::Stage).
 //!
 //! Population-based engines find the basin; inside it they move by random,
 //! coordinate-wise steps that rarely keep dozens of coupled variables
@@ -8,16 +9,13 @@
 //! `docs/local-search.md` for the design and the measurements behind its
 //! defaults.
 
+mod basin_hopping;
 mod kraft;
-mod report;
 mod settings;
 mod solve;
+mod stage;
 mod starts;
 mod tracker;
 
-pub use report::{LocalReport, LocalStart, LocalStop};
+pub use basin_hopping::BasinHopping;
 pub use settings::{LocalSearch, LocalSolver};
-
-pub(crate) use solve::{Stage, run_stage};
-pub(crate) use starts::choose as choose_starts;
-pub(crate) use tracker::Sink;

@@ -6,14 +6,15 @@ use std::cell::RefCell;
 use crate::parallel::Parallelism;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
-use crate::run::{admit, offer};
+use crate::ranking::{admit, offer};
+use crate::run::{LocalStart, LocalStop, StageSink};
 
 use super::kraft;
-use super::tracker::{Sink, Tracker, significant};
-use super::{LocalSearch, LocalSolver, LocalStart, LocalStop};
+use super::tracker::{Tracker, significant};
+use super::{LocalSearch, LocalSolver};
 
 /// What the stage needs from the run.
-pub(crate) struct Stage<'a> {
+pub(crate) struct Job<'a> {
     pub(crate) problem: &'a dyn Problem,
     pub(crate) settings: &'a LocalSearch,
     pub(crate) ranking: Ranking,
@@ -33,7 +34,7 @@ pub(crate) struct Stage<'a> {
 /// leaves some) goes to restarts from the best point found (a fresh
 /// quasi-Newton model often moves on where the old one had stalled), one
 /// after another, for as long as each restart improves it.
-pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart> {
+pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalStart> {
     let s = stage.settings;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
     let step = if gradients {
@@ -60,7 +61,7 @@ pub(crate) fn run_stage(stage: Stage<'_>, sink: &mut dyn Sink) -> Vec<LocalStart
     for (x, e) in &stage.starts {
         keep(&mut best, x, *e);
     }
-    let one = |x0: &[f64], e0: Evaluation, share: u64, sink: &mut dyn Sink| {
+    let one = |x0: &[f64], e0: Evaluation, share: u64, sink: &mut dyn StageSink| {
         let mut tracker = Tracker::new(
             stage.problem,
             s,
@@ -164,7 +165,7 @@ impl Buffer {
     }
 
     /// Hands every entry to `sink`, in order.
-    fn replay(self, sink: &mut dyn Sink) {
+    fn replay(self, sink: &mut dyn StageSink) {
         for entry in self.entries {
             match entry {
                 Entry::Record(result, Some(x)) => sink.record(&x, &result),
@@ -175,7 +176,7 @@ impl Buffer {
     }
 }
 
-impl Sink for Buffer {
+impl StageSink for Buffer {
     fn record(&mut self, x: &[f64], result: &EvaluationResult) {
         let e = admit(result, &mut 0);
         let better = offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
@@ -324,7 +325,7 @@ mod tests {
         best_point: Vec<f64>,
     }
 
-    impl Sink for Direct {
+    impl StageSink for Direct {
         fn record(&mut self, x: &[f64], result: &EvaluationResult) {
             self.evaluations += 1;
             let e = admit(result, &mut self.invalid);

@@ -9,19 +9,9 @@ use crate::parallel::{AUTO_PARALLEL_BATCH_TIME, Parallelism, evaluate_rows_with_
 use crate::problem::{Bounds, ConstraintCounts, Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 
-use super::{LocalSearch, LocalStop};
+use crate::run::{LocalStop, StageSink};
 
-/// Where the local stage hands each evaluation: the run, which counts it,
-/// ranks it for its best point and records a history step.
-pub(crate) trait Sink {
-    /// One evaluation of the point `x`.
-    fn record(&mut self, x: &[f64], result: &EvaluationResult);
-    /// One evaluation known not to beat the best (see
-    /// [`Buffer`](super::solve::Buffer)): counted, never ranked.
-    fn count(&mut self, result: &EvaluationResult);
-    /// The end of one solver step (a point and its neighbours).
-    fn step(&mut self);
-}
+use super::LocalSearch;
 
 /// Failed points in a row after which a start ends.
 const MAX_FAILURES: usize = 10;
@@ -42,7 +32,7 @@ pub(crate) struct Tracker<'a> {
     counts: ConstraintCounts,
     budget: u64,
     pub(crate) spent: u64,
-    sink: &'a mut dyn Sink,
+    sink: &'a mut dyn StageSink,
     objective_scale: f64,
     /// The last point evaluated, in the unit box, and the solver's values
     /// there: objective, gradient, constraints (`<= 0` holds), Jacobian
@@ -100,7 +90,7 @@ impl<'a> Tracker<'a> {
         gradients: bool,
         budget: u64,
         start: (&[f64], Evaluation),
-        sink: &'a mut dyn Sink,
+        sink: &'a mut dyn StageSink,
     ) -> Self {
         let n = problem.dimension();
         let counts = problem.constraint_counts();

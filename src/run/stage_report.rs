@@ -1,4 +1,5 @@
-//! What the local stage did, start by start.
+//! What a stage did, start by start: [`LocalReport`], [`LocalStart`],
+//! [`LocalStop`].
 
 use crate::problem::Evaluation;
 
@@ -70,7 +71,37 @@ pub struct LocalStart {
     pub solver_constraints: usize,
 }
 
-/// What the local stage of a run did.
+impl LocalStart {
+    /// A start of a stage of one's own: from `from` to `to` at `point`,
+    /// with the evaluations and steps it spent and why it ended (no
+    /// solver constraints counted).
+    ///
+    /// ```
+    /// use hpsoga::{Evaluation, LocalStart, LocalStop};
+    /// let s = LocalStart::new(Evaluation::feasible(2.0), Evaluation::feasible(1.0), vec![0.5], 10, 3, LocalStop::Converged);
+    /// assert_eq!(s.solver_constraints, 0);
+    /// ```
+    pub fn new(
+        from: Evaluation,
+        to: Evaluation,
+        point: Vec<f64>,
+        evaluations: u64,
+        steps: usize,
+        stop: LocalStop,
+    ) -> Self {
+        LocalStart {
+            from,
+            to,
+            point,
+            evaluations,
+            steps,
+            stop,
+            solver_constraints: 0,
+        }
+    }
+}
+
+/// What the stage of a run did.
 ///
 /// ```
 /// use hpsoga::{LocalSearch, Optimizer, Pso, RunOptions, Run, Termination, Problem, NoObserver};
@@ -78,7 +109,7 @@ pub struct LocalStart {
 ///
 /// let problem = Rosenbrock::new(4)?;
 /// let options = RunOptions::new(Termination::new().max_evaluations(6_000), 1)
-///     .local_search(LocalSearch::new().starts(2));
+///     .stage(LocalSearch::new().starts(2));
 /// let report = Run::new(Pso::new().population(20), problem.bounds(), options)?
 ///     .minimize(&problem, &mut NoObserver)?;
 /// let local = report.local.as_ref().expect("the stage ran");

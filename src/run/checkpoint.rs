@@ -21,12 +21,12 @@ use serde::de::DeserializeOwned;
 
 use crate::engine::Engine;
 use crate::error::{Error, Result};
-use crate::optimizer::{Observer, Report};
 use crate::problem::{Bounds, Problem};
-use crate::run::{Run, RunOptions};
+
+use super::{Observer, Report, Run, RunOptions};
 
 const MAGIC: &[u8; 8] = b"HPSOGA-C";
-const FORMAT_VERSION: u32 = 2;
+const FORMAT_VERSION: u32 = 3;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 pub(crate) const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -315,11 +315,11 @@ where
         if a.initial() != b.initial() {
             return Err(refuse(path, "initial populations differ"));
         }
-        if a.local() != b.local() {
+        if a.stage != b.stage {
             return Err(mismatch(
-                "local searches",
-                format!("{:?}", a.local()),
-                format!("{:?}", b.local()),
+                "stages",
+                format!("{:?}", a.stage_settings()),
+                format!("{:?}", b.stage_settings()),
             ));
         }
         // Parallelism never changes a result: the resumed run takes the
@@ -375,7 +375,7 @@ where
             }
             Ok(())
         })?;
-        if self.options.local().is_some() && self.local_report().is_none() {
+        if self.options.stage.is_some() && self.local_report().is_none() {
             // The local stage runs in one piece: its checkpoint is the one
             // before it (resuming repeats it, to the same bits) and the one
             // after.

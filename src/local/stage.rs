@@ -1,0 +1,49 @@
+//! [`LocalSearch`] as a [`Stage`]: its starts chosen from the run's best
+//! and the engine's memory, then handed to the solver.
+
+use crate::error::Result;
+use crate::run::{LocalStart, Stage, StageInput, StageSink};
+
+use super::solve::{Job, run_stage};
+use super::{LocalSearch, LocalSolver, starts};
+
+impl Stage for LocalSearch {
+    fn name(&self) -> &str {
+        match self.solver {
+            LocalSolver::Slsqp => "SLSQP",
+            LocalSolver::Cobyla { .. } => "COBYLA",
+        }
+    }
+
+    fn budget_share(&self) -> f64 {
+        self.budget_share
+    }
+
+    fn validate(&self) -> Result<()> {
+        LocalSearch::validate(self)
+    }
+
+    /// Starts from the input's best point and from up to
+    /// [`starts`](LocalSearch::starts)` - 1` other good points of the
+    /// engine's memory, each at least
+    /// [`min_separation`](LocalSearch::min_separation) from the others.
+    fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
+        let starts = starts::choose(
+            input.problem.bounds(),
+            input.ranking,
+            (input.best_point, input.best),
+            input.memory,
+            self.start_count(),
+            self.min_separation,
+        );
+        let job = Job {
+            problem: input.problem,
+            settings: self,
+            ranking: input.ranking,
+            parallelism: input.parallelism,
+            budget: input.budget,
+            starts,
+        };
+        Ok(run_stage(job, sink))
+    }
+}
