@@ -8,7 +8,7 @@ use proptest::prelude::*;
 
 #[test]
 fn the_shipped_file_is_the_reference_scenario() {
-    let text = include_str!("../scenarios/duan2013.toml");
+    let text = include_str!("../../scenarios/duan2013.toml");
     assert_eq!(Scenario::from_toml_str(text).unwrap(), Scenario::duan2013());
 }
 

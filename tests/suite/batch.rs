@@ -12,10 +12,9 @@ use hpsoga::{Bounds, Evaluation, EvaluationResult, Problem};
 use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
-mod common;
-use common::{Drifter, GUST};
+use crate::common::{Drifter, GUST};
 
-#[path = "../examples/shared/flights.rs"]
+#[path = "../../examples/shared/flights.rs"]
 mod flights;
 
 fn same(a: &EvaluationResult, b: &EvaluationResult) -> bool {

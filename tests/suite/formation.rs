@@ -13,8 +13,7 @@ use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 
-mod common;
-use common::Drifter;
+use crate::common::Drifter;
 
 type State = SVector<f64, 6>;
 type Control = SVector<f64, 3>;

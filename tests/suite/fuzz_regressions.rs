@@ -2,7 +2,7 @@
 //! and hand-made hostile cases), run through the targets' own checks, so
 //! that a fixed crash stays fixed without cargo-fuzz.
 
-#[path = "../fuzz/checks.rs"]
+#[path = "../../fuzz/checks.rs"]
 mod checks;
 
 fn each(target: &str, check: fn(&[u8])) {

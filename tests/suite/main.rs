@@ -1,0 +1,21 @@
+//! The integration tests, as modules of one test binary: one link instead
+//! of one per file, the pattern cargo itself uses. `no_alloc` stays a
+//! binary of its own, since it installs a counting global allocator.
+
+mod common;
+
+mod batch;
+mod checkpoint;
+mod constraints;
+mod engines;
+mod files;
+mod formation;
+mod fuzz_regressions;
+mod integrate;
+mod islands;
+mod json_roundtrip;
+mod lanes;
+mod local;
+mod operators;
+mod run;
+mod scenario_file;
