@@ -11,10 +11,9 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hpsoga::formation::{
-    AircraftFormation, Algorithm, FormationProblem, PointMassAircraft, Preset, Scenario,
-};
+use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
 use hpsoga::lanes::Simd;
+use hpsoga::study::{Algorithm, Preset};
 use hpsoga::{Evaluation, NoObserver, Parallelism, Problem};
 use nalgebra::{SVector, Vector3};
 

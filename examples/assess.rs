@@ -7,7 +7,7 @@
 //!
 //! FILE holds JSON: either an array of numbers (the decision vector of
 //! eq. 21: for each UAV, for each interval, thrust in N, load factor, bank
-//! in rad; then dt_p in s) or a `solution.json` (`hpsoga::formation::Solution`,
+//! in rad; then dt_p in s) or a `solution.json` (`hpsoga::study::Solution`,
 //! as the `paper_reconfiguration` example writes it), whose values a JSON
 //! reader rounded by a few units in the last place onto a bound are read as
 //! the bound. Prints one JSON object on stdout: the crate's assessment (RK4
@@ -22,8 +22,9 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use hpsoga::files::{MAX_INPUT_BYTES, read_text};
-use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Solution, Vehicle};
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Vehicle};
 use hpsoga::integrate::Dopri5;
+use hpsoga::study::Solution;
 use nalgebra::{SVector, Vector3};
 use serde_json::{Value, json};
 

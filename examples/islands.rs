@@ -23,10 +23,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
-use hpsoga::formation::{Algorithm, Preset, Solution};
 use hpsoga::islands::{
     Archipelago, InProcess, LocalPlacement, Migration, MigrationTopology, Transport,
 };
+use hpsoga::study::{Algorithm, Preset, Solution};
 use hpsoga::{AnyEngine, Checkpointing, Control, Error, Progress};
 
 #[derive(Debug, Parser)]

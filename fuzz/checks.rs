@@ -5,8 +5,9 @@
 //! bounds, a NaN where a number was promised, a round trip that is not
 //! exact.
 
-use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Solution};
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario};
 use hpsoga::operators::Repair;
+use hpsoga::study::Solution;
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
     Bounds, De, Ga, GeneticStep, Hpsoga, NoObserver, Optimizer, Problem, Pso, Ranking, RunOptions,

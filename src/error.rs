@@ -162,8 +162,17 @@ pub enum Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
-    /// Shorthand for [`Error::InvalidSetting`].
-    pub(crate) fn setting(
+    /// Shorthand for [`Error::InvalidSetting`]: what an engine, a stage or
+    /// a problem of one's own returns for a bad setting, as the crate's own
+    /// do.
+    ///
+    /// ```
+    /// use hpsoga::Error;
+    /// let e = Error::setting("step", -0.5, "a step > 0");
+    /// assert_eq!(e.to_string(), "step = -0.5 is invalid: expected a step > 0");
+    /// ```
+    #[must_use]
+    pub fn setting(
         name: &'static str,
         value: impl std::fmt::Display,
         expected: &'static str,

@@ -104,6 +104,7 @@ mod problem;
 mod ranking;
 mod run;
 pub mod stats;
+pub mod study;
 mod termination;
 pub mod testfns;
 
@@ -144,3 +145,27 @@ pub struct ReadmeDoctests;
 #[doc = include_str!("../docs/islands.md")]
 #[cfg(doctest)]
 pub struct IslandsDoctests;
+
+/// The guide to writing an engine (`docs/guide/engine.md`), compiled and run
+/// as a doctest.
+#[doc = include_str!("../docs/guide/engine.md")]
+#[cfg(doctest)]
+pub struct GuideEngineDoctests;
+
+/// The guide to writing a stage (`docs/guide/stage.md`), compiled and run as
+/// a doctest.
+#[doc = include_str!("../docs/guide/stage.md")]
+#[cfg(doctest)]
+pub struct GuideStageDoctests;
+
+/// The guide to writing a vehicle (`docs/guide/vehicle.md`), compiled and run
+/// as a doctest.
+#[doc = include_str!("../docs/guide/vehicle.md")]
+#[cfg(doctest)]
+pub struct GuideVehicleDoctests;
+
+/// The guide to writing an objective (`docs/guide/objective.md`), compiled
+/// and run as a doctest.
+#[doc = include_str!("../docs/guide/objective.md")]
+#[cfg(doctest)]
+pub struct GuideObjectiveDoctests;

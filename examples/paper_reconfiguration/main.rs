@@ -18,7 +18,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use hpsoga::files::ResultSet;
-use hpsoga::formation::{AircraftFormation, Algorithm, Preset, Scenario, SeedStudy, Solution};
+use hpsoga::formation::{AircraftFormation, Scenario};
+use hpsoga::study::{Algorithm, Preset, SeedStudy, Solution};
 use hpsoga::{Checkpointing, Control, Error, Progress, Report};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;

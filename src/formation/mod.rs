@@ -18,11 +18,11 @@
 //!   energy, or one of your own on the decision and every simulated node
 //!   ([`Nodes`]).
 //! - [`Trajectory`]: a decision flown node by node, and its CSV form.
-//! - [`Preset`] and [`SeedStudy`]: named settings for every engine (the
-//!   paper's, and the ones that solve best), and every engine over many
-//!   seeds with success rates and a Mann-Whitney test.
 //! - With the `serde` feature: scenario files in TOML
-//!   (`Scenario::from_toml_str`) and `solution.json` (`Solution`).
+//!   (`Scenario::from_toml_str`).
+//!
+//! The studies made on it (named engine settings, seed studies, solution
+//! files) are in [`study`](crate::study): this module knows no engine.
 //!
 //! ```
 //! use hpsoga::{Hpsoga, Optimizer, Termination};
@@ -40,15 +40,11 @@
 mod cptd;
 mod neighbours;
 mod objective;
-mod preset;
 mod problem;
 mod scenario;
 #[cfg(feature = "serde")]
 mod scenario_file;
-mod seeds;
 mod simulate;
-#[cfg(feature = "serde")]
-mod solution;
 mod trajectory;
 mod vehicle;
 
@@ -56,7 +52,6 @@ pub use cptd::{ControlSchedule, DecisionLayout};
 pub use objective::{
     MinimumEffort, MinimumEnergy, MinimumTime, Nodes, Objective, ObjectiveInputs, TimeAndEffort,
 };
-pub use preset::{Algorithm, MAX_PRESET_SIZE, Preset, PresetName};
 pub use problem::{
     ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,
     MAX_BATCH_STATES, PathMeasure, Penalties, Violations,
@@ -65,8 +60,5 @@ pub use scenario::{
     Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_INTERVALS, MAX_STEPS,
     MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder, SlotFrame,
 };
-pub use seeds::{Comparison, MAX_SEEDS, SeedRun, SeedStudy, SeedSummary};
-#[cfg(feature = "serde")]
-pub use solution::{READ_SLACK_ULPS, Solution};
 pub use trajectory::Trajectory;
 pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};

@@ -4,7 +4,8 @@
 //! float parser is off by one unit in the last place on some values, such
 //! as pi / 3; the `float_roundtrip` feature makes it exact).
 
-use hpsoga::formation::{FormationProblem, READ_SLACK_ULPS, Scenario, Solution};
+use hpsoga::formation::{FormationProblem, Scenario};
+use hpsoga::study::{READ_SLACK_ULPS, Solution};
 use hpsoga::{Error, Hpsoga, Optimizer, Problem, Termination};
 
 #[test]

@@ -7,8 +7,7 @@ use crate::run::NoObserver;
 use crate::stats::{MannWhitney, mann_whitney_u, median};
 
 use super::preset::{Algorithm, Preset};
-use super::problem::{Assessment, FormationProblem};
-use super::vehicle::Vehicle;
+use crate::formation::{Assessment, FormationProblem, Vehicle};
 
 /// Most seeds a study may run per algorithm.
 pub const MAX_SEEDS: u64 = 100_000;
@@ -118,7 +117,8 @@ impl SeedStudy {
     /// order).
     ///
     /// ```
-    /// use hpsoga::formation::{Algorithm, Preset, Scenario, SeedStudy};
+    /// use hpsoga::formation::Scenario;
+    /// use hpsoga::study::{Algorithm, Preset, SeedStudy};
     ///
     /// let mut preset = Preset::tuned();
     /// preset.population = 8;

@@ -10,8 +10,7 @@ use crate::files::{MAX_INPUT_BYTES, read_text, write_atomic};
 use crate::problem::{Bounds, Problem};
 use crate::run::{LocalReport, Report};
 
-use super::problem::{Assessment, FormationProblem};
-use super::vehicle::Vehicle;
+use crate::formation::{Assessment, FormationProblem, Vehicle};
 
 /// How far outside a bound, in units in the last place, a stored value may
 /// read and still be taken as the bound: JSON readers that do not round
@@ -23,7 +22,8 @@ pub const READ_SLACK_ULPS: u64 = 4;
 ///
 /// ```
 /// use hpsoga::{Hpsoga, Optimizer, Termination};
-/// use hpsoga::formation::{FormationProblem, Scenario, Solution};
+/// use hpsoga::formation::{FormationProblem, Scenario};
+/// use hpsoga::study::Solution;
 ///
 /// let problem = FormationProblem::new(Scenario::duan2013())?;
 /// let report = Hpsoga::new().population(10).minimize(&problem, &Termination::new().max_iterations(2), 7)?;
@@ -104,7 +104,8 @@ impl Solution {
     ///
     /// ```
     /// use hpsoga::{Hpsoga, NoObserver, RunOptions, Termination};
-    /// use hpsoga::formation::{FormationProblem, Scenario, Solution};
+    /// use hpsoga::formation::{FormationProblem, Scenario};
+    /// use hpsoga::study::Solution;
     /// use hpsoga::islands::{Archipelago, Migration, MigrationTopology};
     ///
     /// let problem = FormationProblem::new(Scenario::duan2013())?;

@@ -15,14 +15,12 @@ use crate::run::RunOptions;
 use crate::run::{Observer, Report};
 use crate::termination::Termination;
 
-use super::problem::{FormationProblem, Penalties};
-use super::scenario::Scenario;
-use super::vehicle::Vehicle;
+use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
 
 /// The engines a [`Preset`] sets up.
 ///
 /// ```
-/// use hpsoga::formation::Algorithm;
+/// use hpsoga::study::Algorithm;
 /// let a: Algorithm = "hpsoga".parse()?;
 /// assert_eq!(a, Algorithm::Hpsoga);
 /// assert_eq!(a.name(), "HPSOGA");
@@ -102,7 +100,8 @@ pub const MAX_PRESET_SIZE: usize = 1_000_000;
 /// penalties, with the budget they share: what the paper example runs.
 ///
 /// ```
-/// use hpsoga::formation::{Algorithm, Preset, Scenario};
+/// use hpsoga::formation::Scenario;
+/// use hpsoga::study::{Algorithm, Preset};
 /// use hpsoga::{Optimizer, NoObserver};
 ///
 /// let mut preset = Preset::tuned();
@@ -432,7 +431,7 @@ impl Preset {
 /// One line on the preset: its name, budget and local stage.
 ///
 /// ```
-/// use hpsoga::formation::Preset;
+/// use hpsoga::study::Preset;
 /// assert_eq!(Preset::paper().to_string(), "preset paper: 148400 evaluations per engine");
 /// ```
 impl std::fmt::Display for Preset {
