@@ -27,12 +27,17 @@ use crate::termination::Termination;
 /// [`rand::Rng`], so every `rand` and `rand_distr` distribution draws from
 /// it.
 ///
+/// It is seeded as every `rand` generator is, through
+/// [`SeedableRng`]: [`seed_from_u64`](SeedableRng::seed_from_u64) from a
+/// run's seed (what every run does), or
+/// [`from_seed`](SeedableRng::from_seed) from 32 bytes of xoshiro's state.
+///
 /// ```
 /// use hpsoga::SearchRng;
-/// use rand::RngExt;
+/// use rand::{RngExt, SeedableRng};
 ///
-/// let mut a = SearchRng::from_seed(7);
-/// let mut b = SearchRng::from_seed(7);
+/// let mut a = SearchRng::seed_from_u64(7);
+/// let mut b = SearchRng::seed_from_u64(7);
 /// let x: f64 = a.random();
 /// assert_eq!(x, b.random::<f64>());
 /// ```
@@ -40,10 +45,17 @@ use crate::termination::Termination;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SearchRng(Xoshiro256PlusPlus);
 
-impl SearchRng {
-    /// The generator of `seed`.
-    pub fn from_seed(seed: u64) -> Self {
-        SearchRng(Xoshiro256PlusPlus::seed_from_u64(seed))
+impl SeedableRng for SearchRng {
+    type Seed = <Xoshiro256PlusPlus as SeedableRng>::Seed;
+
+    fn from_seed(seed: Self::Seed) -> Self {
+        SearchRng(Xoshiro256PlusPlus::from_seed(seed))
+    }
+
+    /// Xoshiro's own expansion of a `u64` through SplitMix64, which the
+    /// generator's authors recommend (`rand`'s default would be PCG32).
+    fn seed_from_u64(state: u64) -> Self {
+        SearchRng(Xoshiro256PlusPlus::seed_from_u64(state))
     }
 }
 

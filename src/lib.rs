@@ -83,7 +83,12 @@
 //! - Bad settings come back as an [`Error`] naming the value, before any
 //!   evaluation; nothing panics on user input, and the library prints
 //!   nothing.
-#![warn(missing_docs)]
+#![warn(
+    missing_docs,
+    missing_debug_implementations,
+    clippy::undocumented_unsafe_blocks
+)]
+#![doc(test(attr(deny(warnings))))]
 
 mod constraints;
 mod engine;

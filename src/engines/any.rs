@@ -178,6 +178,7 @@ mod tests {
     use crate::problem::Bounds;
     use crate::ranking::Ranking;
     use proptest::prelude::*;
+    use rand::SeedableRng;
 
     fn engines() -> [AnyEngine; 4] {
         [
@@ -204,7 +205,7 @@ mod tests {
             let evals: Vec<Evaluation> =
                 start.chunks(3).map(|x| Evaluation::feasible(x.iter().map(|v| v * v).sum())).collect();
             let initial = Population::with_evaluations(3, start.clone(), evals).unwrap();
-            let mut rng = SearchRng::from_seed(seed);
+            let mut rng = SearchRng::seed_from_u64(seed);
             let best = initial.point(0).to_vec();
             let mut ctx = Context {
                 bounds: &bounds,

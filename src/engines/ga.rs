@@ -25,7 +25,7 @@ use super::genetic::{GeneticState, GeneticStep, Parents};
 /// problem, where almost every uniform initial point stops early, the
 /// population then collapses within 100 generations onto the one initial
 /// point that flies to the end; Deb's operators keep the spread and move
-/// on (`docs/benchmarks.md`). Inside the hybrid the swarm side supplies the
+/// on (`docs/measurements/benchmarks.md`). Inside the hybrid the swarm side supplies the
 /// exploration the paper's operators lack.
 ///
 /// ```

@@ -152,7 +152,7 @@ impl HybridSchedule {
 /// ([`BreedFrom::PersonalBests`]); [`VelocityAfterGa::Displacement`]. At
 /// 30 dimensions and 200,000 evaluations they solve Rastrigin's, Ackley's
 /// and Griewank's functions where the paper's hybrid ends at 42, 6.0 and
-/// 0.025 (`docs/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
+/// 0.025 (`docs/measurements/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
 /// the paper's Section VI: its operators, its swarm, its constant P.
 ///
 /// ```

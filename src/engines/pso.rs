@@ -19,7 +19,7 @@ use super::swarm::{Swarm, SwarmMove, Topology};
 /// one neighbour on each side: at 30 dimensions and 200,000 evaluations it
 /// solves Ackley's and Griewank's functions, which the global-best swarm
 /// does not, and does better on Rosenbrock's and Rastrigin's
-/// (`docs/benchmarks.md`). [`Pso::paper`] is the paper's global-best swarm.
+/// (`docs/measurements/benchmarks.md`). [`Pso::paper`] is the paper's global-best swarm.
 ///
 /// ```
 /// use hpsoga::{Optimizer, Pso, Termination, testfns::Rastrigin};

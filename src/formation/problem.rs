@@ -296,7 +296,7 @@ pub(super) struct Outcome {
 /// has 6); a larger model's buffers go on the heap rather than grow the
 /// evaluating thread's stack. Populations are evaluated eight at a time in
 /// SIMD lanes ([`Problem::evaluate_batch`]), each decision with the bits
-/// it gets alone (`docs/performance.md`).
+/// it gets alone (`docs/measurements/performance.md`).
 ///
 /// ```
 /// use hpsoga::Problem;
@@ -418,6 +418,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     }
 
     /// Measure path violations this way.
+    #[must_use]
     pub fn with_path_measure(mut self, measure: PathMeasure) -> Self {
         self.path_measure = measure;
         self

@@ -407,12 +407,14 @@ pub const DEFAULT_COMMUNICATION_DISTANCE: f64 = 45000.0;
 
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> {
     /// The scenario's name, for reports and files (default `"unnamed"`).
+    #[must_use]
     pub fn name(mut self, name: impl Into<String>) -> Self {
         self.name = name.into();
         self
     }
 
     /// The frame the slots are given in (default [`SlotFrame::World`]).
+    #[must_use]
     pub fn slot_frame(mut self, frame: SlotFrame) -> Self {
         self.slot_frame = frame;
         self
@@ -420,6 +422,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
 
     /// Adds a vehicle with its initial state and its slot relative to the
     /// centre (m; the centre's own slot is zero).
+    #[must_use]
     pub fn vehicle(mut self, model: V, initial: SVector<f64, S>, slot: Vector3<f64>) -> Self {
         self.vehicles.push(model);
         self.initial.push(initial);
@@ -428,6 +431,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     }
 
     /// Index of the centre vehicle, from 0 (default 0, the first added).
+    #[must_use]
     pub fn centre(mut self, index: usize) -> Self {
         self.centre = index;
         self
@@ -435,6 +439,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
 
     /// D_safe, m (default [`DEFAULT_SAFETY_DISTANCE`], 5 km: aircraft
     /// scale).
+    #[must_use]
     pub fn safety_distance(mut self, d: f64) -> Self {
         self.safety_distance = d;
         self.default_distances.0 = false;
@@ -443,6 +448,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
 
     /// D_comm, m (default [`DEFAULT_COMMUNICATION_DISTANCE`], 45 km:
     /// aircraft scale).
+    #[must_use]
     pub fn communication_distance(mut self, d: f64) -> Self {
         self.communication_distance = d;
         self.default_distances.1 = false;
@@ -451,6 +457,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
 
     /// Number of control intervals n_p (default 10; at most
     /// [`MAX_INTERVALS`]).
+    #[must_use]
     pub fn intervals(mut self, n: usize) -> Self {
         self.intervals = n;
         self
@@ -458,18 +465,21 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
 
     /// RK4 sub-steps per interval (default 20; at most [`MAX_SUBSTEPS`],
     /// and intervals x sub-steps at most [`MAX_STEPS`]).
+    #[must_use]
     pub fn substeps(mut self, n: usize) -> Self {
         self.substeps = n;
         self
     }
 
     /// Range of the interval length dt_p, s (default 1 to 60).
+    #[must_use]
     pub fn interval_length(mut self, lower: f64, upper: f64) -> Self {
         self.interval_length = (lower, upper);
         self
     }
 
     /// Terminal alignment (default off).
+    #[must_use]
     pub fn alignment(mut self, alignment: Alignment) -> Self {
         self.alignment = alignment;
         self
@@ -478,12 +488,14 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     /// The horizontal direction the formation points along, for
     /// [`Alignment::along_axis`] (default: from the mean of the other
     /// slots towards the centre).
+    #[must_use]
     pub fn axis(mut self, axis: Vector3<f64>) -> Self {
         self.axis = Some(axis);
         self
     }
 
     /// Largest RMS slot error of a solution, m (default 100).
+    #[must_use]
     pub fn solution_tolerance(mut self, metres: f64) -> Self {
         self.solution_tolerance = metres;
         self

@@ -217,6 +217,7 @@ impl<T: RealField + Copy> Dopri5<T> {
     }
 
     /// Safety factor on the predicted step, in (0, 1). Default 0.9.
+    #[must_use]
     pub fn safety(mut self, safety: T) -> Self {
         self.safety = safety;
         self
@@ -224,6 +225,7 @@ impl<T: RealField + Copy> Dopri5<T> {
 
     /// Smallest and largest ratio of one step to the last, `0 < min <= 1 <= max`.
     /// Default 0.2 and 10.
+    #[must_use]
     pub fn step_factors(mut self, min: T, max: T) -> Self {
         self.min_factor = min;
         self.max_factor = max;
@@ -232,6 +234,7 @@ impl<T: RealField + Copy> Dopri5<T> {
 
     /// The PI controller's coefficient on the last error, in [0, 0.2];
     /// 0 gives the classical I controller. Default 0.04.
+    #[must_use]
     pub fn pi_beta(mut self, beta: T) -> Self {
         self.beta = beta;
         self
@@ -239,6 +242,7 @@ impl<T: RealField + Copy> Dopri5<T> {
 
     /// Most steps (accepted and rejected) before
     /// [`Error::MaxStepsReached`]. Default 100,000.
+    #[must_use]
     pub fn max_steps(mut self, n: usize) -> Self {
         self.max_steps = n;
         self
@@ -246,18 +250,21 @@ impl<T: RealField + Copy> Dopri5<T> {
 
     /// Smallest step magnitude before [`Error::StepSizeUnderflow`]. Default
     /// 0: only the float resolution at the current time limits it.
+    #[must_use]
     pub fn min_step(mut self, h: T) -> Self {
         self.min_step = h;
         self
     }
 
     /// Largest step magnitude. Default: the whole interval.
+    #[must_use]
     pub fn max_step(mut self, h: T) -> Self {
         self.max_step = Some(h);
         self
     }
 
     /// The first step's magnitude, instead of the automatic choice.
+    #[must_use]
     pub fn initial_step(mut self, h: T) -> Self {
         self.initial_step = Some(h);
         self
@@ -383,7 +390,7 @@ impl<T: RealField + Copy> Dopri5<T> {
     /// use nalgebra::Vector1;
     /// let grow = |_t: f64, x: &Vector1<f64>| *x;
     /// let times = [0.25, 0.5, 1.0];
-    /// let (states, sol) = Dopri5::new(1e-10, 1e-10)?.integrate_dense(&grow, 0.0, &Vector1::new(1.0), &times)?;
+    /// let (states, _solution) = Dopri5::new(1e-10, 1e-10)?.integrate_dense(&grow, 0.0, &Vector1::new(1.0), &times)?;
     /// for (t, x) in times.iter().zip(&states) {
     ///     assert!((x[0] - t.exp()).abs() < 1e-8);
     /// }

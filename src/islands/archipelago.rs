@@ -90,7 +90,7 @@ impl Default for Migration {
 }
 
 /// Where an archipelago's local stage runs, when its options have one
-/// ([`RunOptions::local_search`]).
+/// ([`RunOptions::stage`]).
 ///
 /// ```
 /// use hpsoga::islands::LocalPlacement;
@@ -306,6 +306,7 @@ where
 
     /// Where the local stage runs ([`LocalPlacement::Pooled`] by
     /// default).
+    #[must_use]
     pub fn local_placement(mut self, placement: LocalPlacement) -> Self {
         self.placement = placement;
         self

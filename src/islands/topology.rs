@@ -1,7 +1,7 @@
 //! Which islands send migrants to which: a ring, everyone to everyone, or
 //! a seeded random regular graph.
 
-use rand::RngExt;
+use rand::{RngExt, SeedableRng};
 
 use crate::engine::SearchRng;
 use crate::error::{Error, Result};
@@ -120,7 +120,7 @@ fn random_regular(n: usize, degree: usize, seed: u64) -> Result<Vec<Vec<usize>>>
             "a degree that connects every island (1 pairs them off, cut off from the rest)",
         ));
     }
-    let mut rng = SearchRng::from_seed(seed);
+    let mut rng = SearchRng::seed_from_u64(seed);
     // The complement of a sparse regular graph is a dense one: swap in the
     // sparser of the two, where a swap is rejected far less often.
     let complement = degree > (n - 1) / 2;

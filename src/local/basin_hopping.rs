@@ -3,7 +3,7 @@
 //! a number of failures in a row (pagmo's `mbh`; Leary, "Global
 //! optimization on funneling landscapes", J. Global Optim. 18, 2000).
 
-use rand::RngExt;
+use rand::{RngExt, SeedableRng};
 
 use crate::engine::SearchRng;
 use crate::error::{Error, Result};
@@ -142,7 +142,7 @@ impl<S: Stage> Stage for BasinHopping<S> {
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
         let budget = input.budget;
         let part = |share: f64| (budget as f64 * share) as u64;
-        let mut rng = SearchRng::from_seed(input.seed);
+        let mut rng = SearchRng::seed_from_u64(input.seed);
         let mut left = budget;
         let first = self.inner.run(
             StageInput {

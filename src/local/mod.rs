@@ -10,6 +10,10 @@
 //! defaults.
 
 mod basin_hopping;
+// The copy of the slsqp crate keeps its upstream form, unsafe blocks
+// without SAFETY comments included: it is compared with the original
+// iterate by iterate, and a diff against upstream stays readable.
+#[allow(clippy::undocumented_unsafe_blocks)]
 mod kraft;
 mod settings;
 mod solve;

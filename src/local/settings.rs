@@ -59,7 +59,7 @@ impl std::str::FromStr for LocalSolver {
 /// A local, constraint-aware refinement that follows an engine: a
 /// memetic stage.
 ///
-/// Set it on a run with [`RunOptions::local_search`](crate::RunOptions::local_search):
+/// Set it on a run with [`RunOptions::stage`](crate::RunOptions::stage):
 /// the engine then stops when it has used its share of the evaluation
 /// budget, and [`Run::minimize`](crate::Run::minimize) hands the rest to a
 /// local solver, started from the best point and from a few other good,

@@ -54,7 +54,7 @@ impl<E: Engine> Run<E> {
     /// taken in.
     ///
     /// ```
-    /// use hpsoga::{Evaluation, NoObserver, Population, Problem, Pso, Run, RunOptions,
+    /// use hpsoga::{Evaluation, Population, Problem, Pso, Run, RunOptions,
     ///              Termination, testfns::Sphere};
     ///
     /// let sphere = Sphere::new(2)?;

@@ -16,6 +16,8 @@
 
 use std::time::Duration;
 
+use rand::SeedableRng;
+
 use crate::engine::{Context, Engine, SearchRng};
 use crate::error::{Error, Result};
 use crate::population::{Population, PopulationView};
@@ -171,7 +173,7 @@ impl<E: Engine> Run<E> {
                 ));
             }
         }
-        let mut rng = SearchRng::from_seed(options.seed);
+        let mut rng = SearchRng::seed_from_u64(options.seed);
         let mut points = vec![0.0; size * dim];
         let given = match &options.initial_population {
             Some(p) => {

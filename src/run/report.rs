@@ -63,7 +63,7 @@ pub struct Report {
     /// start for another run.
     pub population: Population,
     /// What the local stage did, if the run had one
-    /// ([`RunOptions::local_search`](crate::RunOptions::local_search)).
+    /// ([`RunOptions::stage`](crate::RunOptions::stage)).
     pub local: Option<LocalReport>,
 }
 

@@ -11,7 +11,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::parallel::Parallelism;
 use crate::population::PopulationView;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
@@ -85,7 +85,7 @@ impl<'a> StageInput<'a> {
     /// ranking, the default parallelism, no engine memory and seed 0.
     ///
     /// ```
-    /// use hpsoga::{Bounds, Evaluation, LocalSearch, Problem, Stage, StageInput, StageSink};
+    /// use hpsoga::{LocalSearch, Problem, Stage, StageInput, StageSink};
     /// use hpsoga::testfns::Sphere;
     ///
     /// /// Counts what the stage spends.
@@ -175,7 +175,7 @@ impl<'a> StageInput<'a> {
 /// A stage of one's own is one new type:
 ///
 /// ```
-/// use hpsoga::{De, Evaluation, LocalStart, LocalStop, NoObserver, Problem, Result, Run,
+/// use hpsoga::{De, LocalStart, LocalStop, NoObserver, Problem, Result, Run,
 ///              RunOptions, Stage, StageInput, StageSink, Termination, testfns::Sphere};
 ///
 /// /// Halves the best point towards the origin, as long as that helps.
@@ -297,7 +297,7 @@ impl Stage for StageRecord {
         Ok(())
     }
     fn run(&self, _: StageInput<'_>, _: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
-        Err(Error::setting(
+        Err(crate::Error::setting(
             "stage",
             self.name.clone(),
             "the stage itself: a stage read back from a file only names its settings",

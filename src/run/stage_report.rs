@@ -104,7 +104,7 @@ impl LocalStart {
 /// What the stage of a run did.
 ///
 /// ```
-/// use hpsoga::{LocalSearch, Optimizer, Pso, RunOptions, Run, Termination, Problem, NoObserver};
+/// use hpsoga::{LocalSearch, Pso, RunOptions, Run, Termination, Problem, NoObserver};
 /// use hpsoga::testfns::Rosenbrock;
 ///
 /// let problem = Rosenbrock::new(4)?;

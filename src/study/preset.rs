@@ -102,7 +102,7 @@ pub const MAX_PRESET_SIZE: usize = 1_000_000;
 /// ```
 /// use hpsoga::formation::Scenario;
 /// use hpsoga::study::{Algorithm, Preset};
-/// use hpsoga::{Optimizer, NoObserver};
+/// use hpsoga::NoObserver;
 ///
 /// let mut preset = Preset::tuned();
 /// preset.population = 10;
@@ -252,6 +252,7 @@ impl Preset {
     /// The preset with its local stage replaced: `None` for none, or the
     /// solver with the default stage's other settings (the preset's own,
     /// if it has a stage).
+    #[must_use]
     pub fn with_local(mut self, solver: Option<LocalSolver>) -> Self {
         let base = self.local.clone().unwrap_or_default();
         self.local = solver.map(|s| base.solver_kind(s));
