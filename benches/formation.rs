@@ -14,7 +14,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use hpsoga::formation::{AircraftFormation, FormationProblem, PointMassAircraft, Scenario};
 use hpsoga::lanes::Simd;
 use hpsoga::study::{Algorithm, Preset};
-use hpsoga::{Evaluation, NoObserver, Parallelism, Problem};
+use hpsoga::{Evaluation, NoObserver, Optimizer, Parallelism, Problem};
 use nalgebra::{SVector, Vector3};
 
 #[path = "../examples/shared/flights.rs"]

@@ -185,7 +185,18 @@ where
             engine_name: self.engine.name(),
             run: self,
         })
-        .map_err(|e| refuse("<memory>", format!("cannot encode the run: {e}")))?;
+        .map_err(|e| {
+            // postcard drops a custom error's message; the crate's one
+            // custom error is an engine state without an encoding.
+            let hint = match e {
+                postcard::Error::SerdeSerCustom => {
+                    " (an engine held by AnyEngine::new cannot encode its state: \
+                     wrap it with AnyEngine::checkpointable)"
+                }
+                _ => "",
+            };
+            refuse("<memory>", format!("cannot encode the run: {e}{hint}"))
+        })?;
         Ok(frame(MAGIC, &payload))
     }
 
@@ -278,6 +289,9 @@ where
                 format!("{engine:?}"),
             ));
         }
+        // The stored engine only names its settings; the run goes on with
+        // the one it was found equal to.
+        run.engine = engine;
         if !run.fits() {
             return Err(refuse(
                 path,

@@ -3,19 +3,17 @@
 //! followed by a local refinement (the default).
 
 use crate::engines::{
-    BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
+    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
 };
 use crate::error::{Error, Result};
+use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
 use crate::local::{LocalSearch, LocalSolver};
 use crate::operators::{AccelerationMutation, Selection};
 use crate::optimizer::Optimizer;
 use crate::parallel::Parallelism;
 use crate::ranking::Ranking;
-use crate::run::RunOptions;
-use crate::run::{Observer, Report};
+use crate::run::{Observer, Report, RunOptions};
 use crate::termination::Termination;
-
-use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
 
 /// The engines a [`Preset`] sets up.
 ///
@@ -102,7 +100,7 @@ pub const MAX_PRESET_SIZE: usize = 1_000_000;
 /// ```
 /// use hpsoga::formation::Scenario;
 /// use hpsoga::study::{Algorithm, Preset};
-/// use hpsoga::NoObserver;
+/// use hpsoga::{NoObserver, Optimizer};
 ///
 /// let mut preset = Preset::tuned();
 /// preset.population = 10;
@@ -410,21 +408,16 @@ impl Preset {
             checkpoints,
             resume_from,
         };
-        match algorithm {
-            Algorithm::Hpsoga => go.run(self.hpsoga()),
-            Algorithm::Pso => go.run(self.pso()),
-            Algorithm::Ga => go.run(self.ga()),
-            Algorithm::De => go.run(self.de()),
-        }
+        go.run(self.engine(algorithm))
     }
 
-    /// The engine of an algorithm, boxed.
-    pub fn engine(&self, algorithm: Algorithm) -> Box<dyn Optimizer + Send + Sync> {
+    /// The engine of an algorithm, with the preset's settings.
+    pub fn engine(&self, algorithm: Algorithm) -> AnyEngine {
         match algorithm {
-            Algorithm::Hpsoga => Box::new(self.hpsoga()),
-            Algorithm::Pso => Box::new(self.pso()),
-            Algorithm::Ga => Box::new(self.ga()),
-            Algorithm::De => Box::new(self.de()),
+            Algorithm::Hpsoga => self.hpsoga().into(),
+            Algorithm::Pso => self.pso().into(),
+            Algorithm::Ga => self.ga().into(),
+            Algorithm::De => self.de().into(),
         }
     }
 }
@@ -481,15 +474,7 @@ struct Checkpointed<'a> {
 
 #[cfg(feature = "serde")]
 impl Checkpointed<'_> {
-    fn run<E>(self, engine: E) -> Result<Report>
-    where
-        E: crate::engine::Engine
-            + serde::Serialize
-            + serde::de::DeserializeOwned
-            + PartialEq
-            + std::fmt::Debug,
-        E::State: serde::Serialize + serde::de::DeserializeOwned,
-    {
+    fn run(self, engine: AnyEngine) -> Result<Report> {
         use crate::run::Run;
         let bounds = self.problem.bounds();
         let mut run = match self.resume_from {

@@ -2,12 +2,13 @@
 //! show: success rates, spreads, and whether one engine beats another.
 
 use crate::error::{Error, Result};
+use crate::formation::{Assessment, FormationProblem, Vehicle};
+use crate::optimizer::Optimizer;
 use crate::parallel::Parallelism;
 use crate::run::NoObserver;
 use crate::stats::{MannWhitney, mann_whitney_u, median};
 
 use super::preset::{Algorithm, Preset};
-use crate::formation::{Assessment, FormationProblem, Vehicle};
 
 /// Most seeds a study may run per algorithm.
 pub const MAX_SEEDS: u64 = 100_000;

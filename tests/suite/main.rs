@@ -19,3 +19,4 @@ mod local;
 mod operators;
 mod run;
 mod scenario_file;
+mod user_engine;
