@@ -23,7 +23,7 @@ use crate::termination::Termination;
 use super::{De, Ga, Hpsoga, Pso};
 
 /// Any engine, as one [`Engine`]: the crate's four, or one of your own
-/// ([`AnyEngine::new`], or [`AnyEngine::checkpointable`] for one whose
+/// ([`AnyEngine::new`], or `AnyEngine::checkpointable` (feature `serde`) for one whose
 /// runs are checkpointed). A run of it is exactly the run of the engine
 /// inside (tested, to the bit); two compare equal when they hold engines
 /// of the same name and settings.
@@ -56,7 +56,7 @@ impl AnyEngine {
     /// Any engine of one's own. Its runs go everywhere the crate's
     /// engines' go (islands, presets, stages), except into a checkpoint:
     /// writing one says that the engine was wrapped without a way to
-    /// encode its state. Wrap it with [`checkpointable`](Self::checkpointable)
+    /// encode its state. Wrap it with `checkpointable` (feature `serde`)
     /// for that.
     ///
     /// ```

@@ -2,12 +2,13 @@
 //! acceleration mutation), shared by [`Ga`](super::Ga) and
 //! [`Hpsoga`](super::Hpsoga).
 
-use rand::{Rng, RngExt};
+use rand::RngExt;
 
+use crate::engine::SearchRng;
 use crate::error::{Result, check_probability};
 use crate::operators::{
-    AccelerationMutation, Crossover, Mutation, Repair, Selection, arithmetic_crossover,
-    blend_crossover, polynomial_mutation, simulated_binary_crossover,
+    AccelerationMutation, Crossover, CrossoverBox, CrossoverOperator, CrossoverPair, Mutation,
+    Repair, Selection, polynomial_mutation,
 };
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
@@ -35,14 +36,15 @@ use crate::ranking::Ranking;
 /// let hybrid = Hpsoga::new().genetic(step);
 /// assert_eq!(hybrid.genetic.mutation_probability, 0.1);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[must_use]
 pub struct GeneticStep {
     /// How parents are chosen.
     pub selection: Selection,
-    /// Which crossover pairs of parents go through.
-    pub crossover: Crossover,
+    /// Which crossover pairs of parents go through
+    /// ([`crossover`](Self::crossover) sets it).
+    crossover: CrossoverBox,
     /// Probability Pr that a pair of parents is crossed (else copied).
     pub crossover_probability: f64,
     /// Probability Pm that a child is mutated.
@@ -77,10 +79,16 @@ impl GeneticStep {
         self
     }
 
-    /// Which crossover pairs of parents go through.
-    pub fn crossover(mut self, crossover: Crossover) -> Self {
-        self.crossover = crossover;
+    /// Which crossover pairs of parents go through: one of the crate's
+    /// ([`Crossover`]) or one of one's own ([`CrossoverOperator`]).
+    pub fn crossover(mut self, crossover: impl CrossoverOperator + 'static) -> Self {
+        self.crossover = CrossoverBox::new(crossover);
         self
+    }
+
+    /// The crossover.
+    pub fn crossover_operator(&self) -> &dyn CrossoverOperator {
+        &*self.crossover.0
     }
 
     /// Probability Pr that a pair of parents is crossed (else copied).
@@ -126,7 +134,7 @@ impl Default for GeneticStep {
     fn default() -> Self {
         GeneticStep {
             selection: Selection::default(),
-            crossover: Crossover::Arithmetic,
+            crossover: CrossoverBox::new(Crossover::Arithmetic),
             crossover_probability: 0.9,
             mutation_probability: 0.05,
             mutation: Mutation::Acceleration(AccelerationMutation::section_v()),
@@ -144,12 +152,7 @@ impl GeneticStep {
     pub fn validate(&self) -> Result<()> {
         self.selection.validate()?;
         check_probability("crossover_probability", self.crossover_probability)?;
-        if let Crossover::Blend { alpha } = self.crossover {
-            crate::error::check_non_negative("blend alpha", alpha)?;
-        }
-        if let Crossover::SimulatedBinary { eta } = self.crossover {
-            crate::error::check_positive("simulated binary crossover eta", eta)?;
-        }
+        self.crossover.0.validate()?;
         check_probability("mutation_probability", self.mutation_probability)?;
         self.mutation.validate()
     }
@@ -236,7 +239,7 @@ impl GeneticState {
     /// its equation) and is compared with that parent's evaluation to decide
     /// the acceleration term of eq. (28).
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn breed<R: Rng + ?Sized>(
+    pub(crate) fn breed(
         &mut self,
         step: &GeneticStep,
         ranking: Ranking,
@@ -244,7 +247,7 @@ impl GeneticState {
         parents: &Parents<'_>,
         targets: &[usize],
         children: &mut [f64],
-        rng: &mut R,
+        rng: &mut SearchRng,
     ) {
         let dim = self.dim;
         if parents.pool.is_empty() {
@@ -277,29 +280,24 @@ impl GeneticState {
             // Children go to the target rows; an odd last target takes the
             // first child only, the second goes to a spare row.
             let (c0, c1) = Self::child_rows(children, &mut self.spare, dim, pair);
-            match (cross, step.crossover) {
-                (false, _) => {
-                    c0.copy_from_slice(pa);
-                    c1.copy_from_slice(pb);
-                }
-                (true, Crossover::Arithmetic) => {
-                    arithmetic_crossover(pa, pb, rng.random::<f64>(), c0, c1);
-                }
-                (true, Crossover::Blend { alpha }) => {
-                    self.uniforms.clear();
-                    self.uniforms
-                        .extend((0..2 * dim).map(|_| rng.random::<f64>()));
-                    blend_crossover(pa, pb, alpha, &self.uniforms, c0, c1);
-                    step.repair.apply_all(c0, bounds.lower(), bounds.upper());
-                    step.repair.apply_all(c1, bounds.lower(), bounds.upper());
-                }
-                (true, Crossover::SimulatedBinary { eta }) => {
-                    self.uniforms.clear();
-                    self.uniforms
-                        .extend((0..3 * dim).map(|_| rng.random::<f64>()));
-                    let (lo, hi) = (bounds.lower(), bounds.upper());
-                    simulated_binary_crossover(pa, pb, lo, hi, eta, &self.uniforms, c0, c1);
-                }
+            if cross {
+                step.crossover.0.cross(
+                    CrossoverPair {
+                        parents: [pa, pb],
+                        children: [&mut *c0, &mut *c1],
+                        bounds,
+                        repair: step.repair,
+                        scratch: &mut self.uniforms,
+                    },
+                    rng,
+                );
+                // The identity on children inside the bounds (the crate's
+                // crossovers keep them there); a user's may leave them.
+                step.repair.apply_all(c0, bounds.lower(), bounds.upper());
+                step.repair.apply_all(c1, bounds.lower(), bounds.upper());
+            } else {
+                c0.copy_from_slice(pa);
+                c1.copy_from_slice(pb);
             }
             for (&t, parent) in pair.iter().zip([a, b]) {
                 self.next_memory[Self::row(dim, t)]

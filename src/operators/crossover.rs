@@ -1,3 +1,19 @@
+//! Crossover: the paper's arithmetic crossover and two others as
+//! functions over slices, the [`CrossoverOperator`] trait a genetic step
+//! calls, and [`Crossover`], the crate's three as values of it.
+
+use std::any::Any;
+use std::fmt;
+use std::sync::Arc;
+
+use rand::RngExt;
+
+use crate::engine::SearchRng;
+use crate::error::Result;
+use crate::problem::Bounds;
+
+use super::Repair;
+
 /// Arithmetic crossover, the paper's eqs. (25)-(26):
 /// `child1 = w p1 + (1 - w) p2`, `child2 = w p2 + (1 - w) p1`, with one
 /// weight `w` in `[0, 1]` for every coordinate.
@@ -172,4 +188,222 @@ pub enum Crossover {
         /// Distribution index (> 0; 15 in pymoo, 10 to 20 in NSGA-II).
         eta: f64,
     },
+}
+
+/// Two parents crossed into two children: what a [`CrossoverOperator`] is
+/// handed.
+#[derive(Debug)]
+#[non_exhaustive]
+pub struct CrossoverPair<'a> {
+    /// The two parents, inside the bounds.
+    pub parents: [&'a [f64]; 2],
+    /// Where the two children go (each of the parents' length).
+    pub children: [&'a mut [f64]; 2],
+    /// The problem's box. Children outside it are repaired after the
+    /// operator by the step's [`Repair`] (a NaN goes to the midpoint), so an
+    /// operator may leave it; inside, they are taken as they are.
+    pub bounds: &'a Bounds,
+    /// The step's repair, for an operator that repairs as it goes.
+    pub repair: Repair,
+    /// A buffer the step keeps between calls, for draws or work space, so
+    /// that crossing allocates nothing once it has grown.
+    pub scratch: &'a mut Vec<f64>,
+}
+
+/// A crossover: how a genetic step makes two children from two parents.
+///
+/// [`Crossover`] is the crate's three; a crossover of one's own is a type
+/// implementing this trait, set with
+/// [`GeneticStep::crossover`](crate::GeneticStep::crossover). It draws
+/// only from `rng`, the run's stream, so a seed gives the same run on any
+/// number of threads.
+///
+/// ```
+/// use hpsoga::operators::{CrossoverOperator, CrossoverPair};
+/// use hpsoga::{Ga, GeneticStep, Optimizer, SearchRng, Termination, testfns::Sphere};
+/// use rand::RngExt;
+///
+/// /// Uniform crossover: each coordinate from either parent, with even odds.
+/// #[derive(Debug)]
+/// struct Uniform;
+///
+/// impl CrossoverOperator for Uniform {
+///     fn cross(&self, pair: CrossoverPair<'_>, rng: &mut SearchRng) {
+///         let [a, b] = pair.parents;
+///         let [c, d] = pair.children;
+///         for j in 0..a.len() {
+///             let swap = rng.random::<bool>();
+///             (c[j], d[j]) = if swap { (b[j], a[j]) } else { (a[j], b[j]) };
+///         }
+///     }
+/// }
+///
+/// let ga = Ga::new().genetic(GeneticStep::deb().crossover(Uniform));
+/// let report = ga.minimize(&Sphere::new(4)?, &Termination::new().max_evaluations(5_000), 3)?;
+/// assert!(report.best.objective < 1e-2);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait CrossoverOperator: Any + fmt::Debug + Send + Sync {
+    /// Writes two children of `pair.parents` into `pair.children`.
+    fn cross(&self, pair: CrossoverPair<'_>, rng: &mut SearchRng);
+
+    /// Checks the operator's settings; called before a run's first
+    /// evaluation.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// first bad value.
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// What identifies the operator's settings (in a checkpoint, in a
+    /// comparison of two steps); the `Debug` form by default.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl CrossoverOperator for Crossover {
+    fn cross(&self, pair: CrossoverPair<'_>, rng: &mut SearchRng) {
+        let [pa, pb] = pair.parents;
+        let [c0, c1] = pair.children;
+        let dim = pa.len();
+        match *self {
+            Crossover::Arithmetic => {
+                arithmetic_crossover(pa, pb, rng.random::<f64>(), c0, c1);
+            }
+            Crossover::Blend { alpha } => {
+                pair.scratch.clear();
+                pair.scratch
+                    .extend((0..2 * dim).map(|_| rng.random::<f64>()));
+                blend_crossover(pa, pb, alpha, pair.scratch, c0, c1);
+            }
+            Crossover::SimulatedBinary { eta } => {
+                pair.scratch.clear();
+                pair.scratch
+                    .extend((0..3 * dim).map(|_| rng.random::<f64>()));
+                let (lo, hi) = (pair.bounds.lower(), pair.bounds.upper());
+                simulated_binary_crossover(pa, pb, lo, hi, eta, pair.scratch, c0, c1);
+            }
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        match *self {
+            Crossover::Arithmetic => Ok(()),
+            Crossover::Blend { alpha } => crate::error::check_non_negative("blend alpha", alpha),
+            Crossover::SimulatedBinary { eta } => {
+                crate::error::check_positive("simulated binary crossover eta", eta)
+            }
+        }
+    }
+}
+
+/// The crossover a genetic step holds: shared, compared and written by its
+/// description.
+#[derive(Clone)]
+pub(crate) struct CrossoverBox(pub(crate) Arc<dyn CrossoverOperator>);
+
+impl CrossoverBox {
+    pub(crate) fn new(op: impl CrossoverOperator + 'static) -> Self {
+        CrossoverBox(Arc::new(op))
+    }
+}
+
+impl fmt::Debug for CrossoverBox {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl PartialEq for CrossoverBox {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.description() == other.0.description()
+    }
+}
+
+/// A crossover read back from a file: its description. The crate's own
+/// read back as themselves; one of a user's only names its settings and
+/// leaves children as copies of their parents if it is ever run (a run
+/// read from a checkpoint is given its engine again, and never runs one).
+#[cfg(feature = "serde")]
+#[derive(Debug)]
+struct Recorded(String);
+
+#[cfg(feature = "serde")]
+impl CrossoverOperator for Recorded {
+    fn cross(&self, pair: CrossoverPair<'_>, _: &mut SearchRng) {
+        let [a, b] = pair.parents;
+        let [c, d] = pair.children;
+        c.copy_from_slice(a);
+        d.copy_from_slice(b);
+    }
+    fn validate(&self) -> Result<()> {
+        Err(crate::Error::setting(
+            "crossover",
+            self.0.clone(),
+            "the operator itself: a crossover read back from a file only names its settings",
+        ))
+    }
+    fn description(&self) -> String {
+        self.0.clone()
+    }
+}
+
+/// How a crossover is written: the crate's by value, a user's by
+/// description. In a human-readable file (JSON, TOML) the value or the
+/// description stands alone, as the crate's crossovers always read; in
+/// a binary one (a checkpoint) it is tagged.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+enum CrossoverRecord {
+    Crate(Crossover),
+    Other(String),
+}
+
+/// [`CrossoverRecord`] in a human-readable file.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+enum ReadableCrossover {
+    Crate(Crossover),
+    Other(String),
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for CrossoverBox {
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        let op: &dyn Any = &*self.0;
+        let own = op.downcast_ref::<Crossover>().copied();
+        match (serializer.is_human_readable(), own) {
+            (true, Some(c)) => ReadableCrossover::Crate(c).serialize(serializer),
+            (true, None) => ReadableCrossover::Other(self.0.description()).serialize(serializer),
+            (false, Some(c)) => CrossoverRecord::Crate(c).serialize(serializer),
+            (false, None) => CrossoverRecord::Other(self.0.description()).serialize(serializer),
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for CrossoverBox {
+    fn deserialize<D: serde::Deserializer<'de>>(
+        deserializer: D,
+    ) -> std::result::Result<Self, D::Error> {
+        let record = if deserializer.is_human_readable() {
+            match ReadableCrossover::deserialize(deserializer)? {
+                ReadableCrossover::Crate(c) => CrossoverRecord::Crate(c),
+                ReadableCrossover::Other(d) => CrossoverRecord::Other(d),
+            }
+        } else {
+            CrossoverRecord::deserialize(deserializer)?
+        };
+        Ok(match record {
+            CrossoverRecord::Crate(c) => CrossoverBox::new(c),
+            CrossoverRecord::Other(d) => CrossoverBox::new(Recorded(d)),
+        })
+    }
 }

@@ -126,7 +126,7 @@ impl<E: Engine> Run<E> {
     /// initial population, and draws the rest of the initial population.
     ///
     /// # Errors
-    /// A bad termination ([`Termination::validate`], or an evaluation limit
+    /// A bad termination ([`Termination::validate`](crate::Termination::validate), or an evaluation limit
     /// of 0), a bad engine setting ([`Engine::validate`]), or an initial
     /// population of another dimension, outside the bounds or larger than
     /// the engine's population, or a population whose points would hold

@@ -28,7 +28,7 @@ pub struct Progress<'a> {
 pub enum Control {
     /// Go on.
     Continue,
-    /// End the run now, with [`StopReason::ObserverStop`].
+    /// End the run now, with [`StopReason::ObserverStop`](crate::StopReason::ObserverStop).
     Stop,
 }
 

@@ -55,7 +55,7 @@ impl RunOptions {
         self
     }
 
-    /// Where [`Run::minimize`] evaluates (results are identical either way).
+    /// Where [`Run::minimize`](super::Run::minimize) evaluates (results are identical either way).
     pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
         self.parallelism = parallelism;
         self

@@ -55,7 +55,7 @@ pub struct Report {
     pub invalid_evaluations: u64,
     /// Why the run ended; `None` for the report of a run still going.
     pub stop_reason: Option<StopReason>,
-    /// Wall-clock time spent in [`Run::minimize`] (summed over the run's
+    /// Wall-clock time spent in [`Run::minimize`](super::Run::minimize) (summed over the run's
     /// resumptions; zero for a run driven by hand, whose time is the
     /// caller's).
     pub elapsed: Duration,

@@ -224,7 +224,8 @@ pub trait Stage: fmt::Debug + Send + Sync {
     /// Checks every setting; called before the run's first evaluation.
     ///
     /// # Errors
-    /// [`Error::InvalidSetting`] naming the first bad value.
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the first
+    /// bad value.
     fn validate(&self) -> Result<()>;
 
     /// Runs the stage on `input.budget` evaluations at most, handing every

@@ -2,7 +2,7 @@
 //! ([`Preset`]: the paper's Section VI, and the settings that solve best),
 //! every engine over many seeds with success rates and a Mann-Whitney test
 //! ([`SeedStudy`]), and, with the `serde` feature, the `solution.json`
-//! files the paper's experiment writes ([`Solution`]).
+//! files the paper's experiment writes (`Solution`).
 //!
 //! This is the layer that knows both the engines and the problem: the
 //! [`formation`](crate::formation) module knows no engine, and the engines

@@ -611,7 +611,7 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
             .selection(hpsoga::operators::Selection::paper())
             .mutation(hpsoga::operators::AccelerationMutation::section_vi())
             .mutation_probability(0.3);
-        let ga = run(&Ga::new().elites(0).genetic(step));
+        let ga = run(&Ga::new().elites(0).genetic(step.clone()));
         // The GA breeds from its population, which is the particles'
         // positions; with P held at 0 the hybrid is that GA.
         let hybrid = run(&Hpsoga::new()

@@ -99,3 +99,45 @@ fn a_solution_file_names_what_is_wrong() {
             .contains("decision[0]")
     );
 }
+
+/// Every crossover of the crate reads back from JSON as itself, and the
+/// JSON keeps the form it always had (the crossover alone, untagged); a
+/// user's crossover is written as its description. (A checkpoint's binary
+/// form is read back by the GA and HPSOGA checkpoint tests.)
+#[test]
+fn a_genetic_steps_crossover_round_trips_through_json() {
+    use hpsoga::GeneticStep;
+    use hpsoga::operators::{Crossover, CrossoverOperator, CrossoverPair};
+    for c in [
+        Crossover::Arithmetic,
+        Crossover::Blend { alpha: 0.25 },
+        Crossover::SimulatedBinary { eta: 15.0 },
+    ] {
+        let step = GeneticStep::new().crossover(c);
+        let json = serde_json::to_value(&step).unwrap();
+        assert_eq!(json["crossover"], serde_json::to_value(c).unwrap());
+        let back: GeneticStep = serde_json::from_value(json).unwrap();
+        assert_eq!(back, step);
+        assert!(back.validate().is_ok());
+    }
+
+    #[derive(Debug)]
+    struct Mine;
+    impl CrossoverOperator for Mine {
+        fn cross(&self, pair: CrossoverPair<'_>, _: &mut hpsoga::SearchRng) {
+            let [a, b] = pair.parents;
+            let [c, d] = pair.children;
+            c.copy_from_slice(b);
+            d.copy_from_slice(a);
+        }
+    }
+    let step = GeneticStep::new().crossover(Mine);
+    let json = serde_json::to_value(&step).unwrap();
+    assert_eq!(json["crossover"], "Mine");
+    let back: GeneticStep = serde_json::from_value(json).unwrap();
+    // It names its settings, compares equal, and refuses to run as a
+    // stand-in for the user's type.
+    assert_eq!(back, step);
+    let e = back.validate().unwrap_err().to_string();
+    assert!(e.contains("crossover = Mine"), "{e}");
+}

@@ -369,3 +369,62 @@ fn a_larger_index_keeps_offspring_closer() {
         assert!((mean - 1.0).abs() < 0.15, "mean spread factor {mean}");
     }
 }
+
+/// A user's crossover that writes NaN, infinities and points far outside
+/// the box, and counts its calls.
+#[derive(Debug)]
+struct Hostile {
+    calls: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+}
+
+impl hpsoga::operators::CrossoverOperator for Hostile {
+    fn cross(&self, pair: hpsoga::operators::CrossoverPair<'_>, rng: &mut hpsoga::SearchRng) {
+        use rand::RngExt;
+        self.calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let [c, d] = pair.children;
+        for (x, y) in c.iter_mut().zip(d.iter_mut()) {
+            *x = [f64::NAN, f64::INFINITY, -1e300][rng.random_range(0..3)];
+            *y = 1e9 * rng.random::<f64>();
+        }
+    }
+}
+
+/// The box's own check: a problem that fails the test if asked for a point
+/// outside it.
+struct Guarded(hpsoga::Bounds);
+
+impl hpsoga::Problem for Guarded {
+    fn bounds(&self) -> &hpsoga::Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+        assert!(self.0.contains(x), "asked for {x:?}, outside the box");
+        Ok(hpsoga::Evaluation::feasible(x.iter().map(|v| v * v).sum()))
+    }
+}
+
+#[test]
+fn a_users_crossover_runs_in_the_ga_and_cannot_take_it_out_of_the_box() {
+    use hpsoga::{Ga, GeneticStep, Optimizer, Termination};
+    let calls = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let problem = Guarded(hpsoga::Bounds::uniform(3, -2.0, 5.0).unwrap());
+    let ga = |calls: &std::sync::Arc<_>| {
+        Ga::new().population(10).genetic(
+            GeneticStep::deb()
+                .crossover(Hostile {
+                    calls: std::sync::Arc::clone(calls),
+                })
+                .crossover_probability(1.0),
+        )
+    };
+    let budget = Termination::new().max_evaluations(500);
+    let first = ga(&calls).minimize(&problem, &budget, 4).unwrap();
+    // With Pr = 1 every child after the initial 10 came from it: two a call.
+    let n = calls.load(std::sync::atomic::Ordering::Relaxed) as u64;
+    assert!(n > 0 && 2 * n >= first.evaluations - 10, "{n} calls");
+    let again = ga(&calls).minimize(&problem, &budget, 4).unwrap();
+    assert!(first.same_outcome(&again));
+    // Its settings are its Debug form: two steps with it compare equal.
+    assert_eq!(ga(&calls), ga(&calls));
+}
