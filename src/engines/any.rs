@@ -79,6 +79,18 @@ impl AnyEngine {
         }))
     }
 
+    /// The engine inside, if it is an `E`.
+    ///
+    /// ```
+    /// use hpsoga::{AnyEngine, De, Pso};
+    /// let any = AnyEngine::from(Pso::new().population(12));
+    /// assert_eq!(any.downcast_ref::<Pso>(), Some(&Pso::new().population(12)));
+    /// assert!(any.downcast_ref::<De>().is_none());
+    /// ```
+    pub fn downcast_ref<E: Engine + 'static>(&self) -> Option<&E> {
+        self.0.as_any().downcast_ref::<E>()
+    }
+
     /// Any engine of one's own whose settings and state serialize (feature
     /// `serde`): its runs also checkpoint and resume bit for bit, alone or
     /// on islands. A checkpoint stores the settings' and the state's
@@ -221,6 +233,8 @@ struct Stored<S> {
 
 /// What [`AnyEngine`] needs of the engine inside: [`Engine`], object-safe.
 trait Erased: Send + Sync {
+    /// The engine inside, for [`AnyEngine::downcast_ref`].
+    fn as_any(&self) -> &dyn Any;
     fn name(&self) -> &str;
     fn key(&self) -> &[u8];
     fn debug(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result;
@@ -308,9 +322,12 @@ where
 
 impl<E> Erased for Typed<E>
 where
-    E: Engine + fmt::Debug + Send + Sync,
+    E: Engine + fmt::Debug + Send + Sync + 'static,
     E::State: Clone + fmt::Debug + Send + Sync + 'static,
 {
+    fn as_any(&self) -> &dyn Any {
+        &self.engine
+    }
     fn name(&self) -> &str {
         self.engine.name()
     }
@@ -440,6 +457,9 @@ struct Recorded {
 
 #[cfg(feature = "serde")]
 impl Erased for Recorded {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
     fn name(&self) -> &str {
         &self.name
     }
