@@ -209,11 +209,7 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
         let mut solution = Solution::from_archipelago(&problem, args.seed, &report)?;
         solution.settings = preset.record();
         print!("{}", Solution::table(std::slice::from_ref(&solution)));
-        std::fs::create_dir_all(&args.out).map_err(|e| Error::File {
-            path: args.out.display().to_string(),
-            operation: "create",
-            reason: e.to_string(),
-        })?;
+        std::fs::create_dir_all(&args.out).map_err(|e| Error::file(&args.out, "create", e))?;
         solution.write(&args.out.join("solution.json"))?;
     }
     Ok(())

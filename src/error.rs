@@ -123,15 +123,17 @@ pub enum Error {
     },
 
     /// A file that cannot be read or written: the path, what was being
-    /// done (`read`, `write`, `rename`, ...) and the system's reason.
-    #[error("cannot {operation} {path}: {reason}")]
+    /// done (`read`, `write`, `rename`, ...) and the system's error, kept
+    /// as [`source`](std::error::Error::source) ([`Error::file`] builds
+    /// one).
+    #[error("cannot {operation} {path}: {source}")]
     File {
         /// The file.
         path: String,
         /// What was being done.
         operation: &'static str,
-        /// Why it failed.
-        reason: String,
+        /// Why it failed: the system's error.
+        source: IoError,
     },
 
     /// A file or text whose content cannot be used: a syntax error (with its
@@ -162,6 +164,32 @@ pub enum Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
+    /// Shorthand for [`Error::File`]: `operation` (`read`, `create`, ...)
+    /// on `path` failed with `source`.
+    ///
+    /// ```
+    /// use std::error::Error as _;
+    /// use hpsoga::Error;
+    ///
+    /// let io = std::fs::read("no/such/file").unwrap_err();
+    /// let e = Error::file("no/such/file", "read", io);
+    /// assert!(e.to_string().starts_with("cannot read no/such/file: "));
+    /// let cause = e.source().unwrap().downcast_ref::<hpsoga::IoError>().unwrap();
+    /// assert_eq!(cause.kind(), std::io::ErrorKind::NotFound);
+    /// ```
+    #[must_use]
+    pub fn file(
+        path: impl AsRef<std::path::Path>,
+        operation: &'static str,
+        source: std::io::Error,
+    ) -> Error {
+        Error::File {
+            path: path.as_ref().display().to_string(),
+            operation,
+            source: IoError::from(source),
+        }
+    }
+
     /// Shorthand for [`Error::InvalidSetting`]: what an engine, a stage or
     /// a problem of one's own returns for a bad setting, as the crate's own
     /// do.
@@ -209,5 +237,55 @@ pub(crate) fn check_positive(name: &'static str, v: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::setting(name, v, "a finite value > 0"))
+    }
+}
+
+/// The system's error behind an [`Error::File`]: a shared
+/// [`std::io::Error`], so that [`Error`] stays `Clone`. Two compare equal
+/// when their kind and message do.
+///
+/// ```
+/// use hpsoga::IoError;
+/// let e = IoError::from(std::io::Error::new(std::io::ErrorKind::InvalidData, "not UTF-8"));
+/// assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
+/// assert_eq!(e.to_string(), "not UTF-8");
+/// assert_eq!(e.get_ref().kind(), e.kind());
+/// ```
+#[derive(Debug, Clone)]
+pub struct IoError(std::sync::Arc<std::io::Error>);
+
+impl IoError {
+    /// The kind of the system's error.
+    pub fn kind(&self) -> std::io::ErrorKind {
+        self.0.kind()
+    }
+
+    /// The system's error itself.
+    pub fn get_ref(&self) -> &std::io::Error {
+        &self.0
+    }
+}
+
+impl From<std::io::Error> for IoError {
+    fn from(e: std::io::Error) -> Self {
+        IoError(std::sync::Arc::new(e))
+    }
+}
+
+impl PartialEq for IoError {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind() == other.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for IoError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0.source()
     }
 }

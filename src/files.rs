@@ -15,8 +15,7 @@
 //! ```
 //! use hpsoga::files::{ResultSet, read_text};
 //!
-//! let dir = tempfile::tempdir().map_err(|e| hpsoga::Error::File {
-//!     path: "tmp".into(), operation: "create", reason: e.to_string() })?;
+//! let dir = tempfile::tempdir().map_err(|e| hpsoga::Error::file("tmp", "create", e))?;
 //! let mut set = ResultSet::begin(dir.path())?;
 //! set.write("answer.txt", b"42\n")?;
 //! set.finish()?;
@@ -37,12 +36,14 @@ pub const MAX_INPUT_BYTES: u64 = 16 << 20;
 /// The manifest [`ResultSet`] writes last.
 pub const MANIFEST: &str = "manifest.json";
 
-fn file_error(path: &Path, operation: &'static str, e: impl std::fmt::Display) -> Error {
-    Error::File {
-        path: path.display().to_string(),
-        operation,
-        reason: e.to_string(),
-    }
+fn file_error(path: &Path, operation: &'static str, e: std::io::Error) -> Error {
+    Error::file(path, operation, e)
+}
+
+/// A failure that is not the system's (a file too long, not UTF-8, not a
+/// regular file), as an [`std::io::Error`] of kind `InvalidData`.
+fn invalid(reason: impl Into<String>) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidData, reason.into())
 }
 
 /// Reads a UTF-8 text file of at most `limit` bytes.
@@ -55,13 +56,16 @@ fn file_error(path: &Path, operation: &'static str, e: impl std::fmt::Display) -
 pub fn read_text(path: &Path, limit: u64) -> Result<String> {
     let meta = std::fs::metadata(path).map_err(|e| file_error(path, "read", e))?;
     if !meta.is_file() {
-        return Err(file_error(path, "read", "not a regular file"));
+        return Err(file_error(path, "read", invalid("not a regular file")));
     }
     if meta.len() > limit {
         return Err(file_error(
             path,
             "read",
-            format!("{} bytes, more than the limit of {limit}", meta.len()),
+            invalid(format!(
+                "{} bytes, more than the limit of {limit}",
+                meta.len()
+            )),
         ));
     }
     let file = std::fs::File::open(path).map_err(|e| file_error(path, "open", e))?;
@@ -75,10 +79,11 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String> {
         return Err(file_error(
             path,
             "read",
-            format!("more than the limit of {limit} bytes"),
+            invalid(format!("more than the limit of {limit} bytes")),
         ));
     }
-    String::from_utf8(bytes).map_err(|e| file_error(path, "read", format!("not UTF-8: {e}")))
+    String::from_utf8(bytes)
+        .map_err(|e| file_error(path, "read", invalid(format!("not UTF-8: {e}"))))
 }
 
 /// Writes `bytes` to `path` atomically: to a temporary file in the same
@@ -229,8 +234,8 @@ impl ResultSet {
 
     fn write_manifest(&self, manifest: &Manifest) -> Result<()> {
         let path = self.dir.join(MANIFEST);
-        let text =
-            serde_json::to_string_pretty(manifest).map_err(|e| file_error(&path, "encode", e))?;
+        let text = serde_json::to_string_pretty(manifest)
+            .map_err(|e| file_error(&path, "encode", e.into()))?;
         write_atomic(&path, (text + "\n").as_bytes())
     }
 

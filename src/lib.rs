@@ -108,6 +108,7 @@ mod population;
 mod problem;
 mod ranking;
 mod run;
+mod slot;
 pub mod stats;
 pub mod study;
 mod termination;
@@ -124,7 +125,7 @@ pub use engines::{
     AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
     Topology, VelocityAfterGa,
 };
-pub use error::{Error, Result};
+pub use error::{Error, IoError, Result};
 pub use local::{BasinHopping, LocalSearch, LocalSolver};
 pub use optimizer::Optimizer;
 pub use parallel::Parallelism;

@@ -61,22 +61,22 @@ impl Termination {
     }
 
     /// The iteration limit, if any.
-    pub fn iteration_limit(&self) -> Option<usize> {
+    pub fn get_max_iterations(&self) -> Option<usize> {
         self.max_iterations
     }
 
     /// The evaluation limit, if any.
-    pub fn evaluation_limit(&self) -> Option<u64> {
+    pub fn get_max_evaluations(&self) -> Option<u64> {
         self.max_evaluations
     }
 
     /// The target value, if any.
-    pub fn target_value(&self) -> Option<f64> {
+    pub fn get_target(&self) -> Option<f64> {
         self.target
     }
 
     /// The stall limit, if any.
-    pub fn stall_limit(&self) -> Option<usize> {
+    pub fn get_stall_iterations(&self) -> Option<usize> {
         self.stall_iterations
     }
 

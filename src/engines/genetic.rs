@@ -6,9 +6,12 @@ use rand::RngExt;
 
 use crate::engine::SearchRng;
 use crate::error::{Result, check_probability};
+use std::sync::Arc;
+
 use crate::operators::{
-    AccelerationMutation, Crossover, CrossoverBox, CrossoverOperator, CrossoverPair, Mutation,
-    Repair, Selection, polynomial_mutation,
+    AccelerationMutation, Crossover, CrossoverBox, CrossoverOperator, CrossoverPair, Mutant,
+    Mutation, MutationBox, MutationOperator, Repair, RepairBox, RepairOperator, Selection,
+    SelectionBox, SelectionOperator, SelectionPool,
 };
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
@@ -35,13 +38,18 @@ use crate::ranking::Ranking;
 ///     .mutation_probability(0.1);
 /// let hybrid = Hpsoga::new().genetic(step);
 /// assert_eq!(hybrid.genetic.mutation_probability, 0.1);
+/// assert_eq!(hybrid.genetic.get_selection().description(), "Roulette(Reciprocal)");
 /// ```
+///
+/// Every operator may be one of one's own: see
+/// [`SelectionOperator`], [`CrossoverOperator`], [`MutationOperator`] and
+/// [`RepairOperator`].
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[must_use]
 pub struct GeneticStep {
-    /// How parents are chosen.
-    pub selection: Selection,
+    /// How parents are chosen ([`selection`](Self::selection) sets it).
+    selection: SelectionBox,
     /// Which crossover pairs of parents go through
     /// ([`crossover`](Self::crossover) sets it).
     crossover: CrossoverBox,
@@ -49,10 +57,12 @@ pub struct GeneticStep {
     pub crossover_probability: f64,
     /// Probability Pm that a child is mutated.
     pub mutation_probability: f64,
-    /// The mutation applied to a child chosen for it.
-    pub mutation: Mutation,
-    /// What happens at the bounds after a crossover or a mutation.
-    pub repair: Repair,
+    /// The mutation applied to a child chosen for it
+    /// ([`mutation`](Self::mutation) sets it).
+    mutation: MutationBox,
+    /// What happens at the bounds after a crossover or a mutation
+    /// ([`repair`](Self::repair) sets it).
+    repair: RepairBox,
 }
 
 impl GeneticStep {
@@ -73,22 +83,28 @@ impl GeneticStep {
         Self::default()
     }
 
-    /// How parents are chosen.
-    pub fn selection(mut self, selection: Selection) -> Self {
-        self.selection = selection;
+    /// How parents are chosen: one of the crate's ([`Selection`]) or one
+    /// of one's own ([`SelectionOperator`]).
+    pub fn selection(mut self, selection: impl SelectionOperator) -> Self {
+        self.selection = SelectionBox::new(Arc::new(selection));
         self
+    }
+
+    /// The selection.
+    pub fn get_selection(&self) -> &dyn SelectionOperator {
+        self.selection.get()
     }
 
     /// Which crossover pairs of parents go through: one of the crate's
     /// ([`Crossover`]) or one of one's own ([`CrossoverOperator`]).
-    pub fn crossover(mut self, crossover: impl CrossoverOperator + 'static) -> Self {
-        self.crossover = CrossoverBox::new(crossover);
+    pub fn crossover(mut self, crossover: impl CrossoverOperator) -> Self {
+        self.crossover = CrossoverBox::new(Arc::new(crossover));
         self
     }
 
     /// The crossover.
-    pub fn crossover_operator(&self) -> &dyn CrossoverOperator {
-        &*self.crossover.0
+    pub fn get_crossover(&self) -> &dyn CrossoverOperator {
+        self.crossover.get()
     }
 
     /// Probability Pr that a pair of parents is crossed (else copied).
@@ -103,11 +119,17 @@ impl GeneticStep {
         self
     }
 
-    /// The mutation applied to a child chosen for it (an
-    /// [`AccelerationMutation`] converts into [`Mutation::Acceleration`]).
-    pub fn mutation(mut self, mutation: impl Into<Mutation>) -> Self {
-        self.mutation = mutation.into();
+    /// The mutation applied to a child chosen for it: one of the crate's
+    /// ([`Mutation`], or an [`AccelerationMutation`] on its own) or one of
+    /// one's own ([`MutationOperator`]).
+    pub fn mutation(mut self, mutation: impl MutationOperator) -> Self {
+        self.mutation = MutationBox::new(Arc::new(mutation));
         self
+    }
+
+    /// The mutation.
+    pub fn get_mutation(&self) -> &dyn MutationOperator {
+        self.mutation.get()
     }
 
     /// Deb's operators for real-coded GAs, as NSGA-II and pymoo use them:
@@ -123,22 +145,28 @@ impl GeneticStep {
             .mutation(Mutation::polynomial(20.0))
     }
 
-    /// What happens at the bounds.
-    pub fn repair(mut self, repair: Repair) -> Self {
-        self.repair = repair;
+    /// What happens at the bounds: one of the crate's ([`Repair`]) or one
+    /// of one's own ([`RepairOperator`]).
+    pub fn repair(mut self, repair: impl RepairOperator) -> Self {
+        self.repair = RepairBox::new(Arc::new(repair));
         self
+    }
+
+    /// The repair.
+    pub fn get_repair(&self) -> &dyn RepairOperator {
+        self.repair.get()
     }
 }
 
 impl Default for GeneticStep {
     fn default() -> Self {
         GeneticStep {
-            selection: Selection::default(),
-            crossover: CrossoverBox::new(Crossover::Arithmetic),
+            selection: SelectionBox::own(Selection::default()),
+            crossover: CrossoverBox::own(Crossover::Arithmetic),
             crossover_probability: 0.9,
             mutation_probability: 0.05,
-            mutation: Mutation::Acceleration(AccelerationMutation::section_v()),
-            repair: Repair::Clamp,
+            mutation: MutationBox::own(Mutation::Acceleration(AccelerationMutation::section_v())),
+            repair: RepairBox::own(Repair::Clamp),
         }
     }
 }
@@ -150,11 +178,12 @@ impl GeneticStep {
     /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
     /// first bad one.
     pub fn validate(&self) -> Result<()> {
-        self.selection.validate()?;
+        self.selection.get().validate()?;
         check_probability("crossover_probability", self.crossover_probability)?;
-        self.crossover.0.validate()?;
+        self.crossover.get().validate()?;
         check_probability("mutation_probability", self.mutation_probability)?;
-        self.mutation.validate()
+        self.mutation.get().validate()?;
+        self.repair.get().validate()
     }
 }
 
@@ -171,8 +200,8 @@ pub(crate) struct GeneticState {
     mutated: Vec<bool>,
     parent_eval: Vec<Evaluation>,
     pool_evals: Vec<Evaluation>,
-    scalars: Vec<f64>,
-    weights: Vec<f64>,
+    /// The selection's work between its `prepare` and its picks.
+    selection_scratch: Vec<f64>,
     spare: Vec<f64>,
     uniforms: Vec<f64>,
 }
@@ -199,8 +228,7 @@ impl GeneticState {
             mutated: vec![false; slots],
             parent_eval: vec![Evaluation::WORST; slots],
             pool_evals: Vec::with_capacity(slots),
-            scalars: Vec::with_capacity(slots),
-            weights: Vec::with_capacity(slots),
+            selection_scratch: Vec::with_capacity(2 * slots),
             spare: vec![0.0; dim],
             uniforms: Vec::with_capacity(2 * dim),
         }
@@ -256,22 +284,18 @@ impl GeneticState {
         self.pool_evals.clear();
         self.pool_evals
             .extend(parents.pool.iter().map(|&i| parents.evaluations[i]));
-        step.selection.prepare(
+        let selection = step.selection.get();
+        let pool = SelectionPool {
+            evaluations: &self.pool_evals,
             ranking,
-            &self.pool_evals,
-            &mut self.scalars,
-            &mut self.weights,
-        );
+        };
+        selection.prepare(pool, &mut self.selection_scratch);
+        let last = parents.pool.len() - 1;
+        let scratch = &self.selection_scratch;
 
         for pair in targets.chunks(2) {
-            let a =
-                parents.pool[step
-                    .selection
-                    .pick(ranking, &self.pool_evals, &self.weights, rng)];
-            let b =
-                parents.pool[step
-                    .selection
-                    .pick(ranking, &self.pool_evals, &self.weights, rng)];
+            let a = parents.pool[selection.pick(pool, scratch, rng).min(last)];
+            let b = parents.pool[selection.pick(pool, scratch, rng).min(last)];
             let cross = rng.random::<f64>() < step.crossover_probability;
             let (pa, pb) = (
                 &parents.positions[Self::row(dim, a)],
@@ -281,12 +305,11 @@ impl GeneticState {
             // first child only, the second goes to a spare row.
             let (c0, c1) = Self::child_rows(children, &mut self.spare, dim, pair);
             if cross {
-                step.crossover.0.cross(
+                step.crossover.get().cross(
                     CrossoverPair {
                         parents: [pa, pb],
                         children: [&mut *c0, &mut *c1],
                         bounds,
-                        repair: step.repair,
                         scratch: &mut self.uniforms,
                     },
                     rng,
@@ -304,28 +327,22 @@ impl GeneticState {
                     .copy_from_slice(&self.memory[Self::row(dim, parent)]);
                 self.parent_eval[t] = parents.evaluations[parent];
                 let mutate = rng.random::<f64>() < step.mutation_probability;
-                // Only the acceleration mutation has a memory to update.
-                self.mutated[t] = false;
+                self.mutated[t] = mutate;
                 if mutate {
                     let child = &mut children[Self::row(dim, t)];
-                    match step.mutation {
-                        Mutation::Acceleration(m) => {
-                            self.mutated[t] = true;
-                            m.mutate(
-                                child,
-                                parents.best,
-                                &self.next_memory[Self::row(dim, t)],
-                                &mut self.delta[Self::row(dim, t)],
-                                rng,
-                            );
-                            step.repair.apply_all(child, bounds.lower(), bounds.upper());
-                        }
-                        Mutation::Polynomial { eta, rate } => {
-                            let rate = rate.unwrap_or(1.0 / dim as f64);
-                            let (lo, hi) = (bounds.lower(), bounds.upper());
-                            polynomial_mutation(child, lo, hi, eta, rate, rng);
-                        }
-                    }
+                    step.mutation.get().mutate(
+                        Mutant {
+                            child: &mut *child,
+                            best: parents.best,
+                            memory: &self.next_memory[Self::row(dim, t)],
+                            delta: &mut self.delta[Self::row(dim, t)],
+                            bounds,
+                        },
+                        rng,
+                    );
+                    // The identity on a child inside the bounds (the
+                    // polynomial mutation keeps it there).
+                    step.repair.apply_all(child, bounds.lower(), bounds.upper());
                 }
             }
         }
@@ -343,9 +360,9 @@ impl GeneticState {
         let dim = self.dim;
         for &t in targets {
             let r = Self::row(dim, t);
-            if let (true, Mutation::Acceleration(m)) = (self.mutated[t], step.mutation) {
+            if self.mutated[t] {
                 let improved = ranking.is_better(&evaluations[t], &self.parent_eval[t]);
-                m.update_memory(
+                step.mutation.get().remember(
                     &mut self.next_memory[r.clone()],
                     &self.delta[r.clone()],
                     improved,

@@ -307,8 +307,8 @@ impl Engine for Hpsoga {
 
     fn validate(&self, termination: &Termination) -> Result<()> {
         Hpsoga::validate(self)?;
-        let has_length =
-            termination.iteration_limit().is_some() || termination.evaluation_limit().is_some();
+        let has_length = termination.get_max_iterations().is_some()
+            || termination.get_max_evaluations().is_some();
         if self.schedule != HybridSchedule::Constant && !has_length {
             return Err(crate::Error::setting(
                 "schedule",

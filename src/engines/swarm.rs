@@ -5,7 +5,7 @@ use rand::{Rng, RngExt};
 
 use crate::engine::{Context, SearchRng};
 use crate::error::{Error, Result};
-use crate::operators::Repair;
+use crate::operators::{Repair, RepairBox, RepairOperator};
 use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
 use crate::ranking::Ranking;
@@ -99,11 +99,11 @@ pub enum Topology {
 /// use hpsoga::{Hpsoga, Inertia, Pso, SwarmMove};
 ///
 /// let swarm = SwarmMove::new().c1(2.01).c2(2.01).inertia(Inertia::ConstrictionAsInertia);
-/// let pso = Pso::new().swarm(swarm);
+/// let pso = Pso::new().swarm(swarm.clone());
 /// let hybrid = Hpsoga::new().swarm(swarm);
 /// assert_eq!(pso.swarm.c1, hybrid.swarm.c1);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[must_use]
 pub struct SwarmMove {
@@ -115,8 +115,8 @@ pub struct SwarmMove {
     pub inertia: Inertia,
     /// Largest speed along a coordinate, as a fraction of its range (> 0).
     pub velocity_clamp: f64,
-    /// What happens at the bounds.
-    pub repair: Repair,
+    /// What happens at the bounds ([`repair`](Self::repair) sets it).
+    repair: RepairBox,
     /// Whose best each particle follows.
     pub topology: Topology,
 }
@@ -164,10 +164,17 @@ impl SwarmMove {
         self
     }
 
-    /// What happens at the bounds.
-    pub fn repair(mut self, repair: Repair) -> Self {
-        self.repair = repair;
+    /// What happens at the bounds: one of the crate's ([`Repair`]) or one
+    /// of one's own ([`RepairOperator`]), which also says what becomes of
+    /// the particle's velocity.
+    pub fn repair(mut self, repair: impl RepairOperator) -> Self {
+        self.repair = RepairBox::new(std::sync::Arc::new(repair));
         self
+    }
+
+    /// The repair.
+    pub fn get_repair(&self) -> &dyn RepairOperator {
+        self.repair.get()
     }
 
     /// Whose best each particle follows.
@@ -184,7 +191,7 @@ impl Default for SwarmMove {
             c2: 2.05,
             inertia: Inertia::Constriction,
             velocity_clamp: 0.5,
-            repair: Repair::Clamp,
+            repair: RepairBox::own(Repair::Clamp),
             topology: Topology::Global,
         }
     }
@@ -237,13 +244,14 @@ impl SwarmMove {
                 "at least 1 neighbour on each side",
             ));
         }
+        self.repair.get().validate()?;
         crate::error::check_positive("velocity_clamp", self.velocity_clamp)
     }
 
     /// Checks that the run gives the schedule a length to follow.
     pub(crate) fn check_schedule(&self, termination: &crate::Termination) -> Result<()> {
-        let has_length =
-            termination.iteration_limit().is_some() || termination.evaluation_limit().is_some();
+        let has_length = termination.get_max_iterations().is_some()
+            || termination.get_max_evaluations().is_some();
         if matches!(self.inertia, Inertia::LinearDecreasing { .. }) && !has_length {
             return Err(Error::setting(
                 "inertia",
@@ -320,10 +328,10 @@ impl SwarmMove {
             let vj = vj.clamp(-vmax[j], vmax[j]);
             let (nx, moved) = self.repair.apply_flagged(xj + vj, lower[j], upper[j]);
             x[j] = nx;
-            v[j] = match (moved, self.repair) {
-                (false, _) => vj,
-                (true, Repair::Clamp) => 0.0,
-                (true, Repair::Reflect) => -vj,
+            v[j] = if moved {
+                self.repair.get().velocity(vj)
+            } else {
+                vj
             };
         }
     }

@@ -19,7 +19,7 @@ use crate::termination::StopReason;
 
 use super::record::{IslandRecord, record_len};
 use super::report::{ArchipelagoReport, IslandSummary};
-use super::topology::MigrationTopology;
+use super::topology::{MigrationGraph, TopologyBox, checked_senders};
 use super::transport::{InProcess, Transport};
 
 /// How often islands exchange, and how many migrants each sends.
@@ -195,7 +195,7 @@ impl StageSink for PooledSink {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Archipelago<E> {
     engines: Vec<E>,
-    topology: MigrationTopology,
+    topology: TopologyBox,
     migration: Migration,
     pub(crate) options: RunOptions,
     senders: Vec<Vec<usize>>,
@@ -253,19 +253,23 @@ where
     /// [`Error::InvalidSetting`] naming the value for: no engine or more
     /// than [`MAX_ISLANDS`](super::MAX_ISLANDS); a topology that does not
     /// fit the number of islands or leaves one cut off
-    /// ([`MigrationTopology::senders`]); an engine that does not take
+    /// ([`MigrationTopology::senders`](super::MigrationTopology::senders)),
+    /// or, for one's own [`MigrationGraph`], sender lists that are not one
+    /// per island of other islands; an engine that does not take
     /// migrants, or whose population is smaller than the number of
     /// migrants; a bad engine setting or termination; an initial
     /// population (islands draw their own).
     pub fn new(
         engines: Vec<E>,
-        topology: MigrationTopology,
+        topology: impl MigrationGraph,
         migration: Migration,
         options: RunOptions,
     ) -> Result<Self> {
-        let senders = topology.senders(engines.len(), mix(options.seed() ^ mix(GOLDEN)))?;
-        options.termination_rule().validate()?;
-        if options.initial().is_some() {
+        let seed = mix(options.seed() ^ mix(GOLDEN));
+        let senders = checked_senders(&topology, engines.len(), seed)?;
+        let topology = TopologyBox::new(std::sync::Arc::new(topology));
+        options.get_termination().validate()?;
+        if options.get_initial_population().is_some() {
             return Err(Error::setting(
                 "initial_population",
                 "a population for an archipelago",
@@ -274,7 +278,7 @@ where
         }
         for (i, engine) in engines.iter().enumerate() {
             let name = |what: &str| format!("islands[{i}] ({}): {what}", engine.name());
-            engine.validate(options.termination_rule())?;
+            engine.validate(options.get_termination())?;
             if engines.len() > 1 && !engine.takes_migrants() {
                 return Err(Error::setting(
                     "engine",
@@ -328,8 +332,8 @@ where
     }
 
     /// The topology.
-    pub fn topology(&self) -> MigrationTopology {
-        self.topology
+    pub fn topology(&self) -> &dyn MigrationGraph {
+        self.topology.get()
     }
 
     /// The migration settings.
@@ -502,7 +506,7 @@ where
         }
         if !st.refined {
             st.refined = true;
-            if self.options.stage_settings().is_some() && !st.stopped {
+            if self.options.get_stage().is_some() && !st.stopped {
                 match self.placement {
                     LocalPlacement::EachIsland => {
                         self.each_island(&mut st.runs, &|run| {
@@ -534,7 +538,7 @@ where
     /// matter to any result.
     fn each_island(&self, runs: &mut [Run<E>], work: &(dyn Fn(&mut Run<E>) + Sync)) {
         #[cfg(feature = "parallel")]
-        if self.options.parallelism_choice() != Parallelism::Serial && runs.len() > 1 {
+        if self.options.get_parallelism() != Parallelism::Serial && runs.len() > 1 {
             use rayon::prelude::*;
             runs.par_iter_mut().for_each(work);
             return;
@@ -594,7 +598,7 @@ where
 
     /// The island with the best point, the lowest among equals.
     fn best_record(&self, records: &[IslandRecord]) -> Option<usize> {
-        let ranking = self.options.ranking_rule();
+        let ranking = self.options.get_ranking();
         let mut best: Option<usize> = None;
         for (i, r) in records.iter().enumerate() {
             if r.best_point.is_empty() {
@@ -610,7 +614,7 @@ where
     /// Each local island that still runs takes the best migrants of all
     /// its senders send.
     fn migrate(&self, st: &mut Islands<E>) -> Result<()> {
-        let ranking = self.options.ranking_rule();
+        let ranking = self.options.get_ranking();
         let k = self.migration.migrants;
         let dim = self.dim(st);
         for (j, run) in st.runs.iter_mut().enumerate() {
@@ -642,15 +646,15 @@ where
     /// The pooled stage ([`LocalPlacement::Pooled`]), from the records
     /// every rank has: the same on every rank.
     fn refine_pooled(&self, st: &Islands<E>, problem: &dyn Problem) -> Result<PooledLocal> {
-        let Some(stage) = self.options.stage_settings() else {
+        let Some(stage) = self.options.get_stage() else {
             return Err(Error::setting("stage", "none", "RunOptions::stage"));
         };
-        let ranking = self.options.ranking_rule();
+        let ranking = self.options.get_ranking();
         let spent: u64 = st.records.iter().map(|r| r.evaluations).sum();
         let limit = self
             .options
-            .termination_rule()
-            .evaluation_limit()
+            .get_termination()
+            .get_max_evaluations()
             .unwrap_or(0);
         let budget = limit
             .saturating_mul(self.islands() as u64)
@@ -665,7 +669,7 @@ where
         let input = StageInput {
             problem,
             ranking,
-            parallelism: self.options.parallelism_choice(),
+            parallelism: self.options.get_parallelism(),
             budget,
             best_point,
             best,
@@ -693,7 +697,7 @@ where
             (&st.records[i].best_point[..], st.records[i].best)
         });
         match &st.pooled {
-            Some(p) if self.options.ranking_rule().is_better(&p.best, &best) => {
+            Some(p) if self.options.get_ranking().is_better(&p.best, &best) => {
                 (&p.best_point, p.best, island)
             }
             _ => (point, best, island),

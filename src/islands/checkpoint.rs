@@ -236,7 +236,7 @@ where
         theirs.options = theirs
             .options
             .clone()
-            .parallelism(self.options().parallelism_choice());
+            .parallelism(self.options().get_parallelism());
         if theirs != *self {
             return Err(refuse(
                 shown,

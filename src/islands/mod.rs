@@ -32,5 +32,5 @@ pub use archipelago::{Archipelago, LocalPlacement, Migration};
 #[cfg(feature = "mpi")]
 pub use ranks::MpiTransport;
 pub use report::{ArchipelagoReport, IslandSummary};
-pub use topology::{MAX_ISLANDS, MigrationTopology};
+pub use topology::{MAX_ISLANDS, MigrationGraph, MigrationTopology};
 pub use transport::{InProcess, Transport};

@@ -1,10 +1,15 @@
-//! Which islands send migrants to which: a ring, everyone to everyone, or
-//! a seeded random regular graph.
+//! Which islands send migrants to which: the [`MigrationGraph`] trait an
+//! archipelago asks, and [`MigrationTopology`], the crate's three (a ring,
+//! everyone to everyone, a seeded random regular graph) as values of it.
+
+use std::any::Any;
+use std::fmt;
 
 use rand::{RngExt, SeedableRng};
 
 use crate::engine::SearchRng;
 use crate::error::{Error, Result};
+use crate::slot::{Recorded, Slot};
 
 /// Most islands an archipelago may have. Every island's record travels to
 /// every rank at each migration, so the exchange grows as the number of
@@ -94,6 +99,127 @@ impl MigrationTopology {
             MigrationTopology::RandomRegular { degree } => random_regular(islands, degree, seed)?,
         })
     }
+}
+
+/// A migration topology: for each island, the islands it receives
+/// migrants from.
+///
+/// [`MigrationTopology`] is the crate's three; a topology of one's own is
+/// a type implementing this trait, handed to
+/// [`Archipelago::new`](super::Archipelago::new), which checks what it
+/// returns: one list per island, each of other islands, none twice. It
+/// is asked once, when the archipelago is built, with a seed derived from
+/// the run's.
+///
+/// ```
+/// use hpsoga::islands::{Archipelago, Migration, MigrationGraph};
+/// use hpsoga::{Pso, RunOptions, Termination};
+///
+/// /// A star: island 0 hears from every island, every island from 0.
+/// #[derive(Debug)]
+/// struct Star;
+///
+/// impl MigrationGraph for Star {
+///     fn senders(&self, islands: usize, _seed: u64) -> hpsoga::Result<Vec<Vec<usize>>> {
+///         Ok((0..islands)
+///             .map(|i| if i == 0 { (1..islands).collect() } else { vec![0] })
+///             .collect())
+///     }
+/// }
+///
+/// let options = RunOptions::new(Termination::new().max_iterations(20), 1);
+/// let islands = Archipelago::new(vec![Pso::new().population(8); 4], Star, Migration::new(5, 1)?, options)?;
+/// assert_eq!(islands.senders()[0], vec![1, 2, 3]);
+/// assert_eq!(islands.senders()[2], vec![0]);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait MigrationGraph: Any + fmt::Debug + Send + Sync {
+    /// For each of `islands` islands, the islands it receives migrants
+    /// from. `seed` is for a topology that draws.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] when the topology cannot be built on
+    /// that many islands.
+    fn senders(&self, islands: usize, seed: u64) -> Result<Vec<Vec<usize>>>;
+
+    /// What identifies the topology (in a checkpoint, in a comparison of
+    /// two archipelagos); the `Debug` form by default.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl MigrationGraph for MigrationTopology {
+    fn senders(&self, islands: usize, seed: u64) -> Result<Vec<Vec<usize>>> {
+        MigrationTopology::senders(self, islands, seed)
+    }
+}
+
+crate::slot::family!(
+    TopologyFamily,
+    dyn MigrationGraph,
+    MigrationTopology,
+    "topology"
+);
+
+/// The topology an archipelago holds.
+pub(crate) type TopologyBox = Slot<TopologyFamily>;
+
+/// A topology read back from a file cannot be asked for its graph (an
+/// archipelago read from a file keeps the graph it was built with).
+impl MigrationGraph for Recorded {
+    fn senders(&self, _: usize, _: u64) -> Result<Vec<Vec<usize>>> {
+        Err(self.refusal())
+    }
+    fn description(&self) -> String {
+        self.description.clone()
+    }
+}
+
+/// The senders `topology` gives `islands` islands, checked: one list per
+/// island, each of other islands below `islands`, sorted, none twice.
+pub(crate) fn checked_senders(
+    topology: &dyn MigrationGraph,
+    islands: usize,
+    seed: u64,
+) -> Result<Vec<Vec<usize>>> {
+    if islands == 0 || islands > MAX_ISLANDS {
+        return Err(Error::setting(
+            "islands",
+            islands,
+            "1 to MAX_ISLANDS (4096) islands",
+        ));
+    }
+    let mut senders = topology.senders(islands, seed)?;
+    if senders.len() != islands {
+        return Err(Error::setting(
+            "topology",
+            format!(
+                "{} sender lists for {islands} islands from {topology:?}",
+                senders.len()
+            ),
+            "one list per island",
+        ));
+    }
+    for (i, list) in senders.iter_mut().enumerate() {
+        list.sort_unstable();
+        let bad = list.iter().find(|&&j| j >= islands || j == i);
+        if let Some(&j) = bad {
+            return Err(Error::setting(
+                "topology",
+                format!("island {i} of {islands} receiving from island {j} ({topology:?})"),
+                "senders among the other islands",
+            ));
+        }
+        if list.windows(2).any(|w| w[0] == w[1]) {
+            return Err(Error::setting(
+                "topology",
+                format!("island {i} receiving twice from one island ({topology:?})"),
+                "each sender once",
+            ));
+        }
+    }
+    Ok(senders)
 }
 
 /// A connected simple `degree`-regular graph on `n` vertices, as sorted

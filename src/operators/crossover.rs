@@ -4,15 +4,13 @@
 
 use std::any::Any;
 use std::fmt;
-use std::sync::Arc;
 
 use rand::RngExt;
 
 use crate::engine::SearchRng;
 use crate::error::Result;
 use crate::problem::Bounds;
-
-use super::Repair;
+use crate::slot::{Recorded, Slot};
 
 /// Arithmetic crossover, the paper's eqs. (25)-(26):
 /// `child1 = w p1 + (1 - w) p2`, `child2 = w p2 + (1 - w) p1`, with one
@@ -200,11 +198,9 @@ pub struct CrossoverPair<'a> {
     /// Where the two children go (each of the parents' length).
     pub children: [&'a mut [f64]; 2],
     /// The problem's box. Children outside it are repaired after the
-    /// operator by the step's [`Repair`] (a NaN goes to the midpoint), so an
+    /// operator by the step's repair (a NaN goes to the midpoint), so an
     /// operator may leave it; inside, they are taken as they are.
     pub bounds: &'a Bounds,
-    /// The step's repair, for an operator that repairs as it goes.
-    pub repair: Repair,
     /// A buffer the step keeps between calls, for draws or work space, so
     /// that crossing allocates nothing once it has grown.
     pub scratch: &'a mut Vec<f64>,
@@ -300,38 +296,18 @@ impl CrossoverOperator for Crossover {
     }
 }
 
-/// The crossover a genetic step holds: shared, compared and written by its
-/// description.
-#[derive(Clone)]
-pub(crate) struct CrossoverBox(pub(crate) Arc<dyn CrossoverOperator>);
+crate::slot::family!(
+    CrossoverFamily,
+    dyn CrossoverOperator,
+    Crossover,
+    "crossover"
+);
 
-impl CrossoverBox {
-    pub(crate) fn new(op: impl CrossoverOperator + 'static) -> Self {
-        CrossoverBox(Arc::new(op))
-    }
-}
+/// The crossover a genetic step holds.
+pub(crate) type CrossoverBox = Slot<CrossoverFamily>;
 
-impl fmt::Debug for CrossoverBox {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        self.0.fmt(f)
-    }
-}
-
-impl PartialEq for CrossoverBox {
-    fn eq(&self, other: &Self) -> bool {
-        self.0.description() == other.0.description()
-    }
-}
-
-/// A crossover read back from a file: its description. The crate's own
-/// read back as themselves; one of a user's only names its settings and
-/// leaves children as copies of their parents if it is ever run (a run
-/// read from a checkpoint is given its engine again, and never runs one).
-#[cfg(feature = "serde")]
-#[derive(Debug)]
-struct Recorded(String);
-
-#[cfg(feature = "serde")]
+/// A crossover read back from a file leaves children as copies of their
+/// parents if it is ever run (it is not: it refuses to validate).
 impl CrossoverOperator for Recorded {
     fn cross(&self, pair: CrossoverPair<'_>, _: &mut SearchRng) {
         let [a, b] = pair.parents;
@@ -340,70 +316,9 @@ impl CrossoverOperator for Recorded {
         d.copy_from_slice(b);
     }
     fn validate(&self) -> Result<()> {
-        Err(crate::Error::setting(
-            "crossover",
-            self.0.clone(),
-            "the operator itself: a crossover read back from a file only names its settings",
-        ))
+        Err(self.refusal())
     }
     fn description(&self) -> String {
-        self.0.clone()
-    }
-}
-
-/// How a crossover is written: the crate's by value, a user's by
-/// description. In a human-readable file (JSON, TOML) the value or the
-/// description stands alone, as the crate's crossovers always read; in
-/// a binary one (a checkpoint) it is tagged.
-#[cfg(feature = "serde")]
-#[derive(serde::Serialize, serde::Deserialize)]
-enum CrossoverRecord {
-    Crate(Crossover),
-    Other(String),
-}
-
-/// [`CrossoverRecord`] in a human-readable file.
-#[cfg(feature = "serde")]
-#[derive(serde::Serialize, serde::Deserialize)]
-#[serde(untagged)]
-enum ReadableCrossover {
-    Crate(Crossover),
-    Other(String),
-}
-
-#[cfg(feature = "serde")]
-impl serde::Serialize for CrossoverBox {
-    fn serialize<S: serde::Serializer>(
-        &self,
-        serializer: S,
-    ) -> std::result::Result<S::Ok, S::Error> {
-        let op: &dyn Any = &*self.0;
-        let own = op.downcast_ref::<Crossover>().copied();
-        match (serializer.is_human_readable(), own) {
-            (true, Some(c)) => ReadableCrossover::Crate(c).serialize(serializer),
-            (true, None) => ReadableCrossover::Other(self.0.description()).serialize(serializer),
-            (false, Some(c)) => CrossoverRecord::Crate(c).serialize(serializer),
-            (false, None) => CrossoverRecord::Other(self.0.description()).serialize(serializer),
-        }
-    }
-}
-
-#[cfg(feature = "serde")]
-impl<'de> serde::Deserialize<'de> for CrossoverBox {
-    fn deserialize<D: serde::Deserializer<'de>>(
-        deserializer: D,
-    ) -> std::result::Result<Self, D::Error> {
-        let record = if deserializer.is_human_readable() {
-            match ReadableCrossover::deserialize(deserializer)? {
-                ReadableCrossover::Crate(c) => CrossoverRecord::Crate(c),
-                ReadableCrossover::Other(d) => CrossoverRecord::Other(d),
-            }
-        } else {
-            CrossoverRecord::deserialize(deserializer)?
-        };
-        Ok(match record {
-            CrossoverRecord::Crate(c) => CrossoverBox::new(c),
-            CrossoverRecord::Other(d) => CrossoverBox::new(Recorded(d)),
-        })
+        self.description.clone()
     }
 }

@@ -1,7 +1,18 @@
+//! Mutation: the paper's acceleration mutation and polynomial mutation,
+//! the [`MutationOperator`] trait a genetic step calls, and [`Mutation`],
+//! the crate's two as values of it.
+
+use std::any::Any;
+use std::fmt;
+use std::sync::Arc;
+
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use crate::engine::SearchRng;
 use crate::error::{Error, Result, check_non_negative, check_probability};
+use crate::problem::Bounds;
+use crate::slot::{Family, Recorded, Slot};
 
 /// The adaptive acceleration mutation of the paper's eqs. (27)-(28).
 ///
@@ -170,7 +181,7 @@ pub fn polynomial_mutation<R: Rng + ?Sized>(
 /// Which mutation the genetic step applies to a child.
 ///
 /// ```
-/// use hpsoga::operators::Mutation;
+/// use hpsoga::operators::{Mutation, MutationOperator};
 /// assert!(Mutation::polynomial(20.0).validate().is_ok());
 /// assert!(Mutation::Polynomial { eta: -1.0, rate: None }.validate().is_err());
 /// ```
@@ -193,15 +204,12 @@ pub enum Mutation {
 
 impl Mutation {
     /// Polynomial mutation of index `eta` at the usual rate, 1 / dimension.
+    #[must_use]
     pub fn polynomial(eta: f64) -> Self {
         Mutation::Polynomial { eta, rate: None }
     }
 
-    /// Checks the mutation's values.
-    ///
-    /// # Errors
-    /// [`Error::InvalidSetting`] naming the bad value.
-    pub fn validate(&self) -> Result<()> {
+    fn check(&self) -> Result<()> {
         match *self {
             Mutation::Acceleration(m) => {
                 check_non_negative("rho", m.rho())?;
@@ -227,5 +235,177 @@ impl Mutation {
 impl From<AccelerationMutation> for Mutation {
     fn from(m: AccelerationMutation) -> Self {
         Mutation::Acceleration(m)
+    }
+}
+
+/// One child about to mutate: what a [`MutationOperator`] is handed.
+#[derive(Debug)]
+#[non_exhaustive]
+pub struct Mutant<'a> {
+    /// The child, inside the bounds. What the operator leaves outside them
+    /// is repaired after it by the step's repair (a NaN goes to the
+    /// midpoint).
+    pub child: &'a mut [f64],
+    /// The best point so far (the target of the paper's mutation).
+    pub best: &'a [f64],
+    /// The child's step memory, inherited from the parent it is closest
+    /// to (zeros until [`remember`](MutationOperator::remember) writes
+    /// one).
+    pub memory: &'a [f64],
+    /// Where the operator writes what
+    /// [`remember`](MutationOperator::remember) needs once the child is
+    /// evaluated (the paper's random move `d`).
+    pub delta: &'a mut [f64],
+    /// The problem's box.
+    pub bounds: &'a Bounds,
+}
+
+/// A mutation: how a genetic step changes a child chosen for it.
+///
+/// [`Mutation`] is the crate's two; a mutation of one's own is a type
+/// implementing this trait, set with
+/// [`GeneticStep::mutation`](crate::GeneticStep::mutation). A mutation
+/// may keep a step memory per individual, as the paper's does: it reads
+/// [`Mutant::memory`] and writes [`Mutant::delta`], and
+/// [`remember`](Self::remember) updates the memory once the child is
+/// evaluated. It draws only from `rng`, the run's stream.
+///
+/// ```
+/// use hpsoga::operators::{Mutant, MutationOperator};
+/// use hpsoga::{Ga, GeneticStep, Optimizer, SearchRng, Termination, testfns::Sphere};
+/// use rand::RngExt;
+///
+/// /// Resets one coordinate to a uniform draw in its interval.
+/// #[derive(Debug)]
+/// struct RandomReset;
+///
+/// impl MutationOperator for RandomReset {
+///     fn mutate(&self, m: Mutant<'_>, rng: &mut SearchRng) {
+///         let j = rng.random_range(0..m.child.len());
+///         let (lo, hi) = (m.bounds.lower()[j], m.bounds.upper()[j]);
+///         m.child[j] = lo + (hi - lo) * rng.random::<f64>();
+///     }
+/// }
+///
+/// let ga = Ga::new().genetic(GeneticStep::deb().mutation(RandomReset));
+/// let report = ga.minimize(&Sphere::new(4)?, &Termination::new().max_evaluations(5_000), 3)?;
+/// assert!(report.best.objective < 1e-2);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait MutationOperator: Any + fmt::Debug + Send + Sync {
+    /// Mutates `mutant.child` in place.
+    fn mutate(&self, mutant: Mutant<'_>, rng: &mut SearchRng);
+
+    /// After the mutated child is evaluated: updates its step memory from
+    /// the `delta` that [`mutate`](Self::mutate) wrote, knowing whether
+    /// the child beat its parent. Nothing by default.
+    fn remember(&self, memory: &mut [f64], delta: &[f64], improved: bool) {
+        let _ = (memory, delta, improved);
+    }
+
+    /// Checks the operator's settings; called before a run's first
+    /// evaluation.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the first bad value.
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// What identifies the operator's settings (in a checkpoint, in a
+    /// comparison of two steps); the `Debug` form by default.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl MutationOperator for Mutation {
+    fn mutate(&self, m: Mutant<'_>, rng: &mut SearchRng) {
+        match *self {
+            Mutation::Acceleration(a) => a.mutate(m.child, m.best, m.memory, m.delta, rng),
+            Mutation::Polynomial { eta, rate } => {
+                let rate = rate.unwrap_or(1.0 / m.child.len() as f64);
+                let (lo, hi) = (m.bounds.lower(), m.bounds.upper());
+                polynomial_mutation(m.child, lo, hi, eta, rate, rng);
+            }
+        }
+    }
+
+    fn remember(&self, memory: &mut [f64], delta: &[f64], improved: bool) {
+        if let Mutation::Acceleration(a) = self {
+            a.update_memory(memory, delta, improved);
+        }
+    }
+
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the bad value.
+    ///
+    /// ```
+    /// use hpsoga::operators::{Mutation, MutationOperator};
+    /// assert!(Mutation::polynomial(20.0).validate().is_ok());
+    /// assert!(Mutation::Polynomial { eta: -1.0, rate: None }.validate().is_err());
+    /// ```
+    fn validate(&self) -> Result<()> {
+        self.check()
+    }
+}
+
+/// The paper's mutation on its own is [`Mutation::Acceleration`].
+impl MutationOperator for AccelerationMutation {
+    fn mutate(&self, m: Mutant<'_>, rng: &mut SearchRng) {
+        Mutation::Acceleration(*self).mutate(m, rng);
+    }
+    fn remember(&self, memory: &mut [f64], delta: &[f64], improved: bool) {
+        self.update_memory(memory, delta, improved);
+    }
+    fn validate(&self) -> Result<()> {
+        Mutation::Acceleration(*self).check()
+    }
+    fn description(&self) -> String {
+        format!("{:?}", Mutation::Acceleration(*self))
+    }
+}
+
+/// The family of mutations, for [`Slot`]: an [`AccelerationMutation`] set
+/// on its own is the crate's [`Mutation::Acceleration`].
+#[derive(Debug)]
+pub(crate) struct MutationFamily;
+
+impl Family for MutationFamily {
+    type Dyn = dyn MutationOperator;
+    type Own = Mutation;
+    fn description(op: &Self::Dyn) -> String {
+        op.description()
+    }
+    fn own(op: &Self::Dyn) -> Option<Mutation> {
+        let any: &dyn Any = op;
+        any.downcast_ref::<Mutation>().copied().or_else(|| {
+            any.downcast_ref::<AccelerationMutation>()
+                .map(|&a| a.into())
+        })
+    }
+    fn from_own(own: Mutation) -> Arc<Self::Dyn> {
+        Arc::new(own)
+    }
+    fn recorded(description: String) -> Arc<Self::Dyn> {
+        Arc::new(Recorded {
+            family: "mutation",
+            description,
+        })
+    }
+}
+
+/// The mutation a genetic step holds.
+pub(crate) type MutationBox = Slot<MutationFamily>;
+
+/// A mutation read back from a file leaves the child as it is if it is
+/// ever run (it is not: it refuses to validate).
+impl MutationOperator for Recorded {
+    fn mutate(&self, _: Mutant<'_>, _: &mut SearchRng) {}
+    fn validate(&self) -> Result<()> {
+        Err(self.refusal())
+    }
+    fn description(&self) -> String {
+        self.description.clone()
     }
 }

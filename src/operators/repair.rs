@@ -1,3 +1,13 @@
+//! Repair at the bounds: the [`RepairOperator`] trait the engines call
+//! for a coordinate an operator moved outside its interval, and
+//! [`Repair`], the crate's two as values of it.
+
+use std::any::Any;
+use std::fmt;
+
+use crate::error::Result;
+use crate::slot::{Recorded, Slot};
+
 /// What to do with a coordinate that an operator moved outside its bounds.
 ///
 /// ```
@@ -53,17 +63,6 @@ impl Repair {
         }
     }
 
-    /// Repairs `x` and says whether it was moved, for engines that adjust
-    /// a velocity with the position.
-    #[inline]
-    pub(crate) fn apply_flagged(self, x: f64, lo: f64, hi: f64) -> (f64, bool) {
-        if lo <= x && x <= hi {
-            (x, false)
-        } else {
-            (self.apply(x, lo, hi), true)
-        }
-    }
-
     /// Repairs every coordinate of `x` against `lower` and `upper`.
     pub fn apply_all(self, x: &mut [f64], lower: &[f64], upper: &[f64]) {
         for ((v, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
@@ -78,4 +77,132 @@ impl Repair {
 #[inline]
 fn within(x: f64, lo: f64, hi: f64) -> f64 {
     x.max(lo).min(hi)
+}
+
+/// A repair: what an engine does with a coordinate that a move or an
+/// operator put outside its interval.
+///
+/// [`Repair`] is the crate's two; a repair of one's own is a type
+/// implementing this trait, set with
+/// [`GeneticStep::repair`](crate::GeneticStep::repair) or
+/// [`SwarmMove::repair`](crate::SwarmMove::repair). It is called only for
+/// a coordinate outside `[lo, hi]` (perhaps infinite, never NaN: a NaN
+/// goes to the midpoint first), and what it returns outside the interval,
+/// or NaN, is clamped: a problem is never handed a point outside its box.
+///
+/// ```
+/// use hpsoga::operators::RepairOperator;
+/// use hpsoga::{Pso, SwarmMove, Optimizer, Termination, testfns::Sphere};
+///
+/// /// Back to the middle of the interval.
+/// #[derive(Debug)]
+/// struct ToMiddle;
+///
+/// impl RepairOperator for ToMiddle {
+///     fn repair(&self, _x: f64, lo: f64, hi: f64) -> f64 {
+///         0.5 * lo + 0.5 * hi
+///     }
+/// }
+///
+/// let pso = Pso::new().swarm(SwarmMove::new().repair(ToMiddle));
+/// let report = pso.minimize(&Sphere::new(4)?, &Termination::new().max_evaluations(5_000), 3)?;
+/// assert!(report.best.objective < 1e-2);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait RepairOperator: Any + fmt::Debug + Send + Sync {
+    /// A value inside `[lo, hi]` for `x`, which is outside it.
+    fn repair(&self, x: f64, lo: f64, hi: f64) -> f64;
+
+    /// A particle's velocity along a coordinate that was repaired, from
+    /// its velocity `v` before: zero by default (an absorbing wall).
+    fn velocity(&self, v: f64) -> f64 {
+        let _ = v;
+        0.0
+    }
+
+    /// Checks the operator's settings; called before a run's first
+    /// evaluation.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// first bad value.
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// What identifies the operator's settings (in a checkpoint, in a
+    /// comparison of two settings); the `Debug` form by default.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl RepairOperator for Repair {
+    fn repair(&self, x: f64, lo: f64, hi: f64) -> f64 {
+        self.apply(x, lo, hi)
+    }
+
+    /// Zero after a clamp, the opposite velocity after a reflection.
+    fn velocity(&self, v: f64) -> f64 {
+        match self {
+            Repair::Clamp => 0.0,
+            Repair::Reflect => -v,
+        }
+    }
+}
+
+crate::slot::family!(RepairFamily, dyn RepairOperator, Repair, "repair");
+
+/// The repair an engine's settings hold.
+pub(crate) type RepairBox = Slot<RepairFamily>;
+
+impl RepairBox {
+    /// `x` brought into `[lo, hi]`: itself when it is inside, the
+    /// midpoint for a NaN, else the operator's value, clamped.
+    #[inline]
+    pub(crate) fn apply(&self, x: f64, lo: f64, hi: f64) -> f64 {
+        self.apply_flagged(x, lo, hi).0
+    }
+
+    /// [`apply`](Self::apply), and whether `x` was moved.
+    #[inline]
+    pub(crate) fn apply_flagged(&self, x: f64, lo: f64, hi: f64) -> (f64, bool) {
+        if lo <= x && x <= hi {
+            return (x, false);
+        }
+        if x.is_nan() {
+            // Halves first: `lo + hi` overflows on a box near f64::MAX.
+            return (within(0.5 * lo + 0.5 * hi, lo, hi), true);
+        }
+        let y = self.0.repair(x, lo, hi);
+        let y = if lo <= y && y <= hi {
+            y
+        } else if y.is_nan() {
+            within(x, lo, hi)
+        } else {
+            within(y, lo, hi)
+        };
+        (y, true)
+    }
+
+    /// Repairs every coordinate of `x` against `lower` and `upper`.
+    pub(crate) fn apply_all(&self, x: &mut [f64], lower: &[f64], upper: &[f64]) {
+        for ((v, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
+            *v = self.apply(*v, lo, hi);
+        }
+    }
+}
+
+/// A repair read back from a file clamps if it is ever run (it is not:
+/// it refuses to validate).
+impl RepairOperator for Recorded {
+    fn repair(&self, x: f64, lo: f64, hi: f64) -> f64 {
+        within(x, lo, hi)
+    }
+    fn validate(&self) -> Result<()> {
+        Err(self.refusal())
+    }
+    fn description(&self) -> String {
+        self.description.clone()
+    }
 }

@@ -1,8 +1,17 @@
-use rand::{Rng, RngExt};
+//! Selection: roulette weights and picks as functions, the
+//! [`SelectionOperator`] trait a genetic step calls, and [`Selection`],
+//! the crate's two as values of it.
 
+use std::any::Any;
+use std::fmt;
+
+use rand::RngExt;
+
+use crate::engine::SearchRng;
 use crate::error::{Error, Result};
 use crate::problem::Evaluation;
 use crate::ranking::Ranking;
+use crate::slot::{Recorded, Slot};
 
 /// How roulette-wheel selection turns objective values (lower is better)
 /// into weights (higher is likelier).
@@ -148,67 +157,160 @@ impl Selection {
         Selection::Roulette(FitnessTransform::Reciprocal)
     }
 
-    pub(crate) fn validate(&self) -> Result<()> {
-        match *self {
-            Selection::Tournament { size: 0 } => Err(Error::setting(
-                "tournament size",
-                0,
-                "at least 1 contestant",
-            )),
-            Selection::Tournament { size } if size > Self::MAX_TOURNAMENT => Err(Error::setting(
-                "tournament size",
-                size,
-                "at most Selection::MAX_TOURNAMENT (1024) contestants",
-            )),
-            _ => Ok(()),
-        }
-    }
-
     /// The largest tournament: every pick draws `size` contestants, so a
     /// size beyond this would only slow a run (at 1024 draws with
     /// replacement a pick is all but the population's best for any
     /// population up to a few hundred) and a huge one would never end.
     pub const MAX_TOURNAMENT: usize = 1024;
+}
 
-    /// Prepares whatever the selection needs for one generation: roulette
-    /// weights from the ranking's scalar values.
-    pub(crate) fn prepare(
-        &self,
-        ranking: Ranking,
-        evaluations: &[Evaluation],
-        scalars: &mut Vec<f64>,
-        weights: &mut Vec<f64>,
-    ) {
+/// The individuals a selection picks from: their evaluations and how they
+/// compare.
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct SelectionPool<'a> {
+    /// One evaluation per individual that may be picked (never empty).
+    pub evaluations: &'a [Evaluation],
+    /// How two evaluations compare, the run's.
+    pub ranking: Ranking,
+}
+
+/// A selection: how a genetic step picks parents from its pool.
+///
+/// [`Selection`] is the crate's two; a selection of one's own is a type
+/// implementing this trait, set with
+/// [`GeneticStep::selection`](crate::GeneticStep::selection). Once per
+/// generation [`prepare`](Self::prepare) may write weights or any other
+/// work into a buffer the step keeps (so that nothing is allocated once it
+/// has grown); then each [`pick`](Self::pick) reads it. An index past the
+/// pool is taken as its last. It draws only from `rng`, the run's stream.
+///
+/// ```
+/// use hpsoga::operators::{SelectionOperator, SelectionPool};
+/// use hpsoga::{Ga, GeneticStep, Optimizer, SearchRng, Termination, testfns::Sphere};
+/// use rand::RngExt;
+///
+/// /// The better of two individuals drawn without replacement.
+/// #[derive(Debug)]
+/// struct Duel;
+///
+/// impl SelectionOperator for Duel {
+///     fn pick(&self, pool: SelectionPool<'_>, _: &[f64], rng: &mut SearchRng) -> usize {
+///         let n = pool.evaluations.len();
+///         let a = rng.random_range(0..n);
+///         let b = (a + rng.random_range(1..n.max(2))) % n;
+///         let e = pool.evaluations;
+///         if pool.ranking.is_better(&e[b], &e[a]) { b } else { a }
+///     }
+/// }
+///
+/// let ga = Ga::new().genetic(GeneticStep::deb().selection(Duel));
+/// let report = ga.minimize(&Sphere::new(4)?, &Termination::new().max_evaluations(5_000), 3)?;
+/// assert!(report.best.objective < 1e-2);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+pub trait SelectionOperator: Any + fmt::Debug + Send + Sync {
+    /// Once per generation, before its picks: writes what they need into
+    /// `scratch`. Nothing by default.
+    fn prepare(&self, pool: SelectionPool<'_>, scratch: &mut Vec<f64>) {
+        let _ = (pool, scratch);
+    }
+
+    /// Picks one index into `pool.evaluations`, given what
+    /// [`prepare`](Self::prepare) wrote.
+    fn pick(&self, pool: SelectionPool<'_>, scratch: &[f64], rng: &mut SearchRng) -> usize;
+
+    /// Checks the operator's settings; called before a run's first
+    /// evaluation.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the first bad value.
+    fn validate(&self) -> Result<()> {
+        Ok(())
+    }
+
+    /// What identifies the operator's settings (in a checkpoint, in a
+    /// comparison of two steps); the `Debug` form by default.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl SelectionOperator for Selection {
+    /// A roulette wheel writes the ranking's scalar values into the first
+    /// half of `scratch` and their weights into the second.
+    fn prepare(&self, pool: SelectionPool<'_>, scratch: &mut Vec<f64>) {
         if let Selection::Roulette(transform) = *self {
-            scalars.resize(evaluations.len(), 0.0);
-            weights.resize(evaluations.len(), 0.0);
-            ranking.scalarize(evaluations, scalars);
+            let n = pool.evaluations.len();
+            scratch.resize(2 * n, 0.0);
+            let (scalars, weights) = scratch.split_at_mut(n);
+            pool.ranking.scalarize(pool.evaluations, scalars);
             roulette_weights(scalars, transform, weights);
         }
     }
 
-    /// Picks one index into `evaluations` (after [`prepare`](Self::prepare)
-    /// for a roulette wheel).
-    pub(crate) fn pick<R: Rng + ?Sized>(
-        &self,
-        ranking: Ranking,
-        evaluations: &[Evaluation],
-        weights: &[f64],
-        rng: &mut R,
-    ) -> usize {
+    fn pick(&self, pool: SelectionPool<'_>, scratch: &[f64], rng: &mut SearchRng) -> usize {
+        let n = pool.evaluations.len();
         match *self {
-            Selection::Roulette(_) => roulette_pick(weights, rng.random::<f64>()),
+            Selection::Roulette(_) => {
+                roulette_pick(&scratch[n.min(scratch.len())..], rng.random::<f64>())
+            }
             Selection::Tournament { size } => {
-                let n = evaluations.len();
+                let e = pool.evaluations;
                 let mut winner = rng.random_range(0..n);
                 for _ in 1..size {
                     let c = rng.random_range(0..n);
-                    if ranking.is_better(&evaluations[c], &evaluations[winner]) {
+                    if pool.ranking.is_better(&e[c], &e[winner]) {
                         winner = c;
                     }
                 }
                 winner
             }
         }
+    }
+
+    /// # Errors
+    /// [`Error::InvalidSetting`] for a tournament of no contestant or of
+    /// more than [`Selection::MAX_TOURNAMENT`].
+    fn validate(&self) -> Result<()> {
+        match *self {
+            Selection::Tournament { size: 0 } => Err(Error::setting(
+                "tournament size",
+                0,
+                "at least 1 contestant",
+            )),
+            Selection::Tournament { size } if size > Selection::MAX_TOURNAMENT => {
+                Err(Error::setting(
+                    "tournament size",
+                    size,
+                    "at most Selection::MAX_TOURNAMENT (1024) contestants",
+                ))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+crate::slot::family!(
+    SelectionFamily,
+    dyn SelectionOperator,
+    Selection,
+    "selection"
+);
+
+/// The selection a genetic step holds.
+pub(crate) type SelectionBox = Slot<SelectionFamily>;
+
+/// A selection read back from a file picks the first individual if it is
+/// ever run (it is not: it refuses to validate).
+impl SelectionOperator for Recorded {
+    fn pick(&self, _: SelectionPool<'_>, _: &[f64], _: &mut SearchRng) -> usize {
+        0
+    }
+    fn validate(&self) -> Result<()> {
+        Err(self.refusal())
+    }
+    fn description(&self) -> String {
+        self.description.clone()
     }
 }

@@ -26,7 +26,7 @@ use crate::problem::{Bounds, Problem};
 use super::{Observer, Report, Run, RunOptions};
 
 const MAGIC: &[u8; 8] = b"HPSOGA-C";
-const FORMAT_VERSION: u32 = 3;
+const FORMAT_VERSION: u32 = 4;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 pub(crate) const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -160,11 +160,7 @@ pub(crate) fn read_checkpoint(path: &Path) -> Result<Vec<u8>> {
 /// Writes checkpoint bytes atomically, creating the folder.
 pub(crate) fn write_checkpoint(path: &Path, bytes: &[u8]) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| Error::File {
-            path: dir.display().to_string(),
-            operation: "create",
-            reason: e.to_string(),
-        })?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::file(dir, "create", e))?;
     }
     crate::files::write_atomic(path, bytes)
 }
@@ -252,7 +248,7 @@ where
     ) -> Result<Self> {
         // The engine indexes its state by its settings: settings it would
         // refuse cannot be trusted to read one.
-        engine.validate(options.termination_rule())?;
+        engine.validate(options.get_termination())?;
         let payload = unframe(MAGIC, bytes, path)?;
         let stored: PayloadIn<E> = postcard::from_bytes(payload)
             .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
@@ -312,28 +308,28 @@ where
                 b.seed().to_string(),
             ));
         }
-        if a.ranking_rule() != b.ranking_rule() {
+        if a.get_ranking() != b.get_ranking() {
             return Err(mismatch(
                 "rankings",
-                format!("{:?}", a.ranking_rule()),
-                format!("{:?}", b.ranking_rule()),
+                format!("{:?}", a.get_ranking()),
+                format!("{:?}", b.get_ranking()),
             ));
         }
-        if a.termination_rule() != b.termination_rule() {
+        if a.get_termination() != b.get_termination() {
             return Err(mismatch(
                 "terminations",
-                format!("{:?}", a.termination_rule()),
-                format!("{:?}", b.termination_rule()),
+                format!("{:?}", a.get_termination()),
+                format!("{:?}", b.get_termination()),
             ));
         }
-        if a.initial() != b.initial() {
+        if a.get_initial_population() != b.get_initial_population() {
             return Err(refuse(path, "initial populations differ"));
         }
         if a.stage != b.stage {
             return Err(mismatch(
                 "stages",
-                format!("{:?}", a.stage_settings()),
-                format!("{:?}", b.stage_settings()),
+                format!("{:?}", a.get_stage()),
+                format!("{:?}", b.get_stage()),
             ));
         }
         // Parallelism never changes a result: the resumed run takes the

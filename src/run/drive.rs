@@ -104,7 +104,7 @@ impl<E: Engine> Run<E> {
             return Err(Error::OutOfOrder("refine before the engine has ended"));
         }
         if self.local.is_none() {
-            let limit = self.options.termination.evaluation_limit().unwrap_or(0);
+            let limit = self.options.termination.get_max_evaluations().unwrap_or(0);
             let engine_evaluations = self.evaluations;
             let best_point = self.best_point.clone();
             // The engine's memory is borrowed from the phase while the

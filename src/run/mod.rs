@@ -135,7 +135,7 @@ impl<E: Engine> Run<E> {
     pub fn new(engine: E, bounds: &Bounds, options: RunOptions) -> Result<Self> {
         let termination = options.termination;
         termination.validate()?;
-        if termination.evaluation_limit() == Some(0) {
+        if termination.get_max_evaluations() == Some(0) {
             return Err(Error::setting(
                 "max_evaluations",
                 0,
@@ -143,7 +143,7 @@ impl<E: Engine> Run<E> {
             ));
         }
         engine.validate(&termination)?;
-        if let Some(stage) = options.stage_settings() {
+        if let Some(stage) = options.get_stage() {
             stage.validate()?;
             let share = stage.budget_share();
             if !(share > 0.0 && share < 1.0) {
@@ -153,7 +153,7 @@ impl<E: Engine> Run<E> {
                     "a stage's share of the budget in (0, 1)",
                 ));
             }
-            if termination.evaluation_limit().is_none() {
+            if termination.get_max_evaluations().is_none() {
                 return Err(Error::setting(
                     "stage",
                     "a stage without an evaluation limit",
@@ -402,7 +402,7 @@ impl<E: Engine> Run<E> {
 
     fn limit_reached(&self) -> Option<StopReason> {
         let t = &self.options.termination;
-        if let Some(target) = t.target_value() {
+        if let Some(target) = t.get_target() {
             let reached = self.best.is_valid()
                 && match self.options.ranking {
                     Ranking::Penalty => self.best.penalized() <= target,
@@ -417,10 +417,12 @@ impl<E: Engine> Run<E> {
         if self.engine_limit().is_some_and(|n| self.evaluations >= n) {
             return Some(StopReason::MaxEvaluations);
         }
-        if t.iteration_limit().is_some_and(|n| self.iterations >= n) {
+        if t.get_max_iterations().is_some_and(|n| self.iterations >= n) {
             return Some(StopReason::MaxIterations);
         }
-        if t.stall_limit().is_some_and(|k| self.since_improvement >= k) {
+        if t.get_stall_iterations()
+            .is_some_and(|k| self.since_improvement >= k)
+        {
             return Some(StopReason::Stalled);
         }
         None

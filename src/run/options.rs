@@ -22,7 +22,7 @@ use super::stage::{Stage, StageBox};
 ///     .ranking(Ranking::Penalty)
 ///     .parallelism(Parallelism::Serial);
 /// assert_eq!(options.seed(), 7);
-/// assert_eq!(options.ranking_rule(), Ranking::Penalty);
+/// assert_eq!(options.get_ranking(), Ranking::Penalty);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -104,12 +104,12 @@ impl RunOptions {
     }
 
     /// The stage after the engine, if there is one.
-    pub fn stage_settings(&self) -> Option<&dyn Stage> {
+    pub fn get_stage(&self) -> Option<&dyn Stage> {
         self.stage.as_ref().map(StageBox::get)
     }
 
     /// The termination rule.
-    pub fn termination_rule(&self) -> &Termination {
+    pub fn get_termination(&self) -> &Termination {
         &self.termination
     }
 
@@ -119,17 +119,17 @@ impl RunOptions {
     }
 
     /// The ranking.
-    pub fn ranking_rule(&self) -> Ranking {
+    pub fn get_ranking(&self) -> Ranking {
         self.ranking
     }
 
     /// The parallelism.
-    pub fn parallelism_choice(&self) -> Parallelism {
+    pub fn get_parallelism(&self) -> Parallelism {
         self.parallelism
     }
 
     /// The initial population, if one was given.
-    pub fn initial(&self) -> Option<&Population> {
+    pub fn get_initial_population(&self) -> Option<&Population> {
         self.initial_population.as_ref()
     }
 }
@@ -137,7 +137,7 @@ impl RunOptions {
 /// The evaluations the engine may spend under `options`: the limit, less
 /// the local stage's share (rounded down) when there is one.
 pub(crate) fn engine_limit(options: &RunOptions) -> Option<u64> {
-    let limit = options.termination.evaluation_limit()?;
+    let limit = options.termination.get_max_evaluations()?;
     Some(match &options.stage {
         Some(stage) => limit - (limit as f64 * stage.get().budget_share()) as u64,
         None => limit,
@@ -153,7 +153,7 @@ pub(crate) fn progress_of(
     evaluations: u64,
 ) -> Option<f64> {
     let termination = &options.termination;
-    let by_iter = termination.iteration_limit().map(|n| {
+    let by_iter = termination.get_max_iterations().map(|n| {
         if n == 0 {
             1.0
         } else {

@@ -99,7 +99,7 @@ fn a_checkpoint_of_another_run_is_refused_with_the_reason() {
         refusal(Run::from_checkpoint_bytes(engine, bounds, options, bytes))
     };
 
-    let other_seed = RunOptions::new(*options().termination_rule(), 22).ranking(Ranking::Penalty);
+    let other_seed = RunOptions::new(*options().get_termination(), 22).ranking(Ranking::Penalty);
     assert!(load(pso.clone(), p.bounds(), &other_seed, &bytes).contains("seed"));
     let other_ranking = options().ranking(Ranking::Feasibility);
     assert!(load(pso.clone(), p.bounds(), &other_ranking, &bytes).contains("ranking"));

@@ -602,7 +602,7 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
             hpsoga::SwarmMove::new(),
             hpsoga::SwarmMove::new().topology(hpsoga::Topology::Ring { neighbours: 2 }),
         ] {
-            let pso = run(&Pso::new().swarm(swarm));
+            let pso = run(&Pso::new().swarm(swarm.clone()));
             let hybrid = run(&Hpsoga::new().swarm(swarm).hybrid_probability(1.0));
             assert!(pso.same_outcome(&hybrid));
         }

@@ -593,3 +593,49 @@ fn a_pooled_local_stage_spends_what_the_islands_left_and_agrees_on_every_rank() 
         each.islands.iter().map(|s| s.evaluations).sum::<u64>()
     );
 }
+
+/// A topology of one's own is checked before any evaluation: a list per
+/// island, of other islands, none twice; a good one is used as given
+/// (sorted) and compares by its description.
+#[test]
+fn a_users_topology_is_checked_and_used() {
+    use hpsoga::islands::MigrationGraph;
+    #[derive(Debug)]
+    struct Lists(Vec<Vec<usize>>);
+    impl MigrationGraph for Lists {
+        fn senders(&self, _: usize, _: u64) -> hpsoga::Result<Vec<Vec<usize>>> {
+            Ok(self.0.clone())
+        }
+    }
+    let options = || RunOptions::new(Termination::new().max_iterations(10), 1);
+    let m = Migration::new(5, 2).unwrap();
+    let build = |lists: Vec<Vec<usize>>| Archipelago::new(mixed(10), Lists(lists), m, options());
+    for (lists, word) in [
+        (vec![vec![1]; 3], "3 sender lists for 4 islands"),
+        (
+            vec![vec![1], vec![1], vec![0], vec![0]],
+            "island 1 of 4 receiving from island 1",
+        ),
+        (
+            vec![vec![1], vec![4], vec![0], vec![0]],
+            "receiving from island 4",
+        ),
+        (
+            vec![vec![1, 2, 1], vec![0], vec![0], vec![0]],
+            "receiving twice",
+        ),
+    ] {
+        let e = build(lists).unwrap_err().to_string();
+        assert!(e.contains(word), "{e}");
+    }
+    let islands = build(vec![vec![3, 1], vec![0], vec![0], vec![2]]).unwrap();
+    assert_eq!(islands.senders()[0], vec![1, 3]);
+    assert_eq!(
+        islands.topology().description(),
+        "Lists([[3, 1], [0], [0], [2]])"
+    );
+    let report = islands
+        .minimize(&Sphere::new(3).unwrap(), &mut NoObserver)
+        .unwrap();
+    assert!(report.migrations > 0);
+}

@@ -141,3 +141,46 @@ fn a_genetic_steps_crossover_round_trips_through_json() {
     let e = back.validate().unwrap_err().to_string();
     assert!(e.contains("crossover = Mine"), "{e}");
 }
+
+/// A genetic step's selection, mutation and repair read back from JSON as
+/// themselves, in the form they always had; a user's is written as its
+/// description and refuses to run once read back.
+#[test]
+fn a_genetic_steps_other_operators_round_trip_through_json() {
+    use hpsoga::GeneticStep;
+    use hpsoga::operators::{
+        AccelerationMutation, FitnessTransform, Mutant, Mutation, MutationOperator, Repair,
+        Selection,
+    };
+    let step = GeneticStep::new()
+        .selection(Selection::Roulette(FitnessTransform::Rank))
+        .mutation(AccelerationMutation::section_vi())
+        .repair(Repair::Reflect);
+    let json = serde_json::to_value(&step).unwrap();
+    assert_eq!(json["selection"], serde_json::json!({"Roulette": "Rank"}));
+    assert_eq!(
+        json["mutation"],
+        serde_json::to_value(Mutation::Acceleration(AccelerationMutation::section_vi())).unwrap()
+    );
+    assert_eq!(json["repair"], "Reflect");
+    let back: GeneticStep = serde_json::from_value(json).unwrap();
+    assert_eq!(back, step);
+    assert!(back.validate().is_ok());
+
+    #[derive(Debug)]
+    struct Jitter {
+        scale: f64,
+    }
+    impl MutationOperator for Jitter {
+        fn mutate(&self, m: Mutant<'_>, _: &mut hpsoga::SearchRng) {
+            m.child[0] += self.scale;
+        }
+    }
+    let step = GeneticStep::new().mutation(Jitter { scale: 0.5 });
+    let json = serde_json::to_value(&step).unwrap();
+    assert_eq!(json["mutation"], "Jitter { scale: 0.5 }");
+    let back: GeneticStep = serde_json::from_value(json).unwrap();
+    assert_eq!(back, step);
+    let e = back.validate().unwrap_err().to_string();
+    assert!(e.contains("mutation = Jitter { scale: 0.5 }"), "{e}");
+}

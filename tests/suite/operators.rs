@@ -428,3 +428,157 @@ fn a_users_crossover_runs_in_the_ga_and_cannot_take_it_out_of_the_box() {
     // Its settings are its Debug form: two steps with it compare equal.
     assert_eq!(ga(&calls), ga(&calls));
 }
+
+/// A user's mutation that writes NaN, infinities and points far outside
+/// the box, and a user's repair that answers with NaN or a point outside
+/// the interval: the engines still never ask the problem outside its box.
+#[derive(Debug)]
+struct HostileMutation;
+
+impl hpsoga::operators::MutationOperator for HostileMutation {
+    fn mutate(&self, m: hpsoga::operators::Mutant<'_>, rng: &mut hpsoga::SearchRng) {
+        use rand::RngExt;
+        for x in m.child.iter_mut() {
+            *x = [f64::NAN, f64::NEG_INFINITY, 1e300, 0.5][rng.random_range(0..4)];
+        }
+        m.delta.fill(f64::NAN);
+    }
+    fn remember(&self, memory: &mut [f64], delta: &[f64], _: bool) {
+        // A memory that would poison the next generation if it were used
+        // outside the operator.
+        memory.copy_from_slice(delta);
+    }
+}
+
+#[derive(Debug)]
+struct HostileRepair;
+
+impl hpsoga::operators::RepairOperator for HostileRepair {
+    fn repair(&self, x: f64, lo: f64, hi: f64) -> f64 {
+        assert!(!x.is_nan(), "a repair is never handed NaN");
+        assert!(
+            !(lo <= x && x <= hi),
+            "a repair is only handed points outside"
+        );
+        if x > hi { f64::NAN } else { lo - 1.0 }
+    }
+    fn velocity(&self, v: f64) -> f64 {
+        -0.5 * v
+    }
+}
+
+/// A selection that answers with indices past the pool.
+#[derive(Debug)]
+struct PastThePool;
+
+impl hpsoga::operators::SelectionOperator for PastThePool {
+    fn pick(
+        &self,
+        pool: hpsoga::operators::SelectionPool<'_>,
+        _: &[f64],
+        rng: &mut hpsoga::SearchRng,
+    ) -> usize {
+        use rand::RngExt;
+        pool.evaluations.len() + rng.random_range(0..3)
+    }
+}
+
+#[test]
+fn users_mutation_selection_and_repair_run_and_cannot_take_an_engine_out_of_the_box() {
+    use hpsoga::{Ga, GeneticStep, Hpsoga, Optimizer, Pso, SwarmMove, Termination};
+    let problem = Guarded(hpsoga::Bounds::uniform(3, -2.0, 5.0).unwrap());
+    let budget = Termination::new().max_evaluations(600);
+    let step = GeneticStep::deb()
+        .selection(PastThePool)
+        .mutation(HostileMutation)
+        .mutation_probability(1.0)
+        .repair(HostileRepair);
+    let ga = Ga::new().population(10).genetic(step.clone());
+    let a = ga.minimize(&problem, &budget, 5).unwrap();
+    assert_eq!(a.evaluations, 600);
+    assert!(a.best.objective.is_finite());
+    assert!(a.same_outcome(&ga.minimize(&problem, &budget, 5).unwrap()));
+    let pso = Pso::new()
+        .population(10)
+        .swarm(SwarmMove::new().repair(HostileRepair));
+    let b = pso.minimize(&problem, &budget, 5).unwrap();
+    assert_eq!(b.evaluations, 600);
+    let hybrid = Hpsoga::new()
+        .population(10)
+        .swarm(SwarmMove::new().repair(HostileRepair))
+        .genetic(step);
+    assert_eq!(
+        hybrid.minimize(&problem, &budget, 5).unwrap().evaluations,
+        600
+    );
+}
+
+/// The crate's operators, called through their traits, give the same run
+/// as the settings that name them: a user's operator that only forwards
+/// to the crate's reproduces the crate's bits.
+#[test]
+fn an_operator_that_forwards_to_the_crates_gives_the_crates_bits() {
+    use hpsoga::operators::{
+        Mutant, Mutation, MutationOperator, Repair, RepairOperator, Selection, SelectionOperator,
+        SelectionPool,
+    };
+    use hpsoga::{Ga, GeneticStep, Optimizer, SearchRng, Termination, testfns::Rastrigin};
+
+    #[derive(Debug)]
+    struct Forward<T>(T);
+    impl MutationOperator for Forward<Mutation> {
+        fn mutate(&self, m: Mutant<'_>, rng: &mut SearchRng) {
+            self.0.mutate(m, rng);
+        }
+        fn remember(&self, memory: &mut [f64], delta: &[f64], improved: bool) {
+            self.0.remember(memory, delta, improved);
+        }
+    }
+    impl SelectionOperator for Forward<Selection> {
+        fn prepare(&self, pool: SelectionPool<'_>, scratch: &mut Vec<f64>) {
+            self.0.prepare(pool, scratch);
+        }
+        fn pick(&self, pool: SelectionPool<'_>, scratch: &[f64], rng: &mut SearchRng) -> usize {
+            self.0.pick(pool, scratch, rng)
+        }
+    }
+    impl RepairOperator for Forward<Repair> {
+        fn repair(&self, x: f64, lo: f64, hi: f64) -> f64 {
+            self.0.repair(x, lo, hi)
+        }
+    }
+
+    let problem = Rastrigin::new(5).unwrap();
+    let budget = Termination::new().max_evaluations(3_000);
+    for (selection, mutation) in [
+        (
+            Selection::paper(),
+            Mutation::Acceleration(Default::default()),
+        ),
+        (
+            Selection::Tournament { size: 3 },
+            Mutation::polynomial(20.0),
+        ),
+    ] {
+        let own = GeneticStep::paper()
+            .selection(selection)
+            .mutation(mutation)
+            .mutation_probability(0.5)
+            .repair(Repair::Reflect);
+        let forwarded = own
+            .clone()
+            .selection(Forward(selection))
+            .mutation(Forward(mutation))
+            .repair(Forward(Repair::Reflect));
+        assert_ne!(own, forwarded);
+        let a = Ga::new()
+            .genetic(own)
+            .minimize(&problem, &budget, 9)
+            .unwrap();
+        let b = Ga::new()
+            .genetic(forwarded)
+            .minimize(&problem, &budget, 9)
+            .unwrap();
+        assert!(a.same_outcome(&b), "{selection:?} {mutation:?}");
+    }
+}
