@@ -96,8 +96,14 @@ impl AnyEngine {
     /// on islands. A checkpoint stores the settings' and the state's
     /// postcard encodings; it resumes only with an engine of the same name
     /// whose settings encode to the same bytes.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// engine when its settings do not encode (a type that serde cannot
+    /// write without knowing its length in advance, say), since its
+    /// checkpoints could then not be told apart from another's.
     #[cfg(feature = "serde")]
-    pub fn checkpointable<E>(engine: E) -> Self
+    pub fn checkpointable<E>(engine: E) -> crate::Result<Self>
     where
         E: Engine
             + Clone
@@ -115,16 +121,23 @@ impl AnyEngine {
             + serde::de::DeserializeOwned
             + 'static,
     {
+        let settings = postcard::to_stdvec(&engine).map_err(|e| {
+            crate::Error::setting(
+                "engine",
+                format!("{} ({e})", engine.name()),
+                "settings that serialize, to tell its checkpoints from another's",
+            )
+        })?;
         let mut key = vec![b'P'];
-        key.extend(postcard::to_stdvec(&engine).unwrap_or_default());
-        AnyEngine(Arc::new(Typed {
+        key.extend(settings);
+        Ok(AnyEngine(Arc::new(Typed {
             engine,
             key,
             codec: Some(Codec {
                 encode: |s| postcard::to_stdvec(s).ok(),
                 decode: |b| postcard::from_bytes(b).ok(),
             }),
-        }))
+        })))
     }
 
     /// The engine's name, as [`Engine::name`] gives it.
@@ -156,13 +169,15 @@ impl AnyEngine {
 }
 
 /// The crate's engines, wrapped so that their runs checkpoint (with the
-/// `serde` feature).
+/// `serde` feature). Their settings always encode (plain numbers, and an
+/// operator of one's own by its description); were one ever not to, the
+/// engine would still run, and refuse to checkpoint.
 macro_rules! from_crate_engine {
     ($($engine:ty),*) => {$(
         impl From<$engine> for AnyEngine {
             fn from(e: $engine) -> Self {
                 #[cfg(feature = "serde")]
-                return AnyEngine::checkpointable(e);
+                return AnyEngine::checkpointable(e.clone()).unwrap_or_else(|_| AnyEngine::new(e));
                 #[cfg(not(feature = "serde"))]
                 return AnyEngine::new(e);
             }

@@ -37,7 +37,11 @@
 //! # Ok::<(), hpsoga::Error>(())
 //! ```
 
+mod assessment;
+mod batch;
 mod cptd;
+mod dispatch;
+mod measures;
 mod neighbours;
 mod objective;
 mod problem;
@@ -48,14 +52,14 @@ mod simulate;
 mod trajectory;
 mod vehicle;
 
+pub use assessment::{
+    ABORT_VIOLATION, Assessment, ConstraintLayout, PathMeasure, Penalties, Violations,
+};
 pub use cptd::{ControlSchedule, DecisionLayout};
 pub use objective::{
     MinimumEffort, MinimumEnergy, MinimumTime, Nodes, Objective, ObjectiveInputs, TimeAndEffort,
 };
-pub use problem::{
-    ABORT_VIOLATION, AircraftFormation, Assessment, ConstraintLayout, FormationProblem,
-    MAX_BATCH_STATES, PathMeasure, Penalties, Violations,
-};
+pub use problem::{AircraftFormation, FormationProblem, MAX_BATCH_STATES};
 pub use scenario::{
     Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_INTERVALS, MAX_STEPS,
     MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder, SlotFrame,

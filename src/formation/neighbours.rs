@@ -22,8 +22,9 @@ use nalgebra::SVector;
 use crate::lanes::{Lanes, Real};
 use crate::problem::EvaluationResult;
 
+use super::batch::IntervalSink;
 use super::problem::FormationProblem;
-use super::simulate::{Buffers, IntervalSink};
+use super::simulate::Buffers;
 use super::vehicle::Vehicle;
 
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {

@@ -4,275 +4,23 @@
 
 use nalgebra::SVector;
 
-use crate::error::{Error, Result, check_non_negative, check_positive};
+use crate::error::{Error, Result, check_non_negative};
 use crate::lanes::Simd;
 use crate::problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
 };
 
+use super::batch::Quiet;
 use super::cptd::DecisionLayout;
+use super::dispatch::Batch;
 use super::objective::{MinimumTime, Objective, ObjectiveInputs};
 use super::scenario::Scenario;
-use super::simulate::Quiet;
 use super::trajectory::{Flown, Trajectory};
 use super::vehicle::{PointMassAircraft, Vehicle};
 
-/// The violation of a decision whose simulation stopped early (the model
-/// went singular or non-finite): large and finite, and larger the earlier
-/// it stopped, so that the engines still see which of two such decisions
-/// got further.
-pub const ABORT_VIOLATION: f64 = 1e9;
-
-/// How a path constraint's violation is measured over time.
-///
-/// Either is zero exactly when the constraint holds at every sub-step node.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum PathMeasure {
-    /// For each pair (or vehicle), its deepest violation over the run, in
-    /// metres (or the envelope's own measure); summed over pairs (the sum
-    /// of eq. 22). The default: its scale does not depend on how long the
-    /// violation lasts, so it does not couple to the terminal time that the
-    /// objective shortens, and a brief deep intrusion counts as much as a
-    /// long one (a collision is a collision).
-    #[default]
-    Worst,
-    /// The time integral of the violation, summed over pairs (m s): rewards
-    /// shortening a violation as well as reducing it.
-    Integral,
-}
-
-/// The coefficients that weigh each violation into the total (eq. 22).
-///
-/// The defaults are in SI units: per square metre of terminal error beyond
-/// the tolerance (sigma*), per metre of intrusion below D_safe (sigma_ij) or
-/// excess over D_comm (sigma*_ij), per unit of the vehicle's envelope
-/// measure, and per unit of alignment error relative to its tolerance.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Penalties {
-    /// sigma*, on the terminal error g1 of eq. (19), per m^2 (1e-3).
-    pub terminal: f64,
-    /// sigma_ij, on intrusions below D_safe, per m (1).
-    pub safety: f64,
-    /// sigma*_ij, on excess over D_comm, per m (1).
-    pub communication: f64,
-    /// On the envelope violation (1e4).
-    pub envelope: f64,
-    /// On the terminal alignment error, relative to its tolerance (1e3).
-    pub alignment: f64,
-}
-
-impl Default for Penalties {
-    fn default() -> Self {
-        Penalties {
-            terminal: 1e-3,
-            safety: 1.0,
-            communication: 1.0,
-            envelope: 1e4,
-            alignment: 1e3,
-        }
-    }
-}
-
-impl Penalties {
-    fn validate(&self) -> Result<()> {
-        check_positive("terminal penalty", self.terminal)?;
-        check_positive("safety penalty", self.safety)?;
-        check_positive("communication penalty", self.communication)?;
-        check_positive("envelope penalty", self.envelope)?;
-        check_positive("alignment penalty", self.alignment)
-    }
-}
-
-/// The raw violations of one decision, before weighting.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Violations {
-    /// Terminal error g1 beyond the tolerance, `max(0, g1 - N tol^2)`, m^2.
-    pub terminal: f64,
-    /// Safety-distance violation by the [`PathMeasure`], m (or m s).
-    pub safety: f64,
-    /// Communication-distance violation by the [`PathMeasure`], m (or m s).
-    pub communication: f64,
-    /// Envelope violation by the [`PathMeasure`], summed over vehicles.
-    pub envelope: f64,
-    /// Terminal alignment errors beyond their tolerances, each relative to
-    /// its tolerance, summed.
-    pub alignment: f64,
-    /// Where the simulation stopped, if the model went singular.
-    pub aborted_at: Option<f64>,
-}
-
-impl Violations {
-    /// Whether every constraint holds.
-    pub fn is_clear(&self) -> bool {
-        self.terminal == 0.0
-            && self.safety == 0.0
-            && self.communication == 0.0
-            && self.envelope == 0.0
-            && self.alignment == 0.0
-            && self.aborted_at.is_none()
-    }
-}
-
-/// Everything worth knowing about one decision, separately (a run's
-/// report must never give only the penalised sum).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Assessment {
-    /// Terminal time T, s.
-    pub terminal_time_s: f64,
-    /// RMS slot error `sqrt(g1 / N)`, m (the centre's zero term counted).
-    pub rms_slot_error_m: f64,
-    /// Smallest distance between any two vehicles at any node, m.
-    pub min_pair_distance_m: f64,
-    /// Largest distance between any two vehicles at any node, m.
-    pub max_pair_distance_m: f64,
-    /// Smallest speed of any vehicle at any node, m/s.
-    pub min_speed_mps: f64,
-    /// Largest speed, m/s.
-    pub max_speed_mps: f64,
-    /// Largest flight-path angle magnitude, rad.
-    pub max_abs_flight_path_rad: f64,
-    /// Control effort (see
-    /// [`ObjectiveInputs::control_effort`](super::ObjectiveInputs)), s.
-    pub control_effort: f64,
-    /// The raw violations.
-    pub violations: Violations,
-    /// The evaluation the engines see: objective and weighted violation.
-    pub evaluation: Evaluation,
-    /// Whether the decision solves the scenario: RMS slot error at most the
-    /// scenario's tolerance, no path constraint violated at any node, the
-    /// alignment (if asked for) within its tolerances.
-    pub is_solution: bool,
-}
-
-/// Where each entry of a [`FormationProblem`]'s constraint vector
-/// ([`Problem::constraints`]) sits. Every entry holds when it is `<= 0`;
-/// there are no equality constraints.
-///
-/// In this order:
-///
-/// 1. the terminal constraint: RMS slot error minus the terminal
-///    tolerance, relative to the scenario's solution tolerance (eq. 19);
-/// 2. if the scenario asks for a terminal alignment, its error beyond the
-///    tolerances (each relative to its tolerance, summed; 0 when met);
-/// 3. for each pair and interval, the safety distance minus the pair's
-///    smallest distance (eq. 11) over the interval's sub-step nodes,
-///    relative to the safety distance (eq. 12);
-/// 4. for each pair and interval, the pair's largest distance minus the
-///    communication distance, relative to the communication distance
-///    (eq. 13, whose inequality the paper prints the wrong way round);
-/// 5. for each vehicle, interval and envelope limit, the largest value of
-///    that limit over the interval's nodes
-///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)).
-///
-/// Every entry is thus relative to a scale of its own, so that a
-/// [`LocalSearch`](crate::LocalSearch) margin of 1e-3 means 0.1 m of slot
-/// error, 5 m of safety distance or 0.35 m/s of speed in the reference
-/// scenario, and a local solver weighs the entries alike.
-///
-/// Pairs are numbered (0, 1), (0, 2), ..., (1, 2), ...; the first interval
-/// also holds the initial node. Path constraints are aggregated per
-/// interval, not reported at each of the nodes: the count stays at
-/// (pairs x 2 + vehicles x limits) x intervals (352 for the reference
-/// scenario, against 7,000 node by node), each entry depends on the
-/// controls of its own and earlier intervals only, and a maximum over 20
-/// nodes of a smooth function is kinked only where the node attaining it
-/// changes, which a quasi-Newton solver tolerates. The per-run worst that
-/// the total violation uses is the largest of these per-interval values.
-///
-/// ```
-/// use hpsoga::Problem;
-/// use hpsoga::formation::{FormationProblem, Scenario};
-///
-/// let problem = FormationProblem::new(Scenario::duan2013())?;
-/// let layout = problem.constraint_layout();
-/// assert_eq!(layout.len(), 1 + 2 * 10 * 10 + 5 * 10 * 3);
-/// assert_eq!(problem.constraint_counts().inequality, layout.len());
-/// assert_eq!(layout.safety(0, 0), 1);
-/// assert_eq!(layout.communication(0, 0), 1 + 100);
-/// # Ok::<(), hpsoga::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ConstraintLayout {
-    /// Number of control intervals.
-    pub intervals: usize,
-    /// Number of vehicles.
-    pub vehicles: usize,
-    /// Number of envelope limits per vehicle.
-    pub envelope_limits: usize,
-    /// Whether there is an alignment entry.
-    pub alignment: bool,
-}
-
-impl ConstraintLayout {
-    /// Number of vehicle pairs.
-    pub fn pairs(&self) -> usize {
-        self.vehicles * (self.vehicles.saturating_sub(1)) / 2
-    }
-
-    /// Number of entries.
-    pub fn len(&self) -> usize {
-        self.first_path()
-            + (2 * self.pairs() + self.vehicles * self.envelope_limits) * self.intervals
-    }
-
-    /// Whether there is no entry (never: the terminal one is always there).
-    pub fn is_empty(&self) -> bool {
-        false
-    }
-
-    /// Index of the terminal constraint (always 0).
-    pub fn terminal(&self) -> usize {
-        0
-    }
-
-    /// Index of the alignment constraint, if there is one.
-    pub fn alignment(&self) -> Option<usize> {
-        self.alignment.then_some(1)
-    }
-
-    fn first_path(&self) -> usize {
-        1 + usize::from(self.alignment)
-    }
-
-    /// Index of the safety constraint of `pair` over `interval`.
-    pub fn safety(&self, pair: usize, interval: usize) -> usize {
-        self.first_path() + pair * self.intervals + interval
-    }
-
-    /// Index of the communication constraint of `pair` over `interval`.
-    pub fn communication(&self, pair: usize, interval: usize) -> usize {
-        self.safety(self.pairs(), 0) + pair * self.intervals + interval
-    }
-
-    /// Index of envelope limit `limit` of `vehicle` over `interval`.
-    pub fn envelope(&self, vehicle: usize, interval: usize, limit: usize) -> usize {
-        self.communication(self.pairs(), 0)
-            + (vehicle * self.intervals + interval) * self.envelope_limits
-            + limit
-    }
-}
-
-/// What one simulation measures.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct Outcome {
-    pub(super) terminal_time: f64,
-    pub(super) effort: f64,
-    pub(super) g1: f64,
-    pub(super) safety: f64,
-    pub(super) communication: f64,
-    pub(super) envelope: f64,
-    pub(super) alignment: f64,
-    pub(super) min_d2: f64,
-    pub(super) max_d2: f64,
-    pub(super) min_speed: f64,
-    pub(super) max_speed: f64,
-    pub(super) max_abs_gamma: f64,
-    pub(super) aborted_at: Option<f64>,
-}
+use super::assessment::{
+    ABORT_VIOLATION, Assessment, ConstraintLayout, Outcome, PathMeasure, Penalties, Violations,
+};
 
 /// The formation-reconfiguration problem of the paper, for any
 /// [`Vehicle`]: a [`Problem`] over the decision vector of eq. (21).
@@ -469,47 +217,6 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         self.simd
     }
 
-    /// Evaluates a batch eight rows at a time on the instruction set of
-    /// [`simd`](FormationProblem::simd).
-    fn batch(&self, work: Batch<'_>) {
-        // One row alone costs less on `f64` than in lanes it would
-        // repeat in (69 against 120 us for the reference scenario): a
-        // local solver's line search asks for its points one at a time.
-        if S > MAX_BATCH_STATES || work.rows() == 1 {
-            let (points, constraints, out) = work.into_rows();
-            return self.one_by_one(points, constraints, out);
-        }
-        match self.simd {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `with_simd` and `Simd::detected` admit a level only
-            // when the CPU has its features.
-            Simd::Avx512 => unsafe { batch_avx512(self, work) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above.
-            Simd::Avx2 => unsafe { batch_avx2(self, work) },
-            _ => self.lanes::<BATCH_LANES>(work),
-        }
-    }
-
-    /// A batch in [`Lanes<W>`](crate::lanes::Lanes), inlined into each
-    /// instruction set's copy.
-    #[inline(always)]
-    fn lanes<const W: usize>(&self, work: Batch<'_>) {
-        match work {
-            Batch::Rows {
-                points,
-                constraints,
-                out,
-            } => self.evaluate_lanes::<W>(points, constraints, out),
-            Batch::Neighbours {
-                base,
-                points,
-                constraints,
-                out,
-            } => self.neighbour_lanes::<W>(base, points, constraints, out),
-        }
-    }
-
     /// After a batch of the first `rows` rows: each of them that is not a
     /// decision within bounds gets the failure [`evaluate`](Problem::evaluate)
     /// gives it, and the results past `rows` (their buffer was short) get
@@ -534,7 +241,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
 
     /// The rows of a batch one at a time on `f64`, with the bits of the
     /// batch path (the same simulation).
-    fn one_by_one(
+    pub(super) fn one_by_one(
         &self,
         points: &[f64],
         mut constraints: Option<&mut [f64]>,
@@ -922,76 +629,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     }
 }
 
-/// Decisions per batch: eight lanes fill one AVX-512 register, two AVX2
-/// ones, four SSE2 ones (more independent work for the portable path too).
-const BATCH_LANES: usize = 8;
-
 /// Most states a vehicle may have for batches to run in SIMD lanes: the
 /// integrator keeps a few state vectors of eight lanes on the stack, 64
 /// bytes a state each, which for a large state would overflow a worker
 /// thread's stack. A vehicle with more states evaluates a batch one
 /// decision at a time, with the same bits.
 pub const MAX_BATCH_STATES: usize = 64;
-
-/// What a batch evaluates: rows (with their constraint vectors when
-/// asked), or rows near a base decision
-/// ([`evaluate_neighbours_with_constraints`](Problem::evaluate_neighbours_with_constraints)).
-enum Batch<'a> {
-    Rows {
-        points: &'a [f64],
-        constraints: Option<&'a mut [f64]>,
-        out: &'a mut [EvaluationResult],
-    },
-    Neighbours {
-        base: &'a [f64],
-        points: &'a [f64],
-        constraints: &'a mut [f64],
-        out: &'a mut [EvaluationResult],
-    },
-}
-
-impl<'a> Batch<'a> {
-    fn rows(&self) -> usize {
-        match self {
-            Batch::Rows { out, .. } | Batch::Neighbours { out, .. } => out.len(),
-        }
-    }
-
-    /// The rows, their constraint buffer if any, and their results.
-    fn into_rows(self) -> (&'a [f64], Option<&'a mut [f64]>, &'a mut [EvaluationResult]) {
-        match self {
-            Batch::Rows {
-                points,
-                constraints,
-                out,
-            } => (points, constraints, out),
-            Batch::Neighbours {
-                points,
-                constraints,
-                out,
-                ..
-            } => (points, Some(constraints), out),
-        }
-    }
-}
-
-/// The batch compiled for AVX-512: the simulation is inlined here, so the
-/// lane loops become 512-bit instructions whatever the build's target.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,avx")]
-unsafe fn batch_avx512<V: Vehicle<S, C>, const S: usize, const C: usize>(
-    problem: &FormationProblem<V, S, C>,
-    work: Batch<'_>,
-) {
-    problem.lanes::<BATCH_LANES>(work)
-}
-
-/// The batch compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-unsafe fn batch_avx2<V: Vehicle<S, C>, const S: usize, const C: usize>(
-    problem: &FormationProblem<V, S, C>,
-    work: Batch<'_>,
-) {
-    problem.lanes::<BATCH_LANES>(work)
-}

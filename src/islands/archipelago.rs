@@ -8,146 +8,18 @@ use crate::engine::Engine;
 use crate::error::{Error, Result};
 use crate::parallel::{Evaluator, Parallelism};
 use crate::population::Population;
-use crate::problem::{Evaluation, EvaluationResult, Problem};
-use crate::ranking::Ranking;
-use crate::ranking::{admit, offer, ranked_rows};
-use crate::run::{
-    Control, IterationRecord, LocalReport, NoObserver, Observer, Progress, StageInput, StageSink,
-};
+use crate::problem::{Evaluation, Problem};
+use crate::ranking::ranked_rows;
+use crate::run::{Control, IterationRecord, NoObserver, Observer, Progress};
 use crate::run::{Run, RunOptions};
 use crate::termination::StopReason;
 
+use super::migration::{LocalPlacement, Migration};
+use super::pooled::PooledLocal;
 use super::record::{IslandRecord, record_len};
 use super::report::{ArchipelagoReport, IslandSummary};
 use super::topology::{MigrationGraph, TopologyBox, checked_senders};
 use super::transport::{InProcess, Transport};
-
-/// How often islands exchange, and how many migrants each sends.
-///
-/// ```
-/// use hpsoga::islands::Migration;
-///
-/// let m = Migration::new(25, 3)?;
-/// assert_eq!((m.every(), m.migrants()), (25, 3));
-/// assert!(Migration::new(0, 3).is_err());
-/// assert!(Migration::new(25, 0).is_err());
-/// # Ok::<(), hpsoga::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Migration {
-    every: usize,
-    migrants: usize,
-}
-
-impl Migration {
-    /// A migration every `every` iterations of the islands, each sending
-    /// its best `migrants` members to its neighbours.
-    ///
-    /// # Errors
-    /// [`Error::InvalidSetting`] for `every == 0` or `migrants == 0` (runs
-    /// of islands that never exchange are independent runs: use
-    /// [`Run`] on each).
-    pub fn new(every: usize, migrants: usize) -> Result<Self> {
-        if every == 0 {
-            return Err(Error::setting(
-                "migration interval",
-                0,
-                "at least 1 iteration",
-            ));
-        }
-        if migrants == 0 {
-            return Err(Error::setting(
-                "migrants",
-                0,
-                "at least 1 migrant per migration",
-            ));
-        }
-        Ok(Migration { every, migrants })
-    }
-
-    /// Iterations between two migrations.
-    pub fn every(&self) -> usize {
-        self.every
-    }
-
-    /// Members each island sends at a migration.
-    pub fn migrants(&self) -> usize {
-        self.migrants
-    }
-}
-
-impl Default for Migration {
-    /// Every 20 iterations, 2 migrants: a few per cent of a population of
-    /// 50, often enough to spread a good basin in a few hundred
-    /// iterations, rarely enough that the islands stay distinct.
-    fn default() -> Self {
-        Migration {
-            every: 20,
-            migrants: 2,
-        }
-    }
-}
-
-/// Where an archipelago's local stage runs, when its options have one
-/// ([`RunOptions::stage`]).
-///
-/// ```
-/// use hpsoga::islands::LocalPlacement;
-/// assert_eq!(LocalPlacement::default(), LocalPlacement::Pooled);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub enum LocalPlacement {
-    /// Once every island's engine has ended, the best points of the whole
-    /// archipelago (the best of all islands, then every island's emigrants,
-    /// as [`LocalSearch::starts`](crate::LocalSearch::starts) and its
-    /// separation choose them) are refined with what all the islands left
-    /// of their budgets: the local budget of K runs, as one run's local
-    /// stage would spend it. Every rank runs the same stage from the same
-    /// records (it is serial but for its finite differences, which spread
-    /// over each rank's threads), so every rank has its result without a
-    /// message.
-    #[default]
-    Pooled,
-    /// Each island refines its own best points with its own share, side
-    /// by side with the others: K stages of a K-th of the budget each.
-    EachIsland,
-}
-
-/// What a pooled local stage found.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub(crate) struct PooledLocal {
-    pub(crate) best_point: Vec<f64>,
-    pub(crate) best: Evaluation,
-    pub(crate) report: LocalReport,
-}
-
-/// The pooled stage's sink: counts its evaluations and keeps its best.
-struct PooledSink {
-    ranking: Ranking,
-    best_point: Vec<f64>,
-    best: Evaluation,
-    evaluations: u64,
-}
-
-impl StageSink for PooledSink {
-    fn record(&mut self, x: &[f64], result: &EvaluationResult) {
-        self.evaluations += 1;
-        // The run's own rules: an invalid result is the worst, and a point
-        // replaces the best only if strictly better.
-        let e = admit(result, &mut 0);
-        offer(self.ranking, (&mut self.best, &mut self.best_point), e, x);
-    }
-
-    fn count(&mut self, _result: &EvaluationResult) {
-        self.evaluations += 1;
-    }
-
-    fn step(&mut self) {}
-}
 
 /// Islands of populations, each evolved by its own engine, exchanging
 /// their best members along a [`MigrationTopology`] (an island model).
@@ -286,12 +158,12 @@ where
                     "an engine whose takes_migrants is true",
                 ));
             }
-            if engine.population_size() < migration.migrants {
+            if engine.population_size() < migration.migrants() {
                 return Err(Error::setting(
                     "migrants",
                     name(&format!(
                         "{} migrants into a population of {}",
-                        migration.migrants,
+                        migration.migrants(),
                         engine.population_size()
                     )),
                     "at most the smallest island's population",
@@ -482,7 +354,7 @@ where
         after: &mut AfterExchange<'_, E>,
     ) -> Result<Islands<E>> {
         while !st.done {
-            let target = (st.epoch + 1).saturating_mul(self.migration.every);
+            let target = (st.epoch + 1).saturating_mul(self.migration.every());
             self.each_island(&mut st.runs, &|run| advance(run, problem, target));
             st.epoch += 1;
             self.exchange(&mut st, transport)?;
@@ -548,7 +420,7 @@ where
 
     /// Every rank's records to every rank, and the history's next entry.
     fn exchange(&self, st: &mut Islands<E>, transport: &dyn Transport) -> Result<()> {
-        let (dim, k) = (self.dim(st), self.migration.migrants);
+        let (dim, k) = (self.dim(st), self.migration.migrants());
         let len = record_len(dim, k);
         let mut mine = Vec::with_capacity(st.runs.len() * len);
         for (run, &taken) in st.runs.iter().zip(&st.taken) {
@@ -615,7 +487,7 @@ where
     /// its senders send.
     fn migrate(&self, st: &mut Islands<E>) -> Result<()> {
         let ranking = self.options.get_ranking();
-        let k = self.migration.migrants;
+        let k = self.migration.migrants();
         let dim = self.dim(st);
         for (j, run) in st.runs.iter_mut().enumerate() {
             if run.is_finished() {
@@ -643,55 +515,13 @@ where
         Ok(())
     }
 
-    /// The pooled stage ([`LocalPlacement::Pooled`]), from the records
-    /// every rank has: the same on every rank.
-    fn refine_pooled(&self, st: &Islands<E>, problem: &dyn Problem) -> Result<PooledLocal> {
-        let Some(stage) = self.options.get_stage() else {
-            return Err(Error::setting("stage", "none", "RunOptions::stage"));
-        };
-        let ranking = self.options.get_ranking();
-        let spent: u64 = st.records.iter().map(|r| r.evaluations).sum();
-        let limit = self
-            .options
-            .get_termination()
-            .get_max_evaluations()
-            .unwrap_or(0);
-        let budget = limit
-            .saturating_mul(self.islands() as u64)
-            .saturating_sub(spent);
-        let (best_point, best, _) = self.overall_best(st);
-        let mut sink = PooledSink {
-            ranking,
-            best_point: best_point.to_vec(),
-            best,
-            evaluations: 0,
-        };
-        let input = StageInput {
-            problem,
-            ranking,
-            parallelism: self.options.get_parallelism(),
-            budget,
-            best_point,
-            best,
-            memory: st.pool.view(),
-            seed: crate::run::stage_seed(self.options.seed()),
-        };
-        let starts = stage.run(input, &mut sink)?;
-        Ok(PooledLocal {
-            report: LocalReport {
-                starts,
-                evaluations: sink.evaluations,
-                engine_evaluations: spent,
-            },
-            best_point: sink.best_point,
-            best: sink.best,
-        })
-    }
-
     /// The best point of all islands and of the pooled local stage, its
     /// evaluation, and the island it is from (or whose best the pooled
     /// stage improved on).
-    fn overall_best<'s>(&self, st: &'s Islands<E>) -> (&'s [f64], Evaluation, Option<usize>) {
+    pub(crate) fn overall_best<'s>(
+        &self,
+        st: &'s Islands<E>,
+    ) -> (&'s [f64], Evaluation, Option<usize>) {
         let island = self.best_record(&st.records);
         let (point, best) = island.map_or((&[][..], Evaluation::WORST), |i| {
             (&st.records[i].best_point[..], st.records[i].best)

@@ -24,7 +24,8 @@ use crate::problem::Problem;
 use crate::run::Run;
 use crate::run::{IterationRecord, Observer};
 
-use super::archipelago::{Archipelago, Islands, PooledLocal, agree};
+use super::archipelago::{Archipelago, Islands, agree};
+use super::pooled::PooledLocal;
 use super::record::IslandRecord;
 use super::report::ArchipelagoReport;
 use super::transport::Transport;

@@ -17,6 +17,8 @@
 mod archipelago;
 #[cfg(feature = "serde")]
 mod checkpoint;
+mod migration;
+mod pooled;
 #[cfg(feature = "mpi")]
 mod ranks;
 mod record;
@@ -28,7 +30,8 @@ mod transport;
 /// that matches: `mpi::initialize()` starts MPI.
 #[cfg(feature = "mpi")]
 pub use ::mpi;
-pub use archipelago::{Archipelago, LocalPlacement, Migration};
+pub use archipelago::Archipelago;
+pub use migration::{LocalPlacement, Migration};
 #[cfg(feature = "mpi")]
 pub use ranks::MpiTransport;
 pub use report::{ArchipelagoReport, IslandSummary};

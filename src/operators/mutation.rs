@@ -275,19 +275,20 @@ pub struct Mutant<'a> {
 /// use hpsoga::{Ga, GeneticStep, Optimizer, SearchRng, Termination, testfns::Sphere};
 /// use rand::RngExt;
 ///
-/// /// Resets one coordinate to a uniform draw in its interval.
+/// /// Nudges one coordinate by up to 1 % of its interval either way (the
+/// /// step repairs what leaves the box).
 /// #[derive(Debug)]
-/// struct RandomReset;
+/// struct Nudge;
 ///
-/// impl MutationOperator for RandomReset {
+/// impl MutationOperator for Nudge {
 ///     fn mutate(&self, m: Mutant<'_>, rng: &mut SearchRng) {
 ///         let j = rng.random_range(0..m.child.len());
-///         let (lo, hi) = (m.bounds.lower()[j], m.bounds.upper()[j]);
-///         m.child[j] = lo + (hi - lo) * rng.random::<f64>();
+///         let width = m.bounds.upper()[j] - m.bounds.lower()[j];
+///         m.child[j] += 0.01 * width * (2.0 * rng.random::<f64>() - 1.0);
 ///     }
 /// }
 ///
-/// let ga = Ga::new().genetic(GeneticStep::deb().mutation(RandomReset));
+/// let ga = Ga::new().genetic(GeneticStep::deb().mutation(Nudge));
 /// let report = ga.minimize(&Sphere::new(4)?, &Termination::new().max_evaluations(5_000), 3)?;
 /// assert!(report.best.objective < 1e-2);
 /// # Ok::<(), hpsoga::Error>(())

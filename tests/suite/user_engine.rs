@@ -18,6 +18,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Drift {
     population: usize,
+    #[serde(default)]
+    label: Label,
+}
+
+/// A setting that refuses to encode when `unencodable` (as a type serde
+/// cannot write would).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+struct Label {
+    unencodable: bool,
+}
+
+impl Serialize for Label {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        if self.unencodable {
+            Err(serde::ser::Error::custom("this label does not encode"))
+        } else {
+            s.serialize_bool(false)
+        }
+    }
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -119,7 +138,13 @@ fn islands(drift: AnyEngine) -> Archipelago<AnyEngine> {
 #[test]
 fn a_users_engine_joins_a_mixed_archipelago_and_resumes_to_the_same_bits() {
     let problem = Rastrigin::new(4).unwrap();
-    let drift = || AnyEngine::checkpointable(Drift { population: 10 });
+    let drift = || {
+        AnyEngine::checkpointable(Drift {
+            population: 10,
+            label: Label::default(),
+        })
+        .unwrap()
+    };
     let whole = islands(drift())
         .minimize(&problem, &mut hpsoga::NoObserver)
         .unwrap();
@@ -150,12 +175,14 @@ fn a_users_engine_joins_a_mixed_archipelago_and_resumes_to_the_same_bits() {
     assert!(whole.same_outcome(&resumed));
 
     // Another setting of the user's engine is another archipelago.
-    let other = islands(AnyEngine::checkpointable(Drift { population: 11 })).minimize_checkpointed(
-        &problem,
-        &mut hpsoga::NoObserver,
-        &InProcess,
-        &every,
-    );
+    let other = islands(
+        AnyEngine::checkpointable(Drift {
+            population: 11,
+            label: Label::default(),
+        })
+        .unwrap(),
+    )
+    .minimize_checkpointed(&problem, &mut hpsoga::NoObserver, &InProcess, &every);
     assert!(
         other
             .unwrap_err()
@@ -169,7 +196,10 @@ fn a_users_engine_joins_a_mixed_archipelago_and_resumes_to_the_same_bits() {
 fn a_users_engine_runs_alone_the_same_as_unwrapped_and_without_a_codec_refuses_to_checkpoint() {
     let problem = Rastrigin::new(3).unwrap();
     let options = RunOptions::new(Termination::new().max_evaluations(600), 9);
-    let bare = Drift { population: 6 };
+    let bare = Drift {
+        population: 6,
+        label: Label::default(),
+    };
     let direct = Run::new(bare.clone(), problem.bounds(), options.clone())
         .unwrap()
         .minimize(&problem, &mut hpsoga::NoObserver)
@@ -179,4 +209,19 @@ fn a_users_engine_runs_alone_the_same_as_unwrapped_and_without_a_codec_refuses_t
     assert!(direct.same_outcome(&through));
     let refused = run.to_checkpoint_bytes().unwrap_err().to_string();
     assert!(refused.contains("AnyEngine::checkpointable"), "{refused}");
+}
+
+/// Settings that do not encode cannot be told apart in a checkpoint: the
+/// wrapper refuses them, naming the engine, rather than key them as empty.
+#[test]
+fn an_engine_whose_settings_do_not_encode_is_refused_as_checkpointable() {
+    let bad = Drift {
+        population: 6,
+        label: Label { unencodable: true },
+    };
+    let e = AnyEngine::checkpointable(bad).unwrap_err().to_string();
+    assert!(
+        e.contains("engine = drift") && e.contains("settings that serialize"),
+        "{e}"
+    );
 }
