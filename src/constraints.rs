@@ -186,6 +186,30 @@ pub trait ConstrainedProblem: Sync {
         inequality: &mut [f64],
         equality: &mut [f64],
     ) -> Result<f64, EvaluationFailure>;
+
+    /// Where the constraint Jacobian can be non-zero, if the problem
+    /// offers derivatives (see [`Problem::derivative_pattern`]); `None` by
+    /// default.
+    fn derivative_pattern(&self) -> Option<crate::Sparsity> {
+        None
+    }
+
+    /// The objective's gradient and the Jacobian's entries at `x` (see
+    /// [`Problem::derivatives`]).
+    ///
+    /// # Errors
+    /// The evaluation's failure at `x`; by default, no derivatives.
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> Result<(), EvaluationFailure> {
+        let _ = (x, gradient, jacobian);
+        Err(EvaluationFailure::new(
+            "this problem offers no derivatives (its derivative_pattern is None)",
+        ))
+    }
 }
 
 /// A [`ConstrainedProblem`] as a [`Problem`]: its violation is the
@@ -285,5 +309,18 @@ impl<P: ConstrainedProblem> Problem for VectorConstrained<P> {
             .problem
             .objective_and_constraints(x, inequality, equality)?;
         Ok(Evaluation::new(f, self.measure.total(inequality, equality)))
+    }
+
+    fn derivative_pattern(&self) -> Option<crate::Sparsity> {
+        self.problem.derivative_pattern()
+    }
+
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> Result<(), EvaluationFailure> {
+        self.problem.derivatives(x, gradient, jacobian)
     }
 }

@@ -91,6 +91,7 @@
 #![doc(test(attr(deny(warnings))))]
 
 mod constraints;
+mod derivatives;
 mod engine;
 pub mod engines;
 mod error;
@@ -120,6 +121,7 @@ pub mod testfns;
 pub use nalgebra;
 
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
+pub use derivatives::{DerivativeCheck, Discrepancy, Sparsity, check_derivatives};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
     AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,

@@ -412,6 +412,39 @@ pub trait Problem: Sync {
         self.evaluate_batch_with_constraints(points, constraints, out);
     }
 
+    /// Where the constraint Jacobian can be non-zero, if the problem
+    /// offers derivatives ([`derivatives`](Problem::derivatives)); `None`
+    /// (the default) when it does not, and a local solver takes forward
+    /// differences. One row per constraint of
+    /// [`constraint_counts`](Problem::constraint_counts), one column per
+    /// coordinate; a problem with no constraint offers a gradient with
+    /// `Some(Sparsity::dense(0, dimension))`.
+    fn derivative_pattern(&self) -> Option<crate::Sparsity> {
+        None
+    }
+
+    /// Writes the objective's gradient at `x` (`dimension` values) and the
+    /// constraint Jacobian's entries (in the order of
+    /// [`derivative_pattern`](Problem::derivative_pattern)). Called only
+    /// when the pattern is `Some`, at a point inside the bounds; a local
+    /// solver refuses values that are not finite.
+    /// [`check_derivatives`](crate::check_derivatives) compares them with
+    /// central differences.
+    ///
+    /// # Errors
+    /// The evaluation's failure at `x`. The default fails: no derivatives.
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        let _ = (x, gradient, jacobian);
+        Err(EvaluationFailure::new(
+            "this problem offers no derivatives (its derivative_pattern is None)",
+        ))
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -475,6 +508,17 @@ impl<P: Problem + ?Sized> Problem for &P {
         out: &mut [EvaluationResult],
     ) {
         (**self).evaluate_neighbours_with_constraints(base, points, constraints, out)
+    }
+    fn derivative_pattern(&self) -> Option<crate::Sparsity> {
+        (**self).derivative_pattern()
+    }
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        (**self).derivatives(x, gradient, jacobian)
     }
 }
 

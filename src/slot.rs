@@ -25,6 +25,9 @@ impl<T> Record for T {}
 
 /// One family of open operators: its trait object, the crate's own
 /// operators as one value type, and how to tell them apart.
+// Without `serde` nothing reads a slot back from a file: `own` and
+// `recorded` are then unused.
+#[cfg_attr(not(feature = "serde"), allow(dead_code))]
 pub(crate) trait Family: 'static {
     /// The family's trait object (`dyn CrossoverOperator`, ...).
     type Dyn: ?Sized + fmt::Debug + Send + Sync;
@@ -86,6 +89,7 @@ impl<F: Family> PartialEq for Slot<F> {
 /// validate, so a run read from a file is given its operators again
 /// before it runs.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(not(feature = "serde"), allow(dead_code))]
 pub(crate) struct Recorded {
     /// Which family (`crossover`, `mutation`, ...), for the error.
     pub(crate) family: &'static str,
@@ -93,6 +97,7 @@ pub(crate) struct Recorded {
     pub(crate) description: String,
 }
 
+#[cfg_attr(not(feature = "serde"), allow(dead_code))]
 impl Recorded {
     /// The error a recorded operator's `validate` returns.
     pub(crate) fn refusal(&self) -> crate::Error {

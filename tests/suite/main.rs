@@ -7,6 +7,7 @@ mod common;
 mod batch;
 mod checkpoint;
 mod constraints;
+mod derivatives;
 mod engines;
 mod files;
 mod formation;
