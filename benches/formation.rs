@@ -100,6 +100,53 @@ fn bench_gradient(c: &mut Criterion) {
     group.finish();
 }
 
+/// One Jacobian of the constraint vector with the objective's gradient,
+/// three ways, each timed per Jacobian: exact (forward-mode duals through
+/// the flight, `Problem::derivatives`), and forward differences from the
+/// 151 neighbours flown from where they depart from the base on the best
+/// instruction set; beside one evaluation with its constraints, the unit
+/// that the local stage's budget counts in.
+fn bench_jacobian(c: &mut Criterion) {
+    let mut group = c.benchmark_group("formation_duan2013_jacobian");
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let base = flights::full_flights(&problem, 1, 1);
+    let dim = base.len();
+    let width = problem.constraint_counts().total();
+    let entries = problem.derivative_pattern().unwrap().len();
+    let (mut gradient, mut jacobian) = (vec![0.0; dim], vec![0.0; entries]);
+    group.bench_function("exact", |b| {
+        b.iter(|| {
+            problem
+                .derivatives(black_box(&base), &mut gradient, &mut jacobian)
+                .unwrap()
+        })
+    });
+    let mut g = vec![0.0; width];
+    group.bench_function("one_evaluation", |b| {
+        b.iter(|| black_box(problem.evaluate_with_constraints(black_box(&base), &mut g, &mut [])))
+    });
+    let (lower, upper) = (problem.bounds().lower(), problem.bounds().upper());
+    let mut points = Vec::with_capacity(dim * dim);
+    for j in 0..dim {
+        let mut x = base.clone();
+        x[j] += 1e-7 * (upper[j] - lower[j]);
+        points.extend_from_slice(&x);
+    }
+    let mut rows = vec![0.0; dim * width];
+    let mut out = vec![Ok(Evaluation::WORST); dim];
+    group.bench_function("forward_differences", |b| {
+        b.iter(|| {
+            problem.evaluate_neighbours_with_constraints(
+                &base,
+                black_box(&points),
+                &mut rows,
+                &mut out,
+            )
+        })
+    });
+    group.finish();
+}
+
 /// The default preset's HPSOGA on 3,000 evaluations, 90 % of them for
 /// SLSQP, on one thread: 300 for the engine, then one start of about 24
 /// steps, each a gradient (151 neighbours) and a least-squares subproblem
@@ -127,6 +174,7 @@ fn bench_local_stage(c: &mut Criterion) {
 fn formation(c: &mut Criterion) {
     bench_local_stage(c);
     bench_gradient(c);
+    bench_jacobian(c);
     bench_problem(c, "formation_duan2013", || {
         FormationProblem::new(Scenario::duan2013()).unwrap()
     });

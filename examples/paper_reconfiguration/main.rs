@@ -58,6 +58,11 @@ struct Args {
     /// none; the preset's otherwise).
     #[arg(long)]
     screen: Option<f64>,
+    /// SLSQP's gradients from the problem's exact derivatives, each call
+    /// counted as this many evaluations (about 40 measured); without it,
+    /// forward differences.
+    #[arg(long, value_name = "COST")]
+    exact_derivatives: Option<u64>,
     /// HPSOGA as the paper has it with the preset's settings, or the
     /// library's default hybrid with the preset's population.
     #[arg(long, default_value = "paper", value_parser = ["paper", "library"])]
@@ -122,6 +127,10 @@ fn setup(args: &Args) -> Result<Setup, Error> {
     }
     if let Some(share) = args.local_share {
         preset.local = preset.local.map(|l| l.budget_share(share));
+        preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
+    }
+    if let Some(cost) = args.exact_derivatives {
+        preset.local = preset.local.map(|l| l.exact_derivatives(Some(cost)));
         preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
     }
     if let Some(slack) = args.screen {

@@ -40,6 +40,7 @@
 mod assessment;
 mod batch;
 mod cptd;
+mod derivatives;
 mod dispatch;
 mod measures;
 mod neighbours;
@@ -56,6 +57,7 @@ pub use assessment::{
     ABORT_VIOLATION, Assessment, ConstraintLayout, PathMeasure, Penalties, Violations,
 };
 pub use cptd::{ControlSchedule, DecisionLayout};
+pub use derivatives::DIRECTIONS;
 pub use objective::{
     MinimumEffort, MinimumEnergy, MinimumTime, Nodes, Objective, ObjectiveInputs, TimeAndEffort,
 };

@@ -140,6 +140,16 @@ pub trait Objective: Send + Sync {
     fn needs_power(&self) -> bool {
         false
     }
+
+    /// `Some((a, b))` when the objective is exactly
+    /// `a * terminal_time + b * control_effort`: then the problem knows its
+    /// gradient and offers exact derivatives
+    /// ([`Problem::derivatives`](crate::Problem::derivatives)) to a local
+    /// solver. `None` (the default) for any other objective, whose local
+    /// stage takes forward differences.
+    fn time_effort_weights(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// Minimum time, eq. (17): `J = n_p dt_p`. The default.
@@ -153,6 +163,9 @@ impl Objective for MinimumTime {
     fn name(&self) -> &str {
         "minimum time"
     }
+    fn time_effort_weights(&self) -> Option<(f64, f64)> {
+        Some((1.0, 0.0))
+    }
 }
 
 /// Minimum control effort: the integral of the squared normalised controls
@@ -163,6 +176,9 @@ pub struct MinimumEffort;
 impl Objective for MinimumEffort {
     fn value(&self, inputs: &ObjectiveInputs<'_>) -> f64 {
         inputs.control_effort
+    }
+    fn time_effort_weights(&self) -> Option<(f64, f64)> {
+        Some((0.0, 1.0))
     }
     fn name(&self) -> &str {
         "minimum effort"
@@ -210,6 +226,9 @@ impl TimeAndEffort {
 impl Objective for TimeAndEffort {
     fn value(&self, inputs: &ObjectiveInputs<'_>) -> f64 {
         self.time_weight * inputs.terminal_time + self.effort_weight * inputs.control_effort
+    }
+    fn time_effort_weights(&self) -> Option<(f64, f64)> {
+        Some((self.time_weight, self.effort_weight))
     }
     fn name(&self) -> &str {
         "time and effort"

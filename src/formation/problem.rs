@@ -538,6 +538,24 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     }
 
     /// The constraints one by one, as [`ConstraintLayout`] orders them.
+    /// The Jacobian's pattern when the problem offers exact derivatives
+    /// (its objective a sum of time and effort, slots in the world frame,
+    /// no alignment): see `docs/local-search.md`.
+    fn derivative_pattern(&self) -> Option<crate::Sparsity> {
+        self.offers_derivatives().then(|| self.jacobian_pattern())
+    }
+
+    /// Exact derivatives by forward-mode differentiation through the RK4
+    /// flight, one vehicle at a time (see [`DIRECTIONS`](super::DIRECTIONS)).
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> std::result::Result<(), EvaluationFailure> {
+        self.exact_derivatives(x, gradient, jacobian)
+    }
+
     fn constraint_counts(&self) -> ConstraintCounts {
         ConstraintCounts::new(self.constraint_layout().len(), 0)
     }

@@ -31,10 +31,12 @@
 //! ```
 
 mod dispatch;
+mod dual;
 mod trig;
 mod vector;
 
 pub use dispatch::Simd;
+pub use dual::Dual;
 pub use vector::{LaneMask, Lanes};
 
 use std::fmt::Debug;

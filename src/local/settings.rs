@@ -105,6 +105,13 @@ pub struct LocalSearch {
     pub(crate) tolerance: f64,
     #[cfg_attr(feature = "serde", serde(default))]
     pub(crate) screen: Option<f64>,
+    /// Evaluations one call of the problem's derivatives is counted as,
+    /// when SLSQP uses them; `None`: forward differences.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub(crate) exact_derivatives: Option<u64>,
 }
 
 impl Default for LocalSearch {
@@ -130,6 +137,7 @@ impl LocalSearch {
             stall: 30,
             tolerance: 1e-6,
             screen: None,
+            exact_derivatives: None,
         }
     }
 
@@ -219,6 +227,32 @@ impl LocalSearch {
         self
     }
 
+    /// SLSQP's gradients from the problem's own derivatives
+    /// ([`Problem::derivatives`](crate::Problem::derivatives)) where it
+    /// offers them, each call counted against the budget as `cost`
+    /// evaluations (what it costs next to one evaluation: about 40 for
+    /// the formation problem's exact Jacobian, measured in
+    /// `cargo bench --bench formation -- jacobian`); `None` (the default):
+    /// forward differences, one neighbour per coordinate. A problem
+    /// without derivatives is differenced either way.
+    ///
+    /// ```
+    /// use hpsoga::LocalSearch;
+    /// let local = LocalSearch::new().exact_derivatives(Some(40));
+    /// assert_eq!(local.get_exact_derivatives(), Some(40));
+    /// assert!(LocalSearch::new().exact_derivatives(Some(0)).validate().is_err());
+    /// ```
+    pub fn exact_derivatives(mut self, cost: Option<u64>) -> Self {
+        self.exact_derivatives = cost;
+        self
+    }
+
+    /// The cost of one call of the problem's derivatives, if SLSQP uses
+    /// them ([`exact_derivatives`](LocalSearch::exact_derivatives)).
+    pub fn get_exact_derivatives(&self) -> Option<u64> {
+        self.exact_derivatives
+    }
+
     /// The screening slack, if constraints are screened
     /// ([`screen`](LocalSearch::screen)).
     pub fn screening(&self) -> Option<f64> {
@@ -255,6 +289,13 @@ impl LocalSearch {
         }
         if self.starts == 0 {
             return Err(Error::setting("starts", 0, "at least 1 start"));
+        }
+        if self.exact_derivatives == Some(0) {
+            return Err(Error::setting(
+                "exact_derivatives",
+                "Some(0)",
+                "a cost of at least 1 evaluation per call",
+            ));
         }
         if !(self.min_separation.is_finite() && self.min_separation >= 0.0) {
             return Err(Error::setting(

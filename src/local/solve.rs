@@ -37,10 +37,14 @@ pub(crate) struct Job<'a> {
 pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalStart> {
     let s = stage.settings;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
-    let step = if gradients {
-        stage.problem.dimension() as u64 + 1
-    } else {
-        1
+    let exact = s
+        .exact_derivatives
+        .filter(|_| stage.problem.constraint_counts().total() > 0)
+        .filter(|_| stage.problem.derivative_pattern().is_some());
+    let step = match (gradients, exact) {
+        (true, Some(cost)) => 1 + cost,
+        (true, None) => stage.problem.dimension() as u64 + 1,
+        (false, _) => 1,
     };
     let mut left = stage.budget;
     let mut out: Vec<LocalStart> = Vec::new();

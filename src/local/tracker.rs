@@ -29,6 +29,9 @@ pub(crate) struct Tracker<'a> {
     /// been timed, under [`Parallelism::Auto`].
     use_threads: Option<bool>,
     gradients: bool,
+    /// The problem's derivatives, when SLSQP takes them from it: their
+    /// pattern and the evaluations one call is counted as.
+    exact: Option<(crate::Sparsity, u64)>,
     counts: ConstraintCounts,
     budget: u64,
     pub(crate) spent: u64,
@@ -106,6 +109,14 @@ impl<'a> Tracker<'a> {
                 Parallelism::Auto => None,
             },
             gradients,
+            exact: settings
+                .exact_derivatives
+                .filter(|_| gradients && counts.total() > 0)
+                .and_then(|cost| {
+                    crate::derivatives::checked_pattern(problem)
+                        .ok()
+                        .map(|p| (p, cost))
+                }),
             counts,
             budget,
             spent: 0,
@@ -189,7 +200,9 @@ impl<'a> Tracker<'a> {
 
     /// Evaluations one solver step costs.
     pub(crate) fn step_cost(&self) -> u64 {
-        if self.gradients {
+        if let Some((_, cost)) = &self.exact {
+            1 + cost
+        } else if self.gradients {
             self.problem.dimension() as u64 + 1
         } else {
             1
@@ -265,8 +278,9 @@ impl<'a> Tracker<'a> {
         self.points.extend_from_slice(&x);
         // Each neighbour's actual step in the unit box, after the map back
         // to the problem's coordinates rounded it.
-        let mut du = vec![0.0; if self.gradients { n } else { 0 }];
-        if self.gradients {
+        let differences = self.gradients && self.exact.is_none();
+        let mut du = vec![0.0; if differences { n } else { 0 }];
+        if differences {
             let b = self.problem.bounds();
             for j in 0..n {
                 let h = self.settings.step;
@@ -285,7 +299,7 @@ impl<'a> Tracker<'a> {
         // gradient's worth.
         let mut rows = self.evaluate(0, 1);
         let base = self.solver_values(&rows[0]);
-        if base.is_some() && self.gradients {
+        if base.is_some() && differences {
             rows.extend(self.evaluate(1, n + 1));
         }
         for (x, (result, _)) in self.points.chunks(n).zip(&rows) {
@@ -321,7 +335,12 @@ impl<'a> Tracker<'a> {
         self.failures = 0;
         self.have = true;
         (self.f, self.c) = base;
-        if self.gradients {
+        if self.exact.is_some() {
+            if !self.exact_gradients(&x, &rows[0]) {
+                self.freeze(LocalStop::NonFiniteGradient);
+                return;
+            }
+        } else if self.gradients {
             for j in 0..n {
                 let Some((fj, cj)) = self.solver_values(&rows[j + 1]) else {
                     self.freeze(LocalStop::NonFiniteGradient);
@@ -350,6 +369,84 @@ impl<'a> Tracker<'a> {
         if self.since_progress >= self.settings.stall {
             self.freeze(LocalStop::Stalled);
         }
+    }
+
+    /// The solver's gradient and Jacobian at `x` (the problem's point of
+    /// the unit-box point) from the problem's own derivatives, the call
+    /// counted as its cost in evaluations; `false` when they fail or are
+    /// not finite.
+    fn exact_gradients(&mut self, x: &[f64], row: &(EvaluationResult, Vec<f64>)) -> bool {
+        let (result, raw) = row;
+        let Some((pattern, cost)) = &self.exact else {
+            return false;
+        };
+        let n = x.len();
+        let mut gradient = vec![0.0; n];
+        let mut values = vec![0.0; pattern.len()];
+        let ok = crate::derivatives::derivatives_at(
+            self.problem,
+            pattern,
+            x,
+            &mut gradient,
+            &mut values,
+        )
+        .is_ok();
+        for _ in 0..*cost {
+            self.sink.count(result);
+        }
+        self.spent += cost;
+        if !ok {
+            return false;
+        }
+        let b = self.problem.bounds();
+        let width = |j: usize| b.upper()[j] - b.lower()[j];
+        for (j, (out, g)) in self.gradient.iter_mut().zip(&gradient).enumerate() {
+            *out = g * width(j) / self.objective_scale;
+        }
+        // The problem's rows in the unit box: inequalities as they are
+        // (the margin shifts them only), each equality twice, + and -.
+        let mut dense = vec![0.0; pattern.rows() * n];
+        for (&(r, c), &v) in pattern.entries().iter().zip(&values) {
+            dense[r * n + c] = v * width(c);
+        }
+        let mut rows: Vec<&[f64]> =
+            Vec::with_capacity(self.counts.inequality + 2 * self.counts.equality);
+        let negated: Vec<Vec<f64>> = (self.counts.inequality..pattern.rows())
+            .map(|r| dense[r * n..(r + 1) * n].iter().map(|v| -v).collect())
+            .collect();
+        for r in 0..self.counts.inequality {
+            rows.push(&dense[r * n..(r + 1) * n]);
+        }
+        for (e, r) in (self.counts.inequality..pattern.rows()).enumerate() {
+            rows.push(&dense[r * n..(r + 1) * n]);
+            rows.push(&negated[e]);
+        }
+        let jacobian = match &self.screen {
+            None => rows.concat(),
+            Some(screen) => {
+                // The merged column's slope is that of the row attaining
+                // the maximum here.
+                let (g, h) = raw.split_at(self.counts.inequality);
+                let (margin, tol) = (self.settings.margin, self.settings.equality_tolerance);
+                let mut all: Vec<f64> = g.iter().map(|g| g + margin).collect();
+                for h in h {
+                    all.extend([h - tol, -h - tol]);
+                }
+                let top = screen
+                    .merged
+                    .iter()
+                    .copied()
+                    .fold(screen.merged[0], |t, i| if all[i] > all[t] { i } else { t });
+                screen
+                    .kept
+                    .iter()
+                    .chain(std::iter::once(&top))
+                    .flat_map(|&i| rows[i].iter().copied())
+                    .collect()
+            }
+        };
+        self.jacobian = jacobian;
+        true
     }
 
     /// Evaluates rows `from..to` of the points, on threads when it pays

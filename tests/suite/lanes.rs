@@ -120,3 +120,61 @@ proptest! {
         prop_assert!(same(s.lane(3), x.sin()) && same(c.lane(7), x.cos()));
     }
 }
+
+/// A function written once over `Real`, for the dual checks: every
+/// operation `Dual` implements, composed.
+fn composite<T: Real>(x: T, y: T) -> T {
+    let (s, c) = (x * 0.7).sin_cos();
+    let r = (x * x + y * y + 1.0).sqrt();
+    let m = (x - y).abs().max(y * 0.5).min(r);
+    s * y + c / r - m * 3.0 + (y + 2.0) / (x * x + 1.5) - x / 4.0
+}
+
+proptest! {
+    /// A dual's value has the bits of the same computation on `f64`, and
+    /// its derivatives match central differences of that computation
+    /// (away from the kinks of abs, min and max).
+    #[test]
+    fn dual_numbers_carry_the_f64_value_and_its_derivatives(
+        x in -3.0f64..3.0, y in -3.0f64..3.0,
+    ) {
+        use hpsoga::lanes::Dual;
+        let d = composite(Dual::<2>::variable(x, 0), Dual::<2>::variable(y, 1));
+        prop_assert_eq!(d.value.to_bits(), composite(x, y).to_bits());
+        let h = 1e-6;
+        let fd = [
+            (composite(x + h, y) - composite(x - h, y)) / (2.0 * h),
+            (composite(x, y + h) - composite(x, y - h)) / (2.0 * h),
+        ];
+        // A kink within h of the point: the two sides differ, skip.
+        let kinked = [(x + h, y), (x - h, y), (x, y + h), (x, y - h)].iter().any(|&(a, b)| {
+            let e = composite(Dual::<2>::variable(a, 0), Dual::<2>::variable(b, 1));
+            (e.partials[0] - d.partials[0]).abs() > 1e-3 || (e.partials[1] - d.partials[1]).abs() > 1e-3
+        });
+        if !kinked {
+            for k in 0..2 {
+                let scale = 1f64.max(fd[k].abs());
+                prop_assert!((d.partials[k] - fd[k]).abs() < 1e-6 * scale, "{:?} vs {:?}", d.partials, fd);
+            }
+        }
+    }
+}
+
+#[test]
+fn dual_rules_match_their_closed_forms() {
+    use hpsoga::lanes::Dual;
+    let x = Dual::<1>::variable(2.0, 0);
+    assert_eq!((x * x).partials, [4.0]);
+    assert_eq!((x / 4.0).partials, [0.25]);
+    assert_eq!((Dual::constant(1.0) / x).partials, [-0.25]);
+    assert_eq!(x.sqrt().partials, [0.5 / 2f64.sqrt()]);
+    let (s, c) = x.sin_cos();
+    let (s64, c64) = <f64 as Real>::sin_cos(2.0);
+    assert_eq!((s.value, c.value), (s64, c64));
+    assert_eq!((s.partials, c.partials), ([c64], [-s64]));
+    assert_eq!((-x).partials, [-1.0]);
+    assert_eq!(x.abs().partials, [1.0]);
+    assert_eq!((-x).abs().partials, [1.0]);
+    // A direction past N leaves a constant.
+    assert_eq!(Dual::<1>::variable(3.0, 5).partials, [0.0]);
+}

@@ -382,3 +382,77 @@ fn screening_merges_the_far_constraints_and_keeps_the_optimum() {
     // below every ceiling (all merged into one column).
     assert_eq!(first(&screened), d + 1, "{screened}");
 }
+
+/// The hyperbola with its derivatives: f = x0 + x1, g = 1 - x0 x1,
+/// h = x0 - 2 x1.
+struct ExactHyperbola(Hyperbola);
+
+impl ConstrainedProblem for ExactHyperbola {
+    fn bounds(&self) -> &Bounds {
+        self.0.bounds()
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        self.0.constraint_counts()
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        h: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        self.0.objective_and_constraints(x, g, h)
+    }
+    fn derivative_pattern(&self) -> Option<hpsoga::Sparsity> {
+        Some(hpsoga::Sparsity::dense(2, 2))
+    }
+    fn derivatives(
+        &self,
+        x: &[f64],
+        gradient: &mut [f64],
+        jacobian: &mut [f64],
+    ) -> Result<(), EvaluationFailure> {
+        gradient.copy_from_slice(&[1.0, 1.0]);
+        jacobian.copy_from_slice(&[-x[1], -x[0], 1.0, -2.0]);
+        Ok(())
+    }
+}
+
+/// SLSQP on the problem's own derivatives reaches the same analytic
+/// optimum, and each call of them is counted as its declared cost: the
+/// run's evaluations are the points evaluated plus the calls times the
+/// cost, never more than the budget.
+#[test]
+fn exact_derivatives_reach_the_optimum_and_are_counted_at_their_cost() {
+    let problem = VectorConstrained::new(ExactHyperbola(Hyperbola(
+        Bounds::uniform(2, 0.0, 4.0).unwrap(),
+    )));
+    assert!(
+        hpsoga::check_derivatives(&problem, &[1.0, 2.0], None)
+            .unwrap()
+            .worst_error()
+            < 1e-8
+    );
+    let cost = 5;
+    let local = LocalSearch::new()
+        .budget_share(0.8)
+        .margin(1e-9)
+        .exact_derivatives(Some(cost));
+    let report = minimize(
+        De::new().population(10),
+        &problem,
+        with_local(1_000, 4, local),
+    );
+    let optimum = 1.5 * 2f64.sqrt();
+    assert!(report.best.is_feasible(), "{report}");
+    assert!((report.best.objective - optimum).abs() < 1e-4, "{report}");
+    assert!(report.evaluations <= 1_000);
+    let stage = report.local.as_ref().unwrap();
+    for start in &stage.starts {
+        // One point and one derivative call per step.
+        assert_eq!(
+            start.evaluations,
+            start.steps as u64 * (1 + cost),
+            "{start:?}"
+        );
+    }
+}

@@ -11,6 +11,7 @@ mod derivatives;
 mod engines;
 mod files;
 mod formation;
+mod formation_derivatives;
 mod fuzz_regressions;
 mod integrate;
 mod islands;

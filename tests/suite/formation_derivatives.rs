@@ -1,0 +1,174 @@
+//! The formation problem's exact derivatives against central differences:
+//! every entry of the gradient and of the Jacobian, inside its pattern and
+//! outside it, on random decisions inside the flight envelope.
+
+use hpsoga::formation::{
+    Alignment, FormationProblem, MinimumEffort, MinimumEnergy, PointMassAircraft, Scenario,
+    TimeAndEffort,
+};
+use hpsoga::{Problem, check_derivatives};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+
+/// A decision near level flight: each control near its trim (thrust
+/// equal to drag at 200 m/s, load factor 1, wings level) by a wobble per
+/// coordinate, intervals of 8 to 12 s by `f`; inside the box, flown to
+/// the end.
+fn decision(problem: &dyn Problem, f: f64, wobble: &[f64]) -> Vec<f64> {
+    let drag = PointMassAircraft::default().level_flight_drag(200.0);
+    let b = problem.bounds();
+    let n = b.dimension();
+    let mut w = wobble.iter().cycle();
+    let mut x: Vec<f64> = (0..n - 1)
+        .map(|j| {
+            let w = *w.next().unwrap();
+            match j % 3 {
+                0 => drag * (1.0 + 0.3 * w),
+                1 => 1.0 + 0.15 * w,
+                _ => 0.4 * w,
+            }
+        })
+        .collect();
+    x.push(8.0 + 4.0 * f);
+    for (j, v) in x.iter_mut().enumerate() {
+        *v = v.clamp(b.lower()[j], b.upper()[j]);
+    }
+    x
+}
+
+/// 150 wobbles in [-1, 1] from `seed` (a fixed sequence: Weyl's
+/// equidistributed one).
+fn wobble(seed: u64) -> Vec<f64> {
+    (1..=150u64)
+        .map(|i| ((i * (seed + 1)) as f64 * 0.618_033_988_749_895).fract() * 2.0 - 1.0)
+        .collect()
+}
+
+/// Every entry within 1e-6 of central differences, at one of three steps.
+///
+/// A per-interval extreme is kinked where two nodes tie for it, and a
+/// central difference whose two points straddle a tie mixes the two
+/// sides; a smaller step straddles it no more. A wrong derivative is
+/// wrong at every step, so the test asks for agreement at one of them.
+fn assert_exact(problem: &dyn Problem, x: &[f64]) {
+    let checks: Vec<_> = [None, Some(2e-6), Some(1e-6)]
+        .into_iter()
+        .map(|step| check_derivatives(problem, x, step).unwrap())
+        .collect();
+    let best = |f: &dyn Fn(&hpsoga::DerivativeCheck) -> f64| {
+        checks.iter().map(f).fold(f64::INFINITY, f64::min)
+    };
+    let g = best(&|c| c.gradient.unwrap().error);
+    let j = best(&|c| c.jacobian.unwrap().error);
+    assert!(g < 1e-6, "gradient {:?}", checks[0].gradient);
+    assert!(j < 1e-6, "Jacobian {:?}", checks[0].jacobian);
+    // Outside the pattern, nothing moves: a constraint of interval k does
+    // not see the controls of later intervals, nor of other vehicles.
+    if let Some(o) = checks[0].outside_pattern {
+        assert_eq!(o.estimate, 0.0, "outside the pattern {o:?}");
+    }
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 6, rng_seed: RngSeed::Fixed(2013), ..Config::default() })]
+
+    /// The reference scenario's derivatives, on decisions around the
+    /// middle of the box, to 1e-6 relative at every entry.
+    #[test]
+    fn the_reference_scenarios_derivatives_match_central_differences(
+        f in 0.0f64..1.0,
+        wobble in proptest::collection::vec(-1.0f64..1.0, 150),
+    ) {
+        let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+        let x = decision(&problem, f, &wobble);
+        assert_exact(&problem, &x);
+    }
+}
+
+#[test]
+fn the_pattern_has_the_structure_of_the_flight() {
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let p = problem.derivative_pattern().unwrap();
+    let layout = problem.constraint_layout();
+    assert_eq!((p.rows(), p.columns()), (layout.len(), 151));
+    // The terminal row sees every coordinate; a pair's row in interval k
+    // sees the two vehicles' 3 (k + 1) controls and the interval length;
+    // a vehicle's envelope row, its own 3 (k + 1) and the interval length.
+    assert_eq!(p.row(layout.terminal()).len(), 151);
+    assert_eq!(p.row(layout.safety(0, 0)).len(), 2 * 3 + 1);
+    assert_eq!(p.row(layout.communication(3, 9)).len(), 2 * 30 + 1);
+    assert_eq!(p.row(layout.envelope(4, 2, 0)).len(), 3 * 3 + 1);
+    // Summed over rows: 151 for the terminal row; for each of 10 pairs
+    // and its 2 rows, 6 (k + 1) + 1 over k = 0..9; for each of 5 vehicles
+    // and its 3 limits, 3 (k + 1) + 1.
+    assert_eq!(p.len(), 151 + 20 * (6 * 55 + 10) + 15 * (3 * 55 + 10));
+}
+
+#[test]
+fn effort_objectives_have_exact_gradients_and_others_offer_none() {
+    let scenario = Scenario::duan2013();
+    let effort = FormationProblem::new(scenario.clone())
+        .unwrap()
+        .with_objective(MinimumEffort)
+        .unwrap();
+    let mixed = FormationProblem::new(scenario.clone())
+        .unwrap()
+        .with_objective(TimeAndEffort::new(1.0, 0.5).unwrap())
+        .unwrap();
+    for p in [&effort, &mixed] {
+        let x = decision(p, 0.5, &wobble(1));
+        assert_exact(p, &x);
+    }
+    // An objective that is not a sum of time and effort, and an alignment
+    // measured on the terminal velocity: forward differences, honestly.
+    let energy = FormationProblem::new(scenario.clone())
+        .unwrap()
+        .with_objective(MinimumEnergy)
+        .unwrap();
+    assert!(energy.derivative_pattern().is_none());
+    let aligned = FormationProblem::new(aligned_reference()).unwrap();
+    assert!(aligned.derivative_pattern().is_none());
+    let x = decision(&aligned, 0.5, &[0.0]);
+    let e = aligned
+        .derivatives(&x, &mut vec![0.0; 151], &mut [])
+        .unwrap_err();
+    assert!(e.reason().contains("no derivatives"), "{}", e.reason());
+}
+
+/// The same decision gives the same derivatives, bit for bit.
+#[test]
+fn derivatives_are_the_same_bits_every_time() {
+    let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
+    let x = decision(&problem, 0.45, &wobble(2));
+    let n = problem.derivative_pattern().unwrap().len();
+    let run = || {
+        let (mut g, mut j) = (vec![0.0; 151], vec![0.0; n]);
+        problem.derivatives(&x, &mut g, &mut j).unwrap();
+        (g, j)
+    };
+    let (a, b) = (run(), run());
+    assert!(
+        a.0.iter()
+            .zip(&b.0)
+            .all(|(p, q)| p.to_bits() == q.to_bits())
+    );
+    assert!(
+        a.1.iter()
+            .zip(&b.1)
+            .all(|(p, q)| p.to_bits() == q.to_bits())
+    );
+}
+
+/// The reference scenario's fleet, asked to end flying on in formation.
+fn aligned_reference() -> Scenario<PointMassAircraft, 6, 3> {
+    let reference = Scenario::duan2013();
+    let mut b = Scenario::builder().alignment(Alignment::fly_on()).centre(2);
+    for i in 0..5 {
+        b = b.vehicle(
+            PointMassAircraft::default(),
+            reference.initial_states()[i],
+            reference.slots()[i],
+        );
+    }
+    b.build().unwrap()
+}
