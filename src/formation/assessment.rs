@@ -138,8 +138,8 @@ pub struct Assessment {
     pub is_solution: bool,
 }
 
-/// Where each entry of a [`FormationProblem`]'s constraint vector
-/// ([`Problem::constraints`]) sits. Every entry holds when it is `<= 0`;
+/// Where each entry of a [`FormationProblem`](super::FormationProblem)'s constraint vector
+/// ([`Problem::constraints`](crate::Problem::constraints)) sits. Every entry holds when it is `<= 0`;
 /// there are no equality constraints.
 ///
 /// In this order:

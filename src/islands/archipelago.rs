@@ -22,7 +22,7 @@ use super::topology::{MigrationGraph, TopologyBox, checked_senders};
 use super::transport::{InProcess, Transport};
 
 /// Islands of populations, each evolved by its own engine, exchanging
-/// their best members along a [`MigrationTopology`] (an island model).
+/// their best members along a [`MigrationTopology`](super::MigrationTopology) (an island model).
 ///
 /// Every island runs the options' termination and ranking with its own
 /// seed ([`island_seed`](Self::island_seed)), so that an archipelago of K

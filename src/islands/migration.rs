@@ -28,7 +28,7 @@ impl Migration {
     /// # Errors
     /// [`Error::InvalidSetting`] for `every == 0` or `migrants == 0` (runs
     /// of islands that never exchange are independent runs: use
-    /// [`Run`] on each).
+    /// [`Run`](crate::Run) on each).
     pub fn new(every: usize, migrants: usize) -> Result<Self> {
         if every == 0 {
             return Err(Error::setting(
@@ -71,7 +71,7 @@ impl Default for Migration {
 }
 
 /// Where an archipelago's local stage runs, when its options have one
-/// ([`RunOptions::stage`]).
+/// ([`RunOptions::stage`](crate::RunOptions::stage)).
 ///
 /// ```
 /// use hpsoga::islands::LocalPlacement;

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 /// ```
 /// use hpsoga::{LocalSearch, LocalSolver};
 /// // For an objective whose forward differences mislead (noise, kinks).
-/// let derivative_free = LocalSearch::new().solver_kind(LocalSolver::Cobyla { initial_step: 0.05 });
+/// let derivative_free = LocalSearch::new().solver(LocalSolver::Cobyla { initial_step: 0.05 });
 /// assert!(derivative_free.validate().is_ok());
 /// assert_eq!(LocalSolver::default(), LocalSolver::Slsqp);
 /// ```
@@ -86,7 +86,7 @@ impl std::str::FromStr for LocalSolver {
 /// use hpsoga::{LocalSearch, LocalSolver};
 ///
 /// let local = LocalSearch::new().budget_share(0.3).starts(2);
-/// assert_eq!(local.solver(), LocalSolver::Slsqp);
+/// assert_eq!(local.get_solver(), LocalSolver::Slsqp);
 /// assert!(local.validate().is_ok());
 /// assert!(LocalSearch::new().budget_share(1.5).validate().is_err());
 /// ```
@@ -142,7 +142,7 @@ impl LocalSearch {
     }
 
     /// The solver.
-    pub fn solver_kind(mut self, solver: LocalSolver) -> Self {
+    pub fn solver(mut self, solver: LocalSolver) -> Self {
         self.solver = solver;
         self
     }
@@ -220,7 +220,7 @@ impl LocalSearch {
     ///
     /// assert!(LocalSearch::new().screen(Some(0.25)).validate().is_ok());
     /// assert!(LocalSearch::new().screen(Some(-1.0)).validate().is_err());
-    /// assert_eq!(LocalSearch::new().screening(), None);
+    /// assert_eq!(LocalSearch::new().get_screen(), None);
     /// ```
     pub fn screen(mut self, slack: Option<f64>) -> Self {
         self.screen = slack;
@@ -255,22 +255,22 @@ impl LocalSearch {
 
     /// The screening slack, if constraints are screened
     /// ([`screen`](LocalSearch::screen)).
-    pub fn screening(&self) -> Option<f64> {
+    pub fn get_screen(&self) -> Option<f64> {
         self.screen
     }
 
     /// The solver.
-    pub fn solver(&self) -> LocalSolver {
+    pub fn get_solver(&self) -> LocalSolver {
         self.solver
     }
 
     /// The share of the budget.
-    pub fn share(&self) -> f64 {
+    pub fn get_budget_share(&self) -> f64 {
         self.budget_share
     }
 
     /// Most starts.
-    pub fn start_count(&self) -> usize {
+    pub fn get_starts(&self) -> usize {
         self.starts
     }
 

@@ -33,7 +33,7 @@ impl Stage for LocalSearch {
             input.ranking,
             (input.best_point, input.best),
             input.memory,
-            self.start_count(),
+            self.get_starts(),
             self.min_separation,
         );
         let job = Job {

@@ -266,6 +266,14 @@ impl<'a> Tracker<'a> {
         if self.stop.is_some() || (self.have && self.at.as_slice() == u) {
             return;
         }
+        // A solver that has failed may ask for NaN: the problem is never
+        // handed a point that is not a number.
+        if u.iter().any(|v| !v.is_finite()) {
+            self.freeze(LocalStop::SolverFailed(
+                "the solver asked for a point that is not finite".into(),
+            ));
+            return;
+        }
         let cost = self.step_cost();
         if self.budget.saturating_sub(self.spent) < cost {
             self.freeze(LocalStop::BudgetExhausted);
@@ -545,7 +553,10 @@ pub(crate) fn from_unit(bounds: &Bounds, u: &[f64], x: &mut Vec<f64>) {
 /// neighbours go through the same rounding, so that the step actually
 /// taken is measured exactly.
 fn from_unit_coordinate(u: f64, lo: f64, hi: f64) -> f64 {
-    (lo + u.clamp(0.0, 1.0) * (hi - lo)).clamp(lo, hi)
+    // A NaN goes to the middle of the interval (`update` refuses one
+    // before it gets here; this keeps the map total).
+    let u = if u.is_nan() { 0.5 } else { u.clamp(0.0, 1.0) };
+    (lo + u * (hi - lo)).clamp(lo, hi)
 }
 
 /// `x` in the unit box of `bounds`.

@@ -253,7 +253,7 @@ impl Preset {
     #[must_use]
     pub fn with_local(mut self, solver: Option<LocalSolver>) -> Self {
         let base = self.local.clone().unwrap_or_default();
-        self.local = solver.map(|s| base.solver_kind(s));
+        self.local = solver.map(|s| base.solver(s));
         self
     }
 
@@ -439,8 +439,8 @@ impl std::fmt::Display for Preset {
             Some(l) => write!(
                 f,
                 ", {:?} on the last {:.0} % of them",
-                l.solver(),
-                100.0 * l.share()
+                l.get_solver(),
+                100.0 * l.get_budget_share()
             ),
             None => Ok(()),
         }

@@ -153,7 +153,7 @@ fn same_bits_on_one_thread_or_many() {
 fn cobyla_refines_without_gradients() {
     let problem = hyperbola();
     let local = LocalSearch::new()
-        .solver_kind(LocalSolver::Cobyla { initial_step: 0.05 })
+        .solver(LocalSolver::Cobyla { initial_step: 0.05 })
         .budget_share(0.8)
         .margin(1e-9);
     let report = minimize(
@@ -242,7 +242,7 @@ fn bad_settings_are_refused_by_name() {
         "equality_tolerance"
     );
     assert_eq!(
-        name_of(LocalSearch::new().solver_kind(LocalSolver::Cobyla { initial_step: 2.0 })),
+        name_of(LocalSearch::new().solver(LocalSolver::Cobyla { initial_step: 2.0 })),
         "initial_step"
     );
     // A local stage takes a share of an evaluation limit: it needs one.
@@ -455,4 +455,57 @@ fn exact_derivatives_reach_the_optimum_and_are_counted_at_their_cost() {
             "{start:?}"
         );
     }
+}
+
+/// f = x0 on [0, 1]^10 with g0 = 1 - sum(x) <= 0 and g1 = 0, a row that
+/// holds exactly and so can never hold with a margin: SLSQP fails on it.
+/// Whatever it then asks for, the problem is never handed a point that is
+/// not a number or lies outside its box.
+struct NeverWithMargin {
+    bounds: Bounds,
+    bad: std::sync::atomic::AtomicUsize,
+}
+
+impl ConstrainedProblem for NeverWithMargin {
+    fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(2, 0)
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        _h: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        if !self.bounds.contains(x) {
+            self.bad.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        g[0] = 1.0 - x.iter().sum::<f64>();
+        g[1] = 0.0;
+        Ok(x[0])
+    }
+}
+
+#[test]
+fn a_failing_solver_never_hands_the_problem_a_point_outside_its_box() {
+    let problem = VectorConstrained::new(NeverWithMargin {
+        bounds: Bounds::uniform(10, 0.0, 1.0).unwrap(),
+        bad: std::sync::atomic::AtomicUsize::new(0),
+    });
+    let report = minimize(
+        De::new().population(20),
+        &problem,
+        with_local(20_000, 1, LocalSearch::new()),
+    );
+    assert_eq!(
+        problem
+            .inner()
+            .bad
+            .load(std::sync::atomic::Ordering::Relaxed),
+        0
+    );
+    assert!(report.best.objective.is_finite());
+    assert!(report.best.is_feasible(), "{report}");
 }
