@@ -110,6 +110,7 @@ mod problem;
 mod ranking;
 mod run;
 mod slot;
+mod sparsity;
 pub mod stats;
 pub mod study;
 mod termination;
@@ -121,7 +122,7 @@ pub mod testfns;
 pub use nalgebra;
 
 pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
-pub use derivatives::{DerivativeCheck, Discrepancy, Sparsity, check_derivatives};
+pub use derivatives::{DerivativeCheck, Discrepancy, check_derivatives};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
     AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
@@ -142,6 +143,7 @@ pub use run::{
     Control, IterationRecord, LocalReport, LocalStart, LocalStop, MAX_POPULATION_VALUES,
     NoObserver, Observer, Progress, Report, Run, RunOptions, Stage, StageInput, StageSink,
 };
+pub use sparsity::Sparsity;
 pub use termination::{StopReason, Termination};
 
 /// The README's code, compiled and run as a doctest so that it stays true.

@@ -15,9 +15,9 @@
 
 use nalgebra::{SVector, Vector3};
 
-use crate::derivatives::Sparsity;
 use crate::lanes::Dual;
 use crate::problem::EvaluationFailure;
+use crate::sparsity::Sparsity;
 
 use super::problem::FormationProblem;
 use super::scenario::SlotFrame;
