@@ -219,13 +219,16 @@ pub trait ConstrainedProblem: Sync {
 pub struct VectorConstrained<P> {
     problem: P,
     measure: ViolationMeasure,
+    /// The measure's scales, inequalities then equalities, as
+    /// [`Problem::constraint_scales`] hands them out.
+    scales: Vec<f64>,
 }
 
 impl<P: ConstrainedProblem> VectorConstrained<P> {
     /// With unit scales and an equality tolerance of 1e-4.
     pub fn new(problem: P) -> Self {
         let measure = ViolationMeasure::new(problem.constraint_counts());
-        VectorConstrained { problem, measure }
+        Self::wrap(problem, measure)
     }
 
     /// With a measure of one's own (scales, tolerance).
@@ -242,7 +245,16 @@ impl<P: ConstrainedProblem> VectorConstrained<P> {
                 expected: want.total(),
             });
         }
-        Ok(VectorConstrained { problem, measure })
+        Ok(Self::wrap(problem, measure))
+    }
+
+    fn wrap(problem: P, measure: ViolationMeasure) -> Self {
+        let scales = [&measure.inequality_scales[..], &measure.equality_scales[..]].concat();
+        VectorConstrained {
+            problem,
+            measure,
+            scales,
+        }
     }
 
     /// The wrapped problem.
@@ -322,5 +334,11 @@ impl<P: ConstrainedProblem> Problem for VectorConstrained<P> {
         jacobian: &mut [f64],
     ) -> Result<(), EvaluationFailure> {
         self.problem.derivatives(x, gradient, jacobian)
+    }
+
+    /// The measure's scales: the local stage weighs the rows as the
+    /// ranking does.
+    fn constraint_scales(&self) -> Option<&[f64]> {
+        Some(&self.scales)
     }
 }

@@ -445,6 +445,36 @@ pub trait Problem: Sync {
         ))
     }
 
+    /// How large each constraint row is when it is "a lot": one positive
+    /// scale per row of [`constraints`](Problem::constraints), the
+    /// inequalities then the equalities, as a
+    /// [`ViolationMeasure`](crate::ViolationMeasure) weighs them. A local
+    /// solver divides each row by its scale, so that its margin and its
+    /// tolerances mean the same on every row. `None` (the default): every
+    /// row is already in such units.
+    ///
+    /// ```
+    /// use hpsoga::{ConstraintCounts, Problem, VectorConstrained, ViolationMeasure};
+    /// use hpsoga::testfns::Sphere;
+    ///
+    /// assert_eq!(Sphere::new(2)?.constraint_scales(), None);
+    /// # struct Volume(hpsoga::Bounds);
+    /// # impl hpsoga::ConstrainedProblem for Volume {
+    /// #     fn bounds(&self) -> &hpsoga::Bounds { &self.0 }
+    /// #     fn constraint_counts(&self) -> ConstraintCounts { ConstraintCounts::new(1, 0) }
+    /// #     fn objective_and_constraints(&self, x: &[f64], g: &mut [f64], _: &mut [f64])
+    /// #         -> Result<f64, hpsoga::EvaluationFailure> { g[0] = 1e6 - x[0]; Ok(x[0]) }
+    /// # }
+    /// let measure = ViolationMeasure::new(ConstraintCounts::new(1, 0))
+    ///     .with_inequality_scales(vec![1e6])?;
+    /// let volume = VectorConstrained::with_measure(Volume(hpsoga::Bounds::uniform(1, 0.0, 2e6)?), measure)?;
+    /// assert_eq!(volume.constraint_scales(), Some(&[1e6][..]));
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    fn constraint_scales(&self) -> Option<&[f64]> {
+        None
+    }
+
     /// Evaluates `out.len()` points stored row after row in `points`
     /// (`points.len() == out.len() * self.dimension()`).
     ///
@@ -511,6 +541,9 @@ impl<P: Problem + ?Sized> Problem for &P {
     }
     fn derivative_pattern(&self) -> Option<crate::Sparsity> {
         (**self).derivative_pattern()
+    }
+    fn constraint_scales(&self) -> Option<&[f64]> {
+        (**self).constraint_scales()
     }
     fn derivatives(
         &self,

@@ -120,4 +120,9 @@ pub enum StopReason {
     Stalled,
     /// The observer asked to stop.
     ObserverStop,
+    /// The run's stage ([`RunOptions::stage`](crate::RunOptions::stage))
+    /// ended before the budget was used: its starts converged or could not
+    /// go on, each with its reason in [`Report::local`](crate::Report::local),
+    /// and the evaluations left stay unspent.
+    StageEnded,
 }

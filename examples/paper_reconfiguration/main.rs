@@ -63,6 +63,10 @@ struct Args {
     /// forward differences.
     #[arg(long, value_name = "COST")]
     exact_derivatives: Option<u64>,
+    /// The local stage's margin: it asks the solver for `g + margin <= 0`
+    /// on each (scaled) constraint row (the preset's: 1e-3).
+    #[arg(long)]
+    margin: Option<f64>,
     /// HPSOGA as the paper has it with the preset's settings, or the
     /// library's default hybrid with the preset's population.
     #[arg(long, default_value = "paper", value_parser = ["paper", "library"])]
@@ -131,6 +135,10 @@ fn setup(args: &Args) -> Result<Setup, Error> {
     }
     if let Some(cost) = args.exact_derivatives {
         preset.local = preset.local.map(|l| l.exact_derivatives(Some(cost)));
+        preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
+    }
+    if let Some(margin) = args.margin {
+        preset.local = preset.local.map(|l| l.margin(margin));
         preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
     }
     if let Some(slack) = args.screen {

@@ -92,6 +92,8 @@ where
                 starts,
                 evaluations: sink.evaluations,
                 engine_evaluations: spent,
+                // Each island's own reason is in its summary.
+                engine_stop: None,
             },
             best_point: sink.best_point,
             best: sink.best,

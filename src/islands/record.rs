@@ -47,6 +47,7 @@ fn stop_code(reason: Option<StopReason>) -> f64 {
         Some(StopReason::TargetReached) => 3.0,
         Some(StopReason::Stalled) => 4.0,
         Some(StopReason::ObserverStop) => 5.0,
+        Some(StopReason::StageEnded) => 6.0,
     }
 }
 
@@ -57,6 +58,7 @@ fn stop_of(code: f64) -> Option<StopReason> {
         3 => Some(StopReason::TargetReached),
         4 => Some(StopReason::Stalled),
         5 => Some(StopReason::ObserverStop),
+        6 => Some(StopReason::StageEnded),
         _ => None,
     }
 }

@@ -33,7 +33,14 @@ pub(crate) struct Job<'a> {
 /// threads ([`Buffer`]). Budget left after them (a start that ended early
 /// leaves some) goes to restarts from the best point found (a fresh
 /// quasi-Newton model often moves on where the old one had stalled), one
-/// after another, for as long as each restart improves it.
+/// after another, for as long as each restart improves it. A restart
+/// from a start that settled (it converged, or its solver sat still: no
+/// progress within rounding, or stalled; on the margin-shifted
+/// constraints) asks for a margin a
+/// thousand times smaller
+/// (down to a millionth of the settings'), so that the stage ends on the
+/// constraints' boundary rather than a margin away from it, holding them
+/// where the solver's converged iterates do.
 pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalStart> {
     let s = stage.settings;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
@@ -54,47 +61,59 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
     let affordable = usize::try_from(stage.budget / per_start.max(1)).unwrap_or(usize::MAX);
     let count = stage.starts.len().min(affordable.max(1));
     let mut best: Option<(Vec<f64>, Evaluation)> = None;
+    // Whether the last start that ended at the best point settled.
+    let mut converged = false;
     let keep = |best: &mut Option<(Vec<f64>, Evaluation)>, x: &[f64], e: Evaluation| {
-        if best
+        let better = best
             .as_ref()
-            .is_none_or(|(_, b)| stage.ranking.is_better(&e, b))
-        {
+            .is_none_or(|(_, b)| stage.ranking.is_better(&e, b));
+        if better {
             *best = Some((x.to_vec(), e));
         }
+        better
     };
     for (x, e) in &stage.starts {
         keep(&mut best, x, *e);
     }
-    let one = |x0: &[f64], e0: Evaluation, share: u64, sink: &mut dyn StageSink| {
-        let mut tracker = Tracker::new(
-            stage.problem,
-            s,
-            stage.ranking,
-            stage.parallelism,
-            gradients,
-            share,
-            (x0, e0),
-            sink,
-        );
-        let solver_stop = match s.solver {
-            LocalSolver::Slsqp => slsqp(&mut tracker, x0),
-            LocalSolver::Cobyla { initial_step } => cobyla(&mut tracker, x0, initial_step),
-        };
-        LocalStart {
-            from: e0,
-            to: tracker.best.1,
-            point: tracker.best.0.clone(),
-            evaluations: tracker.spent,
-            steps: tracker.steps,
-            stop: tracker.stop.clone().unwrap_or(solver_stop),
-            solver_constraints: tracker.columns(),
-        }
+    // Whether a start ended where the stage's best is (having found it or
+    // not): its solver's state is the one a restart from the best inherits.
+    let ends_at_best = |best: &Option<(Vec<f64>, Evaluation)>, start: &LocalStart| {
+        best.as_ref()
+            .is_some_and(|(_, b)| !stage.ranking.is_better(b, &start.to))
     };
+    let one =
+        |x0: &[f64], e0: Evaluation, (share, margin): (u64, f64), sink: &mut dyn StageSink| {
+            let mut tracker = Tracker::new(
+                stage.problem,
+                s,
+                stage.ranking,
+                stage.parallelism,
+                gradients,
+                (share, margin),
+                (x0, e0),
+                sink,
+            );
+            let solver_stop = match s.solver {
+                LocalSolver::Slsqp => slsqp(&mut tracker, x0),
+                LocalSolver::Cobyla { initial_step } => cobyla(&mut tracker, x0, initial_step),
+            };
+            LocalStart {
+                from: e0,
+                to: tracker.best.1,
+                point: tracker.best.0.clone(),
+                evaluations: tracker.spent,
+                steps: tracker.steps,
+                stop: tracker.stop.clone().unwrap_or(solver_stop),
+                solver_constraints: tracker.columns(),
+                margin,
+                rows_without_margin: tracker.unshifted(),
+            }
+        };
     let share = stage.budget / count as u64;
     if share >= step {
         let buffered = |(x0, e0): &(Vec<f64>, Evaluation)| {
             let mut buffer = Buffer::new(stage.ranking);
-            let start = one(x0, *e0, share, &mut buffer);
+            let start = one(x0, *e0, (share, s.margin), &mut buffer);
             (start, buffer)
         };
         let starts = &stage.starts[..count];
@@ -112,9 +131,14 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             buffer.replay(sink);
             left -= start.evaluations;
             keep(&mut best, &start.point, start.to);
+            if ends_at_best(&best, &start) {
+                converged = settled(&start.stop);
+            }
             out.push(start);
         }
     }
+    let floor = s.margin * MARGIN_FLOOR;
+    let mut margin = s.margin;
     // Restarts need room for a few steps, and end when one fails to
     // improve significantly (a neighbour a difference step away that is
     // better by rounding does not count), or after `MAX_RESTARTS`.
@@ -123,12 +147,22 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             break;
         }
         let Some((x0, e0)) = best.clone() else { break };
-        let start = one(&x0, e0, left, sink);
+        let polish = converged && margin > floor;
+        if polish {
+            margin = (margin * MARGIN_SHRINK).max(floor);
+        }
+        let start = one(&x0, e0, (left, margin), sink);
         left -= start.evaluations;
         let improved = significant(stage.ranking, &start.to, &e0, s.tolerance);
         keep(&mut best, &start.point, start.to);
+        if ends_at_best(&best, &start) {
+            converged = settled(&start.stop);
+        }
         out.push(start);
-        if !improved {
+        // A polishing restart that gained nothing may still be followed
+        // by one with a smaller margin.
+        let shrink_again = polish && margin > floor;
+        if !(improved || shrink_again) {
             break;
         }
     }
@@ -203,6 +237,22 @@ const RESTART_STEPS: u64 = 10;
 /// Most restarts after the chosen starts.
 const MAX_RESTARTS: usize = 10;
 
+/// Whether a start ended with its solver sitting still: converged, no
+/// progress within rounding, or none for the stall limit.
+fn settled(stop: &LocalStop) -> bool {
+    matches!(
+        stop,
+        LocalStop::Converged | LocalStop::RoundoffLimited | LocalStop::Stalled
+    )
+}
+
+/// What a polishing restart multiplies the margin by.
+const MARGIN_SHRINK: f64 = 1e-3;
+
+/// The smallest margin a polishing restart asks for, as a fraction of the
+/// settings' margin.
+const MARGIN_FLOOR: f64 = 1e-6;
+
 /// What SLSQP's own status means, when the tracker did not end the start
 /// first.
 fn slsqp_reason(status: Result<kraft::SuccessStatus, kraft::FailStatus>) -> LocalStop {
@@ -213,6 +263,7 @@ fn slsqp_reason(status: Result<kraft::SuccessStatus, kraft::FailStatus>) -> Loca
             LocalStop::Converged
         }
         Ok(other) => LocalStop::SolverFailed(format!("{other:?}")),
+        Err(kraft::FailStatus::RoundoffLimited) => LocalStop::RoundoffLimited,
         Err(failure) => LocalStop::SolverFailed(format!("{failure:?}")),
     }
 }
@@ -226,6 +277,7 @@ fn cobyla_reason(status: Result<cobyla::SuccessStatus, cobyla::FailStatus>) -> L
             LocalStop::Converged
         }
         Ok(other) => LocalStop::SolverFailed(format!("{other:?}")),
+        Err(cobyla::FailStatus::RoundoffLimited) => LocalStop::RoundoffLimited,
         Err(failure) => LocalStop::SolverFailed(format!("{failure:?}")),
     }
 }

@@ -33,6 +33,16 @@ pub(crate) struct Tracker<'a> {
     /// pattern and the evaluations one call is counted as.
     exact: Option<(crate::Sparsity, u64)>,
     counts: ConstraintCounts,
+    /// The margin the inequality rows are shifted by, in their scaled
+    /// units ([`LocalSearch::margin`], smaller on a polishing restart).
+    margin: f64,
+    /// Each inequality row's own shift: the margin, except on a row that
+    /// reads exactly 0 at the start (a row written as `max(0, ...)`, which
+    /// can never hold with a margin); `None` until the start is evaluated.
+    shifts: Option<Vec<f64>>,
+    /// The problem's scale of each row, inequalities then equalities
+    /// ([`Problem::constraint_scales`]; 1 when it has none).
+    scales: Vec<f64>,
     budget: u64,
     pub(crate) spent: u64,
     sink: &'a mut dyn StageSink,
@@ -91,12 +101,16 @@ impl<'a> Tracker<'a> {
         ranking: Ranking,
         parallelism: Parallelism,
         gradients: bool,
-        budget: u64,
+        (budget, margin): (u64, f64),
         start: (&[f64], Evaluation),
         sink: &'a mut dyn StageSink,
     ) -> Self {
         let n = problem.dimension();
         let counts = problem.constraint_counts();
+        let scales = match problem.constraint_scales() {
+            Some(scales) if scales.len() == counts.total() => scales.to_vec(),
+            _ => vec![1.0; counts.total()],
+        };
         let columns = counts.inequality + 2 * counts.equality;
         let f0 = Self::value(counts, &start.1);
         Tracker {
@@ -118,6 +132,9 @@ impl<'a> Tracker<'a> {
                         .map(|p| (p, cost))
                 }),
             counts,
+            margin,
+            shifts: None,
+            scales,
             budget,
             spent: 0,
             sink,
@@ -306,6 +323,9 @@ impl<'a> Tracker<'a> {
         // line-search step too far) then costs one evaluation, not a
         // gradient's worth.
         let mut rows = self.evaluate(0, 1);
+        if self.shifts.is_none() {
+            self.shifts = self.start_shifts(&rows[0]);
+        }
         let base = self.solver_values(&rows[0]);
         if base.is_some() && differences {
             rows.extend(self.evaluate(1, n + 1));
@@ -415,7 +435,7 @@ impl<'a> Tracker<'a> {
         // (the margin shifts them only), each equality twice, + and -.
         let mut dense = vec![0.0; pattern.rows() * n];
         for (&(r, c), &v) in pattern.entries().iter().zip(&values) {
-            dense[r * n + c] = v * width(c);
+            dense[r * n + c] = v * width(c) / self.scales[r];
         }
         let mut rows: Vec<&[f64]> =
             Vec::with_capacity(self.counts.inequality + 2 * self.counts.equality);
@@ -434,12 +454,7 @@ impl<'a> Tracker<'a> {
             Some(screen) => {
                 // The merged column's slope is that of the row attaining
                 // the maximum here.
-                let (g, h) = raw.split_at(self.counts.inequality);
-                let (margin, tol) = (self.settings.margin, self.settings.equality_tolerance);
-                let mut all: Vec<f64> = g.iter().map(|g| g + margin).collect();
-                for h in h {
-                    all.extend([h - tol, -h - tol]);
-                }
+                let all = self.solver_rows(raw);
                 let top = screen
                     .merged
                     .iter()
@@ -485,21 +500,57 @@ impl<'a> Tracker<'a> {
             return None;
         }
         let f = Self::value(self.counts, e) / self.objective_scale;
-        let (g, h) = raw.split_at(self.counts.inequality);
-        let margin = self.settings.margin;
-        let tol = self.settings.equality_tolerance;
-        let mut c = Vec::with_capacity(self.c.len());
-        c.extend(g.iter().map(|g| g + margin));
-        for h in h {
-            c.push(h - tol);
-            c.push(-h - tol);
-        }
+        let c = self.solver_rows(raw);
         if !(f.is_finite() && c.iter().all(|v| v.is_finite())) {
             return None;
         }
         Some(match &self.screen {
             Some(screen) => (f, screen.project(&c)),
             None => (f, c),
+        })
+    }
+
+    /// The solver's rows from the problem's constraint values, before any
+    /// screening: each inequality scaled and shifted (`g / s + shift`),
+    /// each equality twice (`(h - tol) / s` and `(-h - tol) / s`).
+    fn solver_rows(&self, raw: &[f64]) -> Vec<f64> {
+        let (g, h) = raw.split_at(self.counts.inequality);
+        let (gs, hs) = self.scales.split_at(self.counts.inequality);
+        let tol = self.settings.equality_tolerance;
+        let mut c = Vec::with_capacity(self.counts.inequality + 2 * self.counts.equality);
+        match &self.shifts {
+            Some(shifts) => c.extend(g.iter().zip(gs).zip(shifts).map(|((g, s), m)| g / s + m)),
+            None => c.extend(g.iter().zip(gs).map(|(g, s)| g / s + self.margin)),
+        }
+        for (h, s) in h.iter().zip(hs) {
+            c.push((h - tol) / s);
+            c.push((-h - tol) / s);
+        }
+        c
+    }
+
+    /// Each inequality row's shift for this start, from the start's own
+    /// values: the margin, or none on a row that reads exactly 0 (it
+    /// cannot go below 0, and asking it to would fail the solver on a
+    /// point that holds); `None` when the start did not evaluate.
+    fn start_shifts(&self, row: &(EvaluationResult, Vec<f64>)) -> Option<Vec<f64>> {
+        let (Ok(e), raw) = row else { return None };
+        if !e.is_valid() {
+            return None;
+        }
+        Some(
+            raw[..self.counts.inequality]
+                .iter()
+                .map(|&g| if g == 0.0 { 0.0 } else { self.margin })
+                .collect(),
+        )
+    }
+
+    /// Inequality rows this start holds without the margin (they read
+    /// exactly 0 where it began).
+    pub(crate) fn unshifted(&self) -> usize {
+        self.shifts.as_ref().map_or(0, |s| {
+            s.iter().filter(|&&m| m == 0.0 && self.margin > 0.0).count()
         })
     }
 

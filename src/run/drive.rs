@@ -64,12 +64,17 @@ impl<E: Engine> Run<E> {
     /// after an [`ask`](Self::ask)/[`tell`](Self::tell) loop of your own),
     /// and returns what it did. It spends what is left of the evaluation
     /// budget; every point it evaluates counts in the run's evaluations and
-    /// history, and may become its best; [`stop_reason`](Self::stop_reason)
-    /// stays why the engine stopped, and each start's reason is in the
-    /// report. A second call returns the first call's report.
+    /// history, and may become its best. Afterwards
+    /// [`stop_reason`](Self::stop_reason) says what ended the run:
+    /// [`StopReason::MaxEvaluations`] when the stage spent the budget (or
+    /// its last start ended on its share of it),
+    /// [`StopReason::StageEnded`] when it ended with some left; why the
+    /// engine stopped is in [`LocalReport::engine_stop`], and each start's
+    /// reason in [`LocalReport::starts`]. A second call returns the first
+    /// call's report.
     ///
     /// ```
-    /// use hpsoga::{De, LocalSearch, Problem, Run, RunOptions, Termination};
+    /// use hpsoga::{De, LocalSearch, Problem, Run, RunOptions, StopReason, Termination};
     /// use hpsoga::testfns::Sphere;
     ///
     /// let sphere = Sphere::new(3)?;
@@ -83,7 +88,11 @@ impl<E: Engine> Run<E> {
     /// assert_eq!(run.evaluations(), 500);
     /// let local = run.refine(&sphere)?;
     /// assert!(local.evaluations > 0 && local.evaluations <= 500);
+    /// assert_eq!(local.engine_stop, Some(StopReason::MaxEvaluations));
     /// assert!(run.best().objective < 1e-8);
+    /// // SLSQP converged on the sphere with budget left.
+    /// assert!(run.evaluations() < 1_000);
+    /// assert_eq!(run.stop_reason(), Some(StopReason::StageEnded));
     /// # Ok::<(), hpsoga::Error>(())
     /// ```
     ///
@@ -133,10 +142,22 @@ impl<E: Engine> Run<E> {
                 best_point: &mut self.best_point,
             };
             let starts = stage.get().run(input, &mut sink)?;
+            // The budget ended the run if it is spent, or if the last
+            // start ended on its share (what is left pays for no step).
+            let spent = self.evaluations >= limit
+                || starts
+                    .last()
+                    .is_some_and(|s| s.stop == super::LocalStop::BudgetExhausted);
             self.local = Some(LocalReport {
                 evaluations: self.evaluations - engine_evaluations,
                 engine_evaluations,
                 starts,
+                engine_stop: self.stop,
+            });
+            self.stop = Some(if spent {
+                StopReason::MaxEvaluations
+            } else {
+                StopReason::StageEnded
             });
         }
         Ok(self.local.get_or_insert_with(LocalReport::default))

@@ -9,8 +9,8 @@ use crate::problem::Evaluation;
 /// use hpsoga::LocalStop;
 /// assert_eq!(LocalStop::Stalled.to_string(), "stalled");
 /// assert_eq!(
-///     LocalStop::SolverFailed("RoundoffLimited".into()).to_string(),
-///     "the solver stopped: RoundoffLimited"
+///     LocalStop::SolverFailed("Infeasible".into()).to_string(),
+///     "the solver stopped: Infeasible"
 /// );
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,6 +29,11 @@ pub enum LocalStop {
     /// A finite-difference neighbour failed or gave a non-finite value, so
     /// the gradient could not be formed.
     NonFiniteGradient,
+    /// The solver could not make progress within rounding: its line
+    /// search found no step that improves (NLopt's `ROUNDOFF_LIMITED`),
+    /// which with difference gradients is how it usually ends near a
+    /// minimum.
+    RoundoffLimited,
     /// The solver gave up, with its own status.
     SolverFailed(String),
 }
@@ -41,6 +46,7 @@ impl std::fmt::Display for LocalStop {
             LocalStop::BudgetExhausted => f.write_str("budget used up"),
             LocalStop::EvaluationFailed => f.write_str("an evaluation failed"),
             LocalStop::NonFiniteGradient => f.write_str("a difference was not finite"),
+            LocalStop::RoundoffLimited => f.write_str("no progress within rounding"),
             LocalStop::SolverFailed(status) => write!(f, "the solver stopped: {status}"),
         }
     }
@@ -69,12 +75,23 @@ pub struct LocalStart {
     /// ([`LocalSearch::screen`](crate::LocalSearch::screen)).
     #[cfg_attr(feature = "serde", serde(default))]
     pub solver_constraints: usize,
+    /// The margin it asked the solver for on each scaled inequality row
+    /// ([`LocalSearch::margin`](crate::LocalSearch::margin), smaller on a
+    /// restart that polishes a converged start); 0 for a stage of one's
+    /// own.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub margin: f64,
+    /// Inequality rows it held without the margin: rows that read exactly
+    /// 0 where it began, such as a row written as `max(0, ...)`, which can
+    /// never hold with one.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub rows_without_margin: usize,
 }
 
 impl LocalStart {
     /// A start of a stage of one's own: from `from` to `to` at `point`,
     /// with the evaluations and steps it spent and why it ended (no
-    /// solver constraints counted).
+    /// solver constraints counted, no margin).
     ///
     /// ```
     /// use hpsoga::{Evaluation, LocalStart, LocalStop};
@@ -97,6 +114,8 @@ impl LocalStart {
             steps,
             stop,
             solver_constraints: 0,
+            margin: 0.0,
+            rows_without_margin: 0,
         }
     }
 }
@@ -128,4 +147,9 @@ pub struct LocalReport {
     pub evaluations: u64,
     /// The run's evaluations when the stage began (what the engine spent).
     pub engine_evaluations: u64,
+    /// Why the engine stopped before the stage ran; the run's own
+    /// [`stop_reason`](crate::Report::stop_reason) then says what ended it
+    /// (the budget, or the stage with some of it left).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub engine_stop: Option<crate::StopReason>,
 }

@@ -458,9 +458,10 @@ fn exact_derivatives_reach_the_optimum_and_are_counted_at_their_cost() {
 }
 
 /// f = x0 on [0, 1]^10 with g0 = 1 - sum(x) <= 0 and g1 = 0, a row that
-/// holds exactly and so can never hold with a margin: SLSQP fails on it.
-/// Whatever it then asks for, the problem is never handed a point that is
-/// not a number or lies outside its box.
+/// holds exactly and so can never hold with a margin (SLSQP failed on it,
+/// and then asked for points of NaN, while the stage asked it for one).
+/// The problem is never handed a point that is not a number or lies
+/// outside its box, and the row is held without the margin.
 struct NeverWithMargin {
     bounds: Bounds,
     bad: std::sync::atomic::AtomicUsize,
@@ -508,4 +509,135 @@ fn a_failing_solver_never_hands_the_problem_a_point_outside_its_box() {
     );
     assert!(report.best.objective.is_finite());
     assert!(report.best.is_feasible(), "{report}");
+    // The optimum, f = 0 at x0 = 0, is reached; every start held the
+    // constant row without the margin.
+    assert!(report.best.objective < 1e-9, "{report}");
+    let stage = report.local.as_ref().unwrap();
+    assert!(
+        stage.starts.iter().all(|s| s.rows_without_margin == 1),
+        "{stage:?}"
+    );
+}
+
+/// With the margin the solver is asked for (1e-3 of each scaled row) the
+/// stage would end 0.17 % above the pressure vessel's optimum; a restart
+/// from a converged start asks for a thousand times less, down to a
+/// millionth, and the stage ends on the optimum itself, feasible.
+#[test]
+fn the_stage_ends_on_the_constraints_not_a_margin_away() {
+    use crate::common::{PRESSURE_VESSEL_OPTIMUM, pressure_vessel};
+    let problem = pressure_vessel();
+    for seed in 0..3 {
+        let options = with_local(60_000, seed, LocalSearch::new());
+        let reports = [
+            minimize(De::new(), &problem, options.clone()),
+            minimize(Hpsoga::new(), &problem, options.clone()),
+            minimize(Pso::new(), &problem, options.clone()),
+            minimize(hpsoga::Ga::new(), &problem, options.clone()),
+        ];
+        for report in reports {
+            let stage = report.local.as_ref().unwrap();
+            assert!(report.best.is_feasible(), "seed {seed}: {report}");
+            let gap = report.best.objective / PRESSURE_VESSEL_OPTIMUM - 1.0;
+            // A margin of 1e-3 costs 1.7e-3; what is left is the limit of
+            // difference gradients (measured: 3e-9 to 2.4e-6).
+            assert!(gap.abs() < 1e-5, "seed {seed}: gap {gap:e}, {stage:?}");
+            let smallest = stage.starts.iter().map(|s| s.margin).fold(1.0, f64::min);
+            assert!(smallest <= 1e-6, "seed {seed}: {stage:?}");
+            let mut g = [0.0; 4];
+            problem
+                .constraints(&report.best_point, &mut g, &mut [])
+                .unwrap();
+            assert!(g.iter().all(|&v| v <= 0.0), "{g:?}");
+            // The shell's thickness binds, not 1e-3 inside its bound.
+            assert!(g[0] > -1e-5, "{g:?}");
+        }
+    }
+}
+
+/// Minimise x on [0, 10] subject to 1e6 (1 - x) <= 0, a row in units where
+/// 1e6 is "a lot", as its measure says.
+struct Huge(Bounds);
+
+impl ConstrainedProblem for Huge {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(1, 0)
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        _: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        g[0] = 1e6 * (1.0 - x[0]);
+        Ok(x[0])
+    }
+}
+
+/// The margin is in the row's scaled units: the first start ends 1e-3
+/// inside the scaled row (x = 1.001), where the raw row would have put it
+/// 1e-9 inside; the polishing restarts then end on the bound itself.
+#[test]
+fn the_margin_is_in_each_rows_own_scale() {
+    let measure = hpsoga::ViolationMeasure::new(ConstraintCounts::new(1, 0))
+        .with_inequality_scales(vec![1e6])
+        .unwrap();
+    let problem =
+        VectorConstrained::with_measure(Huge(Bounds::uniform(1, 0.0, 10.0).unwrap()), measure)
+            .unwrap();
+    assert_eq!(problem.constraint_scales(), Some(&[1e6][..]));
+    // From x = 5, by hand (a stage outside a run).
+    use hpsoga::{Stage, StageInput, StageSink};
+    struct Best(f64);
+    impl StageSink for Best {
+        fn record(&mut self, _: &[f64], r: &EvaluationResult) {
+            if let Ok(e) = r
+                && e.is_feasible()
+            {
+                self.0 = self.0.min(e.objective);
+            }
+        }
+        fn count(&mut self, _: &EvaluationResult) {}
+        fn step(&mut self) {}
+    }
+    let x0 = [5.0];
+    let e0 = problem.evaluate(&x0).unwrap();
+    let mut best = Best(f64::INFINITY);
+    let starts = LocalSearch::new()
+        .run(StageInput::new(&problem, &x0, e0, 1_000), &mut best)
+        .unwrap();
+    assert_eq!(starts[0].margin, 1e-3);
+    assert!((starts[0].to.objective - 1.001).abs() < 1e-9, "{starts:?}");
+    let last = starts.last().unwrap();
+    assert!(last.margin < 1e-3 && last.to.is_feasible(), "{starts:?}");
+    assert!(best.0 - 1.0 < 1e-8, "{starts:?}");
+}
+
+/// After the stage the run's stop reason says what ended it: the stage
+/// with budget left (SLSQP converges on a sphere), or the budget (too
+/// little for Rosenbrock's valley); why the engine stopped is kept beside.
+#[test]
+fn the_stop_reason_says_what_ended_the_run() {
+    use hpsoga::StopReason;
+    let sphere = hpsoga::testfns::Sphere::new(4).unwrap();
+    let report = minimize(
+        De::new().population(10),
+        &sphere,
+        with_local(5_000, 1, LocalSearch::new()),
+    );
+    let stage = report.local.as_ref().unwrap();
+    assert!(report.evaluations < 5_000, "{report}");
+    assert_eq!(report.stop_reason, Some(StopReason::StageEnded));
+    assert_eq!(stage.engine_stop, Some(StopReason::MaxEvaluations));
+    let rosenbrock = Rosenbrock::new(10).unwrap();
+    let report = minimize(
+        De::new().population(10),
+        &rosenbrock,
+        with_local(1_000, 1, LocalSearch::new()),
+    );
+    assert!(report.evaluations > 990, "{report}");
+    assert_eq!(report.stop_reason, Some(StopReason::MaxEvaluations));
 }

@@ -1,7 +1,11 @@
-//! Vehicle models the integration tests share.
+//! Vehicle models and problems the integration tests share.
 
 use hpsoga::formation::Vehicle;
 use hpsoga::lanes::Real;
+use hpsoga::{
+    Bounds, ConstrainedProblem, ConstraintCounts, EvaluationFailure, VectorConstrained,
+    ViolationMeasure,
+};
 use nalgebra::{SVector, Vector3};
 
 /// A point carried by a wind that strengthens with time, `w(t) = 0.5 t`
@@ -32,3 +36,44 @@ impl Vehicle<3, 3> for Drifter {
         *u
     }
 }
+
+/// The pressure-vessel design problem (Sandgren 1990; continuous form of
+/// Coello 2000): shell and head thickness, radius, length.
+pub struct PressureVessel(pub Bounds);
+
+impl ConstrainedProblem for PressureVessel {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn constraint_counts(&self) -> ConstraintCounts {
+        ConstraintCounts::new(4, 0)
+    }
+    fn objective_and_constraints(
+        &self,
+        x: &[f64],
+        g: &mut [f64],
+        _: &mut [f64],
+    ) -> Result<f64, EvaluationFailure> {
+        let (ts, th, r, l) = (x[0], x[1], x[2], x[3]);
+        let pi = std::f64::consts::PI;
+        g[0] = -ts + 0.0193 * r;
+        g[1] = -th + 0.00954 * r;
+        g[2] = -pi * r * r * l - 4.0 / 3.0 * pi * r.powi(3) + 1_296_000.0;
+        g[3] = l - 240.0;
+        Ok(0.6224 * ts * r * l + 1.7781 * th * r * r + 3.1661 * ts * ts * l + 19.84 * ts * ts * r)
+    }
+}
+
+pub fn pressure_vessel() -> VectorConstrained<PressureVessel> {
+    let bounds = Bounds::new(vec![0.0, 0.0, 10.0, 10.0], vec![99.0, 99.0, 200.0, 200.0]).unwrap();
+    // The volume constraint is in cubic inches: scale it to a fraction of
+    // the required volume, so that the four weigh alike.
+    let measure = ViolationMeasure::new(ConstraintCounts::new(4, 0))
+        .with_inequality_scales(vec![1.0, 1.0, 1_296_000.0, 240.0])
+        .unwrap();
+    VectorConstrained::with_measure(PressureVessel(bounds), measure).unwrap()
+}
+
+/// The pressure vessel's best known design cost (Coello and Montes 2002,
+/// and later), with L <= 200: at (0.7782, 0.3846, 40.3196, 200).
+pub const PRESSURE_VESSEL_OPTIMUM: f64 = 5885.3328;
