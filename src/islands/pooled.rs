@@ -41,7 +41,9 @@ impl StageSink for PooledSink {
         self.evaluations += 1;
     }
 
-    fn step(&mut self) {}
+    fn step(&mut self) -> crate::run::Control {
+        crate::run::Control::Continue
+    }
 }
 
 impl<E> Archipelago<E>

@@ -7,7 +7,7 @@ use rand::{RngExt, SeedableRng};
 
 use crate::engine::SearchRng;
 use crate::error::{Error, Result};
-use crate::run::{LocalStart, Stage, StageInput, StageSink};
+use crate::run::{Control, LocalStart, LocalStop, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
 
@@ -153,6 +153,7 @@ impl<S: Stage> Stage for BasinHopping<S> {
         )?;
         let mut best = (input.best_point.to_vec(), input.best);
         let mut out = Vec::new();
+        let stopped = first.iter().any(|s| s.stop == LocalStop::ObserverStop);
         for start in first {
             left = left.saturating_sub(start.evaluations);
             if input.ranking.is_better(&start.to, &best.1) {
@@ -162,11 +163,11 @@ impl<S: Stage> Stage for BasinHopping<S> {
         }
         let hop = part(self.hop_share).max(1);
         let mut failures = 0;
-        while failures < self.failures && left > 1 && !best.0.is_empty() {
+        while !stopped && failures < self.failures && left > 1 && !best.0.is_empty() {
             let x = self.perturb(&input, &best.0, &mut rng);
             let result = input.problem.evaluate(&x);
             sink.record(&x, &result);
-            sink.step();
+            let stop = sink.step() == Control::Stop;
             left -= 1;
             let e = crate::ranking::admit(&result, &mut 0);
             let budget = hop.min(left);
@@ -189,6 +190,13 @@ impl<S: Stage> Stage for BasinHopping<S> {
                 out.push(start);
             }
             failures = if improved { 0 } else { failures + 1 };
+            if stop
+                || out
+                    .last()
+                    .is_some_and(|s| s.stop == LocalStop::ObserverStop)
+            {
+                break;
+            }
         }
         Ok(out)
     }

@@ -7,7 +7,7 @@ use crate::parallel::Parallelism;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 use crate::ranking::{admit, offer};
-use crate::run::{LocalStart, LocalStop, StageSink};
+use crate::run::{Control, LocalStart, LocalStop, StageSink};
 
 use super::kraft;
 use super::tracker::{Tracker, significant};
@@ -110,31 +110,59 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             }
         };
     let share = stage.budget / count as u64;
-    if share >= step {
+    // Whether the run's observer asked to stop.
+    let mut stopped = false;
+    let mut finish = |start: LocalStart,
+                      left: &mut u64,
+                      best: &mut Option<(Vec<f64>, Evaluation)>,
+                      converged: &mut bool| {
+        *left -= start.evaluations;
+        keep(best, &start.point, start.to);
+        if ends_at_best(best, &start) {
+            *converged = settled(&start.stop);
+        }
+        out.push(start);
+    };
+    if share >= step && count == 1 {
+        // One start reports each step to the run as it is made, so that
+        // the observer sees it and can end the start.
+        let (x0, e0) = &stage.starts[0];
+        let start = one(x0, *e0, (share, s.margin), sink);
+        stopped = start.stop == LocalStop::ObserverStop;
+        finish(start, &mut left, &mut best, &mut converged);
+    } else if share >= step {
+        // Several starts reach the run one after another, each whole: the
+        // observer sees their steps then, and a stop ends the stage before
+        // the next start, on one thread or many alike.
         let buffered = |(x0, e0): &(Vec<f64>, Evaluation)| {
             let mut buffer = Buffer::new(stage.ranking);
             let start = one(x0, *e0, (share, s.margin), &mut buffer);
             (start, buffer)
         };
         let starts = &stage.starts[..count];
-        #[cfg(feature = "parallel")]
-        let done: Vec<(LocalStart, Buffer)> =
-            if stage.parallelism != Parallelism::Serial && count > 1 {
+        let threads = cfg!(feature = "parallel") && stage.parallelism != Parallelism::Serial;
+        if threads {
+            #[cfg(feature = "parallel")]
+            {
                 use rayon::prelude::*;
-                starts.par_iter().map(buffered).collect()
-            } else {
-                starts.iter().map(buffered).collect()
-            };
-        #[cfg(not(feature = "parallel"))]
-        let done: Vec<(LocalStart, Buffer)> = starts.iter().map(buffered).collect();
-        for (start, buffer) in done {
-            buffer.replay(sink);
-            left -= start.evaluations;
-            keep(&mut best, &start.point, start.to);
-            if ends_at_best(&best, &start) {
-                converged = settled(&start.stop);
+                let done: Vec<(LocalStart, Buffer)> = starts.par_iter().map(buffered).collect();
+                for (start, buffer) in done {
+                    if stopped {
+                        break;
+                    }
+                    stopped = buffer.replay(sink);
+                    finish(start, &mut left, &mut best, &mut converged);
+                }
             }
-            out.push(start);
+        } else {
+            for x in starts {
+                if stopped {
+                    break;
+                }
+                let (start, buffer) = buffered(x);
+                stopped = buffer.replay(sink);
+                finish(start, &mut left, &mut best, &mut converged);
+            }
         }
     }
     let floor = s.margin * MARGIN_FLOOR;
@@ -143,7 +171,7 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
     // improve significantly (a neighbour a difference step away that is
     // better by rounding does not count), or after `MAX_RESTARTS`.
     for _ in 0..MAX_RESTARTS {
-        if left < RESTART_STEPS * step {
+        if stopped || left < RESTART_STEPS * step {
             break;
         }
         let Some((x0, e0)) = best.clone() else { break };
@@ -152,13 +180,9 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             margin = (margin * MARGIN_SHRINK).max(floor);
         }
         let start = one(&x0, e0, (left, margin), sink);
-        left -= start.evaluations;
         let improved = significant(stage.ranking, &start.to, &e0, s.tolerance);
-        keep(&mut best, &start.point, start.to);
-        if ends_at_best(&best, &start) {
-            converged = settled(&start.stop);
-        }
-        out.push(start);
+        stopped = start.stop == LocalStop::ObserverStop;
+        finish(start, &mut left, &mut best, &mut converged);
         // A polishing restart that gained nothing may still be followed
         // by one with a smaller margin.
         let shrink_again = polish && margin > floor;
@@ -202,15 +226,18 @@ impl Buffer {
         }
     }
 
-    /// Hands every entry to `sink`, in order.
-    fn replay(self, sink: &mut dyn StageSink) {
+    /// Hands every entry to `sink`, in order (the evaluations were made:
+    /// all count); whether the sink asked to stop at one of its steps.
+    fn replay(self, sink: &mut dyn StageSink) -> bool {
+        let mut stop = false;
         for entry in self.entries {
             match entry {
                 Entry::Record(result, Some(x)) => sink.record(&x, &result),
                 Entry::Record(result, None) => sink.count(&result),
-                Entry::Step => sink.step(),
+                Entry::Step => stop |= sink.step() == Control::Stop,
             }
         }
+        stop
     }
 }
 
@@ -226,8 +253,9 @@ impl StageSink for Buffer {
         self.entries.push(Entry::Record(result.clone(), None));
     }
 
-    fn step(&mut self) {
+    fn step(&mut self) -> Control {
         self.entries.push(Entry::Step);
+        Control::Continue
     }
 }
 
@@ -391,9 +419,10 @@ mod tests {
             self.evaluations += 1;
             admit(result, &mut self.invalid);
         }
-        fn step(&mut self) {
+        fn step(&mut self) -> Control {
             self.steps
                 .push((self.evaluations, self.best.objective.to_bits()));
+            Control::Continue
         }
     }
 
@@ -433,8 +462,8 @@ mod tests {
                 direct.record(&x, r);
                 buffer.record(&x, r);
                 if *step {
-                    direct.step();
-                    buffer.step();
+                    let _ = direct.step();
+                    let _ = buffer.step();
                 }
             }
             buffer.replay(&mut replayed);

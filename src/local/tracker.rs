@@ -9,7 +9,7 @@ use crate::parallel::{AUTO_PARALLEL_BATCH_TIME, Parallelism, evaluate_rows_with_
 use crate::problem::{Bounds, ConstraintCounts, Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 
-use crate::run::{LocalStop, StageSink};
+use crate::run::{Control, LocalStop, StageSink};
 
 use super::LocalSearch;
 
@@ -67,6 +67,8 @@ pub(crate) struct Tracker<'a> {
     /// keep).
     front: Vec<(f64, f64)>,
     pub(crate) steps: usize,
+    /// Whether the run's observer asked to stop at a step of this start.
+    observer_stop: bool,
     points: Vec<f64>,
     /// The columns the solver sees one by one, when constraints are
     /// screened; the others reach it as one more column, their maximum.
@@ -155,6 +157,7 @@ impl<'a> Tracker<'a> {
             since_progress: 0,
             front: Vec::new(),
             steps: 0,
+            observer_stop: false,
             points: Vec::new(),
             screen: None,
         }
@@ -278,8 +281,17 @@ impl<'a> Tracker<'a> {
     }
 
     /// Evaluates `u` (and its neighbours) unless it is the last point, the
-    /// start has ended or the budget cannot pay for it.
+    /// start has ended or the budget cannot pay for it; ends the start
+    /// when the run's observer asked to stop at its step.
     fn update(&mut self, u: &[f64]) {
+        self.evaluate_at(u);
+        if self.observer_stop {
+            self.freeze(LocalStop::ObserverStop);
+        }
+    }
+
+    /// [`update`](Self::update)'s work.
+    fn evaluate_at(&mut self, u: &[f64]) {
         if self.stop.is_some() || (self.have && self.at.as_slice() == u) {
             return;
         }
@@ -333,7 +345,7 @@ impl<'a> Tracker<'a> {
         for (x, (result, _)) in self.points.chunks(n).zip(&rows) {
             self.sink.record(x, result);
         }
-        self.sink.step();
+        self.observer_stop |= self.sink.step() == Control::Stop;
         self.spent += rows.len() as u64;
         self.steps += 1;
 

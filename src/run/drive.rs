@@ -12,7 +12,8 @@ use crate::ranking::{admit, offer};
 use crate::termination::StopReason;
 
 use super::{
-    Control, IterationRecord, LocalReport, Observer, Phase, Report, Run, StageInput, StageSink,
+    Control, IterationRecord, LocalReport, Observer, Phase, Progress, Report, Run, StageInput,
+    StageSink,
 };
 
 impl<E: Engine> Run<E> {
@@ -50,7 +51,7 @@ impl<E: Engine> Run<E> {
         if wanted && self.options.stage.is_some() && self.local.is_none() {
             let clock = Instant::now();
             let before = self.elapsed;
-            self.refine(problem)?;
+            self.refine_observed(problem, observer)?;
             self.elapsed = before + clock.elapsed();
             // The run has ended either way; what the observer answers does
             // not matter any more.
@@ -101,6 +102,51 @@ impl<E: Engine> Run<E> {
     /// [`Error::InvalidSetting`] when the options have no stage or the
     /// problem is not the run's; the stage's own error, if it fails.
     pub fn refine(&mut self, problem: &dyn Problem) -> Result<&LocalReport> {
+        self.refine_observed(problem, &mut super::NoObserver)
+    }
+
+    /// [`refine`](Self::refine), with `observer` called after every step
+    /// of the stage (one point of a solver with its neighbours), as
+    /// [`minimize`](Self::minimize) does: it sees the run's evaluations
+    /// and best so far (and an empty population: the engine has ended),
+    /// and [`Control::Stop`](super::Control::Stop) ends the stage, with
+    /// [`StopReason::ObserverStop`]. A stage of several starts hands them
+    /// to the run one after another, each whole (they run side by side),
+    /// so a stop there takes effect before the next start.
+    ///
+    /// ```
+    /// use hpsoga::{Control, De, LocalSearch, LocalStop, Problem, Progress, Run, RunOptions,
+    ///              StopReason, Termination};
+    /// use hpsoga::testfns::Rosenbrock;
+    ///
+    /// let problem = Rosenbrock::new(6)?;
+    /// let options = RunOptions::new(Termination::new().max_evaluations(20_000), 1)
+    ///     .stage(LocalSearch::new().starts(1).budget_share(0.9));
+    /// let mut run = Run::new(De::new().population(10), problem.bounds(), options)?;
+    /// while !run.is_finished() {
+    ///     let results: Vec<_> = run.ask().chunks(6).map(|x| problem.evaluate(x)).collect();
+    ///     run.tell(&results)?;
+    /// }
+    /// // Ten steps of the solver, then stop.
+    /// let mut steps = 0;
+    /// let mut observer = |_: &Progress| {
+    ///     steps += 1;
+    ///     if steps == 10 { Control::Stop } else { Control::Continue }
+    /// };
+    /// let local = run.refine_observed(&problem, &mut observer)?;
+    /// assert_eq!(local.starts[0].stop, LocalStop::ObserverStop);
+    /// assert_eq!(local.starts[0].steps, 10);
+    /// assert_eq!(run.stop_reason(), Some(StopReason::ObserverStop));
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`refine`](Self::refine).
+    pub fn refine_observed(
+        &mut self,
+        problem: &dyn Problem,
+        observer: &mut dyn Observer,
+    ) -> Result<&LocalReport> {
         self.check_problem(problem)?;
         let Some(stage) = self.options.stage.clone() else {
             return Err(Error::setting(
@@ -140,8 +186,12 @@ impl<E: Engine> Run<E> {
                 history: &mut self.history,
                 best: &mut self.best,
                 best_point: &mut self.best_point,
+                observer,
+                stopped: false,
+                dimension: self.bounds.dimension(),
             };
             let starts = stage.get().run(input, &mut sink)?;
+            let observer_stop = sink.stopped;
             // The budget ended the run if it is spent, or if the last
             // start ended on its share (what is left pays for no step).
             let spent = self.evaluations >= limit
@@ -154,7 +204,9 @@ impl<E: Engine> Run<E> {
                 starts,
                 engine_stop: self.stop,
             });
-            self.stop = Some(if spent {
+            self.stop = Some(if observer_stop {
+                StopReason::ObserverStop
+            } else if spent {
                 StopReason::MaxEvaluations
             } else {
                 StopReason::StageEnded
@@ -205,8 +257,12 @@ pub(crate) fn stage_seed(seed: u64) -> u64 {
 }
 
 /// The run's counters, best and history as the stage's sink (borrowed
-/// field by field, so that the engine's memory can be read beside them).
+/// field by field, so that the engine's memory can be read beside them),
+/// and the run's observer, called at each step until it asks to stop.
 struct RunSink<'r> {
+    observer: &'r mut dyn Observer,
+    stopped: bool,
+    dimension: usize,
     ranking: crate::ranking::Ranking,
     evaluations: &'r mut u64,
     invalid: &'r mut u64,
@@ -233,11 +289,27 @@ impl StageSink for RunSink<'_> {
     fn count(&mut self, result: &EvaluationResult) {
         self.tally(result);
     }
-    fn step(&mut self) {
+    fn step(&mut self) -> Control {
         *self.iterations += 1;
         self.history.push(IterationRecord {
             evaluations: *self.evaluations,
             best: *self.best,
         });
+        if !self.stopped {
+            let progress = Progress {
+                iteration: *self.iterations,
+                evaluations: *self.evaluations,
+                best: *self.best,
+                best_point: self.best_point,
+                mean: f64::NAN,
+                population: PopulationView::new(self.dimension, &[], &[]),
+            };
+            self.stopped = self.observer.observe(&progress) == Control::Stop;
+        }
+        if self.stopped {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
     }
 }

@@ -17,7 +17,7 @@ use crate::population::PopulationView;
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 
-use super::LocalStart;
+use super::{Control, LocalStart};
 
 /// Where a stage hands every evaluation it makes: the run, which counts
 /// it against the budget, ranks it for its best point and keeps its
@@ -35,8 +35,11 @@ pub trait StageSink {
     /// ranked.
     fn count(&mut self, result: &EvaluationResult);
     /// The end of one step of the stage (a solver's iterate and its
-    /// neighbours): one entry of the run's history.
-    fn step(&mut self);
+    /// neighbours): one entry of the run's history, which the run's
+    /// observer sees. [`Control::Stop`] when the observer asked the run
+    /// to end: the stage should then return what it has, making no more
+    /// evaluations.
+    fn step(&mut self) -> Control;
 }
 
 /// What a stage is handed when the engine has ended.
@@ -94,7 +97,7 @@ impl<'a> StageInput<'a> {
     /// impl StageSink for Count {
     ///     fn record(&mut self, _: &[f64], _: &hpsoga::EvaluationResult) { self.0 += 1 }
     ///     fn count(&mut self, _: &hpsoga::EvaluationResult) { self.0 += 1 }
-    ///     fn step(&mut self) {}
+    ///     fn step(&mut self) -> hpsoga::Control { hpsoga::Control::Continue }
     /// }
     ///
     /// let sphere = Sphere::new(3)?;
@@ -175,7 +178,7 @@ impl<'a> StageInput<'a> {
 /// A stage of one's own is one new type:
 ///
 /// ```
-/// use hpsoga::{De, LocalStart, LocalStop, NoObserver, Problem, Result, Run,
+/// use hpsoga::{Control, De, LocalStart, LocalStop, NoObserver, Problem, Result, Run,
 ///              RunOptions, Stage, StageInput, StageSink, Termination, testfns::Sphere};
 ///
 /// /// Halves the best point towards the origin, as long as that helps.
@@ -193,8 +196,11 @@ impl<'a> StageInput<'a> {
 ///             let y: Vec<f64> = x.iter().map(|v| v / 2.0).collect();
 ///             let result = input.problem.evaluate(&y);
 ///             sink.record(&y, &result);
-///             sink.step();
+///             let control = sink.step();
 ///             spent += 1;
+///             if control == Control::Stop {
+///                 break;
+///             }
 ///             match result {
 ///                 Ok(f) if input.ranking.is_better(&f, &e) => (x, e) = (y, f),
 ///                 _ => break,

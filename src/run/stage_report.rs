@@ -29,6 +29,8 @@ pub enum LocalStop {
     /// A finite-difference neighbour failed or gave a non-finite value, so
     /// the gradient could not be formed.
     NonFiniteGradient,
+    /// The run's observer asked the run to end.
+    ObserverStop,
     /// The solver could not make progress within rounding: its line
     /// search found no step that improves (NLopt's `ROUNDOFF_LIMITED`),
     /// which with difference gradients is how it usually ends near a
@@ -47,6 +49,7 @@ impl std::fmt::Display for LocalStop {
             LocalStop::EvaluationFailed => f.write_str("an evaluation failed"),
             LocalStop::NonFiniteGradient => f.write_str("a difference was not finite"),
             LocalStop::RoundoffLimited => f.write_str("no progress within rounding"),
+            LocalStop::ObserverStop => f.write_str("stopped by the observer"),
             LocalStop::SolverFailed(status) => write!(f, "the solver stopped: {status}"),
         }
     }

@@ -601,7 +601,9 @@ fn the_margin_is_in_each_rows_own_scale() {
             }
         }
         fn count(&mut self, _: &EvaluationResult) {}
-        fn step(&mut self) {}
+        fn step(&mut self) -> hpsoga::Control {
+            hpsoga::Control::Continue
+        }
     }
     let x0 = [5.0];
     let e0 = problem.evaluate(&x0).unwrap();
@@ -640,4 +642,45 @@ fn the_stop_reason_says_what_ended_the_run() {
     );
     assert!(report.evaluations > 990, "{report}");
     assert_eq!(report.stop_reason, Some(StopReason::MaxEvaluations));
+}
+
+/// The observer sees the stage's steps (an empty population: the engine
+/// has ended) and can end it. With two starts, which run side by side,
+/// each reaches the run whole, so a stop during the first ends the stage
+/// before the second, on one thread or many alike.
+#[test]
+fn the_observer_sees_the_stage_and_can_stop_it() {
+    use hpsoga::{Control, Progress, StopReason};
+    let problem = Rosenbrock::new(6).unwrap();
+    let run = |parallelism: Parallelism| {
+        let mut stage_steps = 0;
+        let mut observer = |p: &Progress| {
+            if p.population.is_empty() {
+                stage_steps += 1;
+            }
+            if stage_steps == 5 {
+                Control::Stop
+            } else {
+                Control::Continue
+            }
+        };
+        let options = with_local(20_000, 3, LocalSearch::new().starts(2).budget_share(0.5))
+            .parallelism(parallelism);
+        let report = Run::new(De::new().population(20), problem.bounds(), options)
+            .unwrap()
+            .minimize(&problem, &mut observer)
+            .unwrap();
+        (report, stage_steps)
+    };
+    let (serial, serial_steps) = run(Parallelism::Serial);
+    let (parallel, parallel_steps) = run(Parallelism::Parallel);
+    assert!(serial.same_outcome(&parallel), "{serial}\n{parallel}");
+    assert_eq!(serial_steps, parallel_steps);
+    assert_eq!(serial.stop_reason, Some(StopReason::ObserverStop));
+    let stage = serial.local.as_ref().unwrap();
+    // Both starts were chosen; the first reached the run whole, the
+    // second never did, and no restart followed.
+    assert_eq!(stage.starts.len(), 1, "{stage:?}");
+    assert!(stage.starts[0].steps > 5, "{stage:?}");
+    assert!(serial.evaluations < 20_000);
 }
