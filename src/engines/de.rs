@@ -197,9 +197,9 @@ impl Engine for De {
                 trial[j] = if crossed {
                     let v = a[j] + f * (b[j] - c[j]);
                     if v < lower[j] {
-                        0.5 * (lower[j] + target[j])
+                        midpoint(lower[j], target[j])
                     } else if v > upper[j] {
-                        0.5 * (upper[j] + target[j])
+                        midpoint(upper[j], target[j])
                     } else if v.is_nan() {
                         target[j]
                     } else {
@@ -254,5 +254,20 @@ impl Engine for De {
     fn replace(&self, s: &mut DeState, slot: usize, point: &[f64], evaluation: Evaluation) {
         s.x[slot * s.dim..(slot + 1) * s.dim].copy_from_slice(point);
         s.evals[slot] = evaluation;
+    }
+}
+
+/// The midpoint of a bound and a point inside the box: `(a + b) / 2`
+/// where that sum is finite (the bits every run has had), else a form that
+/// cannot overflow (both near `f64::MAX` of one sign), inside the box
+/// since the width is finite ([`Bounds::new`](crate::Bounds::new) refuses
+/// another).
+#[inline]
+fn midpoint(bound: f64, point: f64) -> f64 {
+    let m = 0.5 * (bound + point);
+    if m.is_finite() {
+        m
+    } else {
+        bound + 0.5 * (point - bound)
     }
 }

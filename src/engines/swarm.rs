@@ -325,7 +325,13 @@ impl SwarmMove {
                 * (coef.w * v[j]
                     + c1 * r1 * (personal_best[j] - xj)
                     + c2 * r2 * (global_best[j] - xj));
-            let vj = vj.clamp(-vmax[j], vmax[j]);
+            // On a box wider than f64::MAX / (c1 + c2) the two pulls can
+            // overflow to opposite infinities: their sum is no direction.
+            let vj = if vj.is_nan() {
+                0.0
+            } else {
+                vj.clamp(-vmax[j], vmax[j])
+            };
             let (nx, moved) = self.repair.apply_flagged(xj + vj, lower[j], upper[j]);
             x[j] = nx;
             v[j] = if moved {
@@ -491,6 +497,39 @@ mod tests {
             pbest: (0..m).map(|i| i as f64).collect(),
             pbest_eval: evals,
             vmax: vec![1.0],
+        }
+    }
+
+    /// A particle between a personal best and a global best half of
+    /// f64::MAX away on either side: the pulls overflow to opposite
+    /// infinities for some draws, and the velocity stays a number inside
+    /// its clamp, the position inside the box.
+    #[test]
+    fn opposite_overflowing_pulls_give_no_velocity_that_is_not_a_number() {
+        use rand::SeedableRng;
+        let half = f64::MAX / 2.0;
+        let bounds = Bounds::new(vec![-half], vec![half]).unwrap();
+        // Reflection keeps the velocity a repaired particle had, negated.
+        let moves = SwarmMove::new()
+            .inertia(Inertia::Constant(1.0))
+            .repair(crate::operators::Repair::Reflect);
+        let vmax = moves.max_speeds(&bounds);
+        let mut rng = SearchRng::seed_from_u64(3);
+        let coef = moves.coefficients(0.0);
+        for _ in 0..20_000 {
+            let (mut x, mut v) = ([0.0], [0.0]);
+            moves.step(
+                coef,
+                &mut x,
+                &mut v,
+                &[half],
+                &[-half],
+                &bounds,
+                &vmax,
+                &mut rng,
+            );
+            assert!(v[0].abs() <= vmax[0], "{v:?}");
+            assert!(bounds.contains(&x), "{x:?}");
         }
     }
 

@@ -149,7 +149,12 @@ pub fn simulated_binary_crossover(
                 (1.0 / (2.0 - spread * alpha)).powf(power)
             }
         };
-        let mid = 0.5 * (y1 + y2);
+        // Near f64::MAX the sum overflows; the difference never does (the
+        // box's width is finite).
+        let mid = match 0.5 * (y1 + y2) {
+            m if m.is_finite() => m,
+            _ => y1 + 0.5 * d,
+        };
         let c1 = (mid - 0.5 * betaq(y1 - lo) * d).clamp(lo, hi);
         let c2 = (mid + 0.5 * betaq(hi - y2) * d).clamp(lo, hi);
         let (c1, c2) = if c1.is_finite() && c2.is_finite() {

@@ -9,6 +9,7 @@ mod checkpoint;
 mod constraints;
 mod derivatives;
 mod engines;
+mod extreme_bounds;
 mod files;
 mod formation;
 mod formation_derivatives;

@@ -306,6 +306,32 @@ proptest! {
         }
     }
 
+    /// Near `f64::MAX` the parents' sum overflows: the children still
+    /// spread about their mean (before, both went to the upper bound).
+    #[test]
+    fn simulated_binary_children_spread_about_the_mean_near_the_largest_float(
+        fa in 0.5f64..1.0,
+        fb in 0.5f64..1.0,
+        eta in 0.5f64..50.0,
+        seed in any::<u64>(),
+    ) {
+        let (lo, hi) = ([0.5 * f64::MAX], [f64::MAX]);
+        let (a, b) = ([fa * f64::MAX], [fb * f64::MAX]);
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut u: Vec<f64> = (0..3).map(|_| rng.random::<f64>()).collect();
+        u[0] = 0.25; // crossed
+        let (mut c1, mut c2) = ([0.0], [0.0]);
+        simulated_binary_crossover(&a, &b, &lo, &hi, eta, &u, &mut c1, &mut c2);
+        prop_assert!(inside(&c1, &lo, &hi) && inside(&c2, &lo, &hi));
+        if (fa - fb).abs() > 1e-12 {
+            let mid = 0.5 * a[0] + 0.5 * b[0];
+            let (low, high) = (c1[0].min(c2[0]), c1[0].max(c2[0]));
+            let slack = 1e-12 * (hi[0] - lo[0]);
+            prop_assert!(low <= mid + slack && mid - slack <= high,
+                "{} and {} around {}", low, high, mid);
+        }
+    }
+
     #[test]
     fn simulated_binary_crossover_of_a_point_with_itself_copies_it(
         (lo, hi, a, _b) in box_and_two_points(),
