@@ -97,6 +97,8 @@ pub mod engines;
 mod error;
 #[cfg(feature = "serde")]
 pub mod files;
+#[cfg(feature = "serde")]
+mod float_serde;
 pub mod formation;
 pub mod integrate;
 pub mod islands;

@@ -150,8 +150,10 @@ impl TryFrom<RawBounds> for Bounds {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Evaluation {
     /// Objective value (lower is better).
+    #[cfg_attr(feature = "serde", serde(with = "crate::float_serde"))]
     pub objective: f64,
     /// Total constraint violation, `>= 0`, zero when feasible.
+    #[cfg_attr(feature = "serde", serde(with = "crate::float_serde"))]
     pub violation: f64,
 }
 

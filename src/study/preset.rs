@@ -137,9 +137,10 @@ pub struct Preset {
     /// The problem's penalty coefficients.
     pub penalties: Penalties,
     /// RMS slot error up to which the terminal constraint counts as met
-    /// during the search, m (a solution needs at most the scenario's
-    /// tolerance).
-    pub terminal_tolerance: f64,
+    /// during the search, as a fraction of the scenario's own solution
+    /// tolerance (1: the scenario's; a solution needs at most that), so
+    /// that a preset serves a scenario of any size.
+    pub terminal_tolerance_fraction: f64,
     /// The local stage that follows each engine, if any.
     pub local: Option<LocalSearch>,
     /// How evaluations compare.
@@ -172,7 +173,7 @@ impl Preset {
             mutation: AccelerationMutation::section_vi(),
             selection: Selection::paper(),
             penalties: Penalties::default(),
-            terminal_tolerance: 100.0,
+            terminal_tolerance_fraction: 1.0,
             local: None,
             ranking: Ranking::Penalty,
             library_hybrid: false,
@@ -202,7 +203,7 @@ impl Preset {
                 envelope: 1e5,
                 ..Penalties::default()
             },
-            terminal_tolerance: 50.0,
+            terminal_tolerance_fraction: 0.5,
             local: None,
             ranking: Ranking::Penalty,
             library_hybrid: false,
@@ -219,7 +220,7 @@ impl Preset {
         Preset {
             name: PresetName::Memetic,
             local: Some(LocalSearch::new()),
-            terminal_tolerance: 100.0,
+            terminal_tolerance_fraction: 1.0,
             ranking: Ranking::Feasibility,
             ..Preset::tuned()
         }
@@ -291,9 +292,10 @@ impl Preset {
         &self,
         scenario: Scenario<V, S, C>,
     ) -> Result<FormationProblem<V, S, C>> {
+        let metres = self.terminal_tolerance_fraction * scenario.solution_tolerance();
         FormationProblem::new(scenario)?
             .with_penalties(self.penalties)?
-            .with_terminal_tolerance(self.terminal_tolerance)
+            .with_terminal_tolerance(metres)
     }
 
     /// A run's options: the budget, the seed, the ranking and the local

@@ -705,3 +705,41 @@ fn a_decision_length_that_overflows_is_refused() {
     assert!(DecisionLayout::new(usize::MAX, 1, 1).is_err());
     assert!(DecisionLayout::new(1 << 20, 1 << 20, 1).is_ok());
 }
+
+/// A preset serves a scenario of any size: its search tolerance is a
+/// fraction of the scenario's own solution tolerance, never the reference
+/// scenario's 100 m. The tuned HPSOGA solution of the reference scenario
+/// (an RMS slot error under 100 m, more than 1 m) is a solution there and
+/// not one of the same scenario asking for 1 m.
+#[test]
+fn a_presets_terminal_tolerance_follows_the_scenarios() {
+    use hpsoga::formation::ScenarioBuilder;
+    use hpsoga::study::Preset;
+    let text = std::fs::read_to_string("docs/figures/tuned/hpsoga/solution.json").unwrap();
+    let stored: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let x: Vec<f64> = stored["decision"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let reference = Scenario::duan2013();
+    let strict = ScenarioBuilder::from(Scenario::duan2013())
+        .solution_tolerance(1.0)
+        .build()
+        .unwrap();
+    for preset in [Preset::memetic(), Preset::tuned(), Preset::paper()] {
+        let loose = preset.problem(reference.clone()).unwrap();
+        let tight = preset.problem(strict.clone()).unwrap();
+        let a = loose.assess(&x).unwrap();
+        assert!(
+            a.rms_slot_error_m > 1.0 && a.rms_slot_error_m < 100.0,
+            "{a:?}"
+        );
+        assert!(
+            !tight.evaluate(&x).unwrap().is_feasible(),
+            "{}",
+            preset.name_str()
+        );
+    }
+}

@@ -184,3 +184,65 @@ fn a_genetic_steps_other_operators_round_trip_through_json() {
     let e = back.validate().unwrap_err().to_string();
     assert!(e.contains("mutation = Jitter { scale: 0.5 }"), "{e}");
 }
+
+fn any_float() -> impl proptest::strategy::Strategy<Value = f64> {
+    use proptest::prelude::*;
+    prop_oneof![
+        any::<f64>(),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(f64::NAN),
+        Just(-0.0),
+    ]
+}
+
+/// The bits of a value, with every NaN as one (JSON keeps no payload).
+fn bits(v: f64) -> u64 {
+    if v.is_nan() {
+        f64::NAN.to_bits()
+    } else {
+        v.to_bits()
+    }
+}
+
+proptest::proptest! {
+    /// An evaluation reads back from JSON as it was, infinities and NaN
+    /// included (serde_json alone writes them as null, which it cannot
+    /// read back), and from the binary form bit for bit.
+    #[test]
+    fn an_evaluation_round_trips_whatever_its_values(
+        objective in any_float(),
+        violation in any_float(),
+    ) {
+        let e = hpsoga::Evaluation::new(objective, violation);
+        let text = serde_json::to_string(&e).unwrap();
+        let back: hpsoga::Evaluation = serde_json::from_str(&text).unwrap();
+        proptest::prop_assert_eq!(bits(back.objective), bits(objective), "{}", text);
+        proptest::prop_assert_eq!(bits(back.violation), bits(violation), "{}", text);
+    }
+}
+
+/// A report whose population still holds the worst evaluation (a run
+/// that evaluated nothing valid) reads back from JSON.
+#[test]
+fn a_report_with_the_worst_evaluation_round_trips_through_json() {
+    use hpsoga::{Bounds, EvaluationFailure, EvaluationResult, Problem};
+    struct Failing(Bounds);
+    impl Problem for Failing {
+        fn bounds(&self) -> &Bounds {
+            &self.0
+        }
+        fn evaluate(&self, _: &[f64]) -> EvaluationResult {
+            Err(EvaluationFailure::new("always"))
+        }
+    }
+    let problem = Failing(Bounds::uniform(2, 0.0, 1.0).unwrap());
+    let report = Hpsoga::new()
+        .population(6)
+        .minimize(&problem, &Termination::new().max_iterations(2), 1)
+        .unwrap();
+    assert_eq!(report.best, hpsoga::Evaluation::WORST);
+    let text = serde_json::to_string(&report).unwrap();
+    let back: hpsoga::Report = serde_json::from_str(&text).unwrap();
+    assert!(back.same_outcome(&report), "{text}");
+}
