@@ -85,6 +85,13 @@ struct PayloadOut<'a, E: Engine> {
     run: &'a Run<E>,
 }
 
+/// The first two fields of a payload.
+#[derive(serde::Deserialize)]
+struct PayloadHead {
+    crate_version: String,
+    engine_name: String,
+}
+
 #[derive(serde::Deserialize)]
 #[serde(bound(deserialize = "E: DeserializeOwned, E::State: DeserializeOwned"))]
 struct PayloadIn<E: Engine> {
@@ -250,6 +257,26 @@ where
         // refuse cannot be trusted to read one.
         engine.validate(options.get_termination())?;
         let payload = unframe(MAGIC, bytes, path)?;
+        // The crate version and the engine's name come first: read them
+        // alone, so that another engine's checkpoint is refused by name
+        // rather than by whatever its state looks like read as this one's.
+        if let Ok((head, _)) = postcard::take_from_bytes::<PayloadHead>(payload) {
+            if head.crate_version != CRATE_VERSION {
+                return Err(refuse(
+                    path,
+                    format!(
+                        "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
+                        head.crate_version
+                    ),
+                ));
+            }
+            if head.engine_name != engine.name() {
+                return Err(refuse(
+                    path,
+                    format!("made by engine {}, not {}", head.engine_name, engine.name()),
+                ));
+            }
+        }
         let stored: PayloadIn<E> = postcard::from_bytes(payload)
             .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
         if stored.crate_version != CRATE_VERSION {

@@ -118,10 +118,9 @@ fn a_checkpoint_of_another_run_is_refused_with_the_reason() {
     ga_run.tell(&results).unwrap();
     let ga_bytes = ga_run.to_checkpoint_bytes().unwrap();
     let reason = load(pso.clone(), p.bounds(), &options(), &ga_bytes);
-    assert!(
-        reason.contains("GA") || reason.contains("engine"),
-        "{reason}"
-    );
+    // Named, not "a varint that did not terminate" from reading a GA's
+    // state as a swarm's.
+    assert!(reason.contains("made by engine GA, not PSO"), "{reason}");
 
     // Damaged bytes: truncated at every length, one byte flipped anywhere
     // in the payload, another format version, not a checkpoint at all.
