@@ -20,6 +20,7 @@ mod solve;
 mod stage;
 mod starts;
 mod tracker;
+mod unit_box;
 
 pub use basin_hopping::BasinHopping;
 pub use settings::{LocalSearch, LocalSolver};
