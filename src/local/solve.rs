@@ -34,13 +34,11 @@ pub(crate) struct Job<'a> {
 /// leaves some) goes to restarts from the best point found (a fresh
 /// quasi-Newton model often moves on where the old one had stalled), one
 /// after another, for as long as each restart improves it. A restart
-/// from a start that settled (it converged, or its solver sat still: no
-/// progress within rounding, or stalled; on the margin-shifted
-/// constraints) asks for a margin a
-/// thousand times smaller
-/// (down to a millionth of the settings'), so that the stage ends on the
-/// constraints' boundary rather than a margin away from it, holding them
-/// where the solver's converged iterates do.
+/// from a start that settled on the margin-shifted constraints (it
+/// converged, made no progress within rounding, or stalled) asks for a
+/// margin a thousand times smaller, down to a millionth of the
+/// settings', so that the stage ends on the constraints' boundary rather
+/// than a margin inside it.
 pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalStart> {
     let s = stage.settings;
     let gradients = matches!(s.solver, LocalSolver::Slsqp);
@@ -62,15 +60,14 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
     let count = stage.starts.len().min(affordable.max(1));
     let mut best: Option<(Vec<f64>, Evaluation)> = None;
     // Whether the last start that ended at the best point settled.
-    let mut converged = false;
+    let mut settled_at_best = false;
     let keep = |best: &mut Option<(Vec<f64>, Evaluation)>, x: &[f64], e: Evaluation| {
-        let better = best
+        if best
             .as_ref()
-            .is_none_or(|(_, b)| stage.ranking.is_better(&e, b));
-        if better {
+            .is_none_or(|(_, b)| stage.ranking.is_better(&e, b))
+        {
             *best = Some((x.to_vec(), e));
         }
-        better
     };
     for (x, e) in &stage.starts {
         keep(&mut best, x, *e);
@@ -115,11 +112,11 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
     let mut finish = |start: LocalStart,
                       left: &mut u64,
                       best: &mut Option<(Vec<f64>, Evaluation)>,
-                      converged: &mut bool| {
+                      settled_at_best: &mut bool| {
         *left -= start.evaluations;
         keep(best, &start.point, start.to);
         if ends_at_best(best, &start) {
-            *converged = settled(&start.stop);
+            *settled_at_best = settled(&start.stop);
         }
         out.push(start);
     };
@@ -129,7 +126,7 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
         let (x0, e0) = &stage.starts[0];
         let start = one(x0, *e0, (share, s.margin), sink);
         stopped = start.stop == LocalStop::ObserverStop;
-        finish(start, &mut left, &mut best, &mut converged);
+        finish(start, &mut left, &mut best, &mut settled_at_best);
     } else if share >= step {
         // Several starts reach the run one after another, each whole: the
         // observer sees their steps then, and a stop ends the stage before
@@ -151,7 +148,7 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
                         break;
                     }
                     stopped = buffer.replay(sink);
-                    finish(start, &mut left, &mut best, &mut converged);
+                    finish(start, &mut left, &mut best, &mut settled_at_best);
                 }
             }
         } else {
@@ -161,7 +158,7 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
                 }
                 let (start, buffer) = buffered(x);
                 stopped = buffer.replay(sink);
-                finish(start, &mut left, &mut best, &mut converged);
+                finish(start, &mut left, &mut best, &mut settled_at_best);
             }
         }
     }
@@ -175,14 +172,14 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             break;
         }
         let Some((x0, e0)) = best.clone() else { break };
-        let polish = converged && margin > floor;
+        let polish = settled_at_best && margin > floor;
         if polish {
             margin = (margin * MARGIN_SHRINK).max(floor);
         }
         let start = one(&x0, e0, (left, margin), sink);
         let improved = significant(stage.ranking, &start.to, &e0, s.tolerance);
         stopped = start.stop == LocalStop::ObserverStop;
-        finish(start, &mut left, &mut best, &mut converged);
+        finish(start, &mut left, &mut best, &mut settled_at_best);
         // A polishing restart that gained nothing may still be followed
         // by one with a smaller margin.
         let shrink_again = polish && margin > floor;
