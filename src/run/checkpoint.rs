@@ -85,19 +85,12 @@ struct PayloadOut<'a, E: Engine> {
     run: &'a Run<E>,
 }
 
-/// The first two fields of a payload.
+/// The first two fields of a payload ([`PayloadOut`]'s), read before
+/// the run that follows them.
 #[derive(serde::Deserialize)]
 struct PayloadHead {
     crate_version: String,
     engine_name: String,
-}
-
-#[derive(serde::Deserialize)]
-#[serde(bound(deserialize = "E: DeserializeOwned, E::State: DeserializeOwned"))]
-struct PayloadIn<E: Engine> {
-    crate_version: String,
-    engine_name: String,
-    run: Run<E>,
 }
 
 pub(crate) fn refuse(path: &str, reason: impl Into<String>) -> Error {
@@ -260,45 +253,25 @@ where
         // The crate version and the engine's name come first: read them
         // alone, so that another engine's checkpoint is refused by name
         // rather than by whatever its state looks like read as this one's.
-        if let Ok((head, _)) = postcard::take_from_bytes::<PayloadHead>(payload) {
-            if head.crate_version != CRATE_VERSION {
-                return Err(refuse(
-                    path,
-                    format!(
-                        "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
-                        head.crate_version
-                    ),
-                ));
-            }
-            if head.engine_name != engine.name() {
-                return Err(refuse(
-                    path,
-                    format!("made by engine {}, not {}", head.engine_name, engine.name()),
-                ));
-            }
-        }
-        let stored: PayloadIn<E> = postcard::from_bytes(payload)
-            .map_err(|e| refuse(path, format!("corrupt or of another engine: {e}")))?;
-        if stored.crate_version != CRATE_VERSION {
+        let corrupt =
+            |e: postcard::Error| refuse(path, format!("corrupt or of another engine: {e}"));
+        let (head, state) = postcard::take_from_bytes::<PayloadHead>(payload).map_err(corrupt)?;
+        if head.crate_version != CRATE_VERSION {
             return Err(refuse(
                 path,
                 format!(
                     "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
-                    stored.crate_version
+                    head.crate_version
                 ),
             ));
         }
-        if stored.engine_name != engine.name() {
+        if head.engine_name != engine.name() {
             return Err(refuse(
                 path,
-                format!(
-                    "made by engine {}, not {}",
-                    stored.engine_name,
-                    engine.name()
-                ),
+                format!("made by engine {}, not {}", head.engine_name, engine.name()),
             ));
         }
-        let mut run = stored.run;
+        let mut run: Run<E> = postcard::from_bytes(state).map_err(corrupt)?;
         let mismatch = |what: &str, stored: String, given: String| {
             refuse(
                 path,
