@@ -9,7 +9,9 @@ use hpsoga::{
 };
 use rand::{RngExt, SeedableRng};
 
-use crate::common::{PRESSURE_VESSEL_OPTIMUM, PressureVessel, pressure_vessel};
+use crate::common::{
+    PRESSURE_VESSEL_OPTIMUM, PressureVessel, pressure_vessel, tuned_hpsoga_decision,
+};
 
 #[test]
 fn the_measure_is_the_normalised_sum_of_positive_parts() {
@@ -118,14 +120,7 @@ fn the_formation_constraint_vector_agrees_with_the_total_violation() {
     // Decisions around a solution of the reference scenario (one the paper
     // example wrote), some still feasible, most not: random ones across the
     // whole box mostly stall or dive before the end.
-    let text = std::fs::read_to_string("docs/figures/tuned/hpsoga/solution.json").unwrap();
-    let stored: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let solution: Vec<f64> = stored["decision"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let solution = tuned_hpsoga_decision();
     let mut g = vec![0.0; layout.len()];
     let mut checked = 0;
     let mut feasible = 0;

@@ -715,14 +715,7 @@ fn a_decision_length_that_overflows_is_refused() {
 fn a_presets_terminal_tolerance_follows_the_scenarios() {
     use hpsoga::formation::ScenarioBuilder;
     use hpsoga::study::Preset;
-    let text = std::fs::read_to_string("docs/figures/tuned/hpsoga/solution.json").unwrap();
-    let stored: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let x: Vec<f64> = stored["decision"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let x = crate::common::tuned_hpsoga_decision();
     let reference = Scenario::duan2013();
     let strict = ScenarioBuilder::from(Scenario::duan2013())
         .solution_tolerance(1.0)

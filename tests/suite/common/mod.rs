@@ -77,3 +77,16 @@ pub fn pressure_vessel() -> VectorConstrained<PressureVessel> {
 /// The pressure vessel's best known design cost (Coello and Montes 2002,
 /// and later), with L <= 200: at (0.7782, 0.3846, 40.3196, 200).
 pub const PRESSURE_VESSEL_OPTIMUM: f64 = 5885.3328;
+
+/// The decision of a solution of the reference scenario the paper example
+/// wrote (the tuned preset's HPSOGA, `docs/figures/tuned/hpsoga`).
+pub fn tuned_hpsoga_decision() -> Vec<f64> {
+    let text = std::fs::read_to_string("docs/figures/tuned/hpsoga/solution.json").unwrap();
+    let stored: serde_json::Value = serde_json::from_str(&text).unwrap();
+    stored["decision"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
