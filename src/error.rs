@@ -136,6 +136,18 @@ pub enum Error {
         source: IoError,
     },
 
+    /// A result folder another run is writing: its lock (`files::FolderLock`,
+    /// feature `serde`) is held.
+    #[error(
+        "result folder {path} is in use by {holder}: wait for it to end or choose another folder"
+    )]
+    FolderInUse {
+        /// The folder.
+        path: String,
+        /// Who holds it (`process 1234`).
+        holder: String,
+    },
+
     /// A file or text whose content cannot be used: a syntax error (with its
     /// line and column), a value of the wrong type, an unknown key, or a
     /// value out of range; the reason names the key.

@@ -26,7 +26,7 @@ fn a_set_is_complete_only_after_finish_and_while_its_files_are_intact() {
 }
 
 #[test]
-fn a_new_set_removes_the_manifest_at_once_and_stale_files_at_the_end() {
+fn a_new_set_unmarks_the_old_one_at_its_first_write_and_removes_stale_files_at_the_end() {
     let d = dir();
     let mut old = ResultSet::begin(d.path()).unwrap();
     old.write("statistics.json", b"old").unwrap();
@@ -35,8 +35,10 @@ fn a_new_set_removes_the_manifest_at_once_and_stale_files_at_the_end() {
     std::fs::write(d.path().join("mine.txt"), b"not listed").unwrap();
 
     let mut new = ResultSet::begin(d.path()).unwrap();
-    assert!(!ResultSet::is_complete(d.path()).unwrap());
+    // A run that fails before it writes leaves the old set as it was.
+    assert!(ResultSet::is_complete(d.path()).unwrap());
     new.write("keep.json", b"new").unwrap();
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
     new.finish().unwrap();
     assert!(!d.path().join("statistics.json").exists());
     assert_eq!(std::fs::read(d.path().join("keep.json")).unwrap(), b"new");
@@ -184,4 +186,183 @@ fn written_files_have_ordinary_permissions() {
     std::fs::set_permissions(&atomic, std::fs::Permissions::from_mode(0o640)).unwrap();
     write_atomic(&atomic, b"y").unwrap();
     assert_eq!(mode(&atomic), 0o640);
+}
+
+/// The manifest a hostile user planted with a link: `lnk/precious.txt`
+/// where `lnk` is a link to another folder. The file it names is not the
+/// set's, and stays.
+#[cfg(unix)]
+#[test]
+fn a_listed_name_through_a_link_is_neither_removed_nor_read() {
+    let outer = dir();
+    let (d, elsewhere) = (outer.path().join("results"), outer.path().join("elsewhere"));
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::write(elsewhere.join("precious.txt"), b"precious").unwrap();
+    std::os::unix::fs::symlink(&elsewhere, d.join("lnk")).unwrap();
+    // Listed with its true length and hash, "complete".
+    let planted = format!(
+        r#"{{"complete": true, "files": [{{"name": "lnk/precious.txt", "bytes": 8, "fnv1a": "{:016x}"}}]}}"#,
+        fnv1a(b"precious")
+    );
+    std::fs::write(d.join(MANIFEST), planted).unwrap();
+    assert!(
+        !ResultSet::is_complete(&d).unwrap(),
+        "a file through a link is not the set's"
+    );
+    let set = ResultSet::begin(&d).unwrap();
+    assert_eq!(set.ignored().len(), 1, "{:?}", set.ignored());
+    assert!(set.ignored()[0].contains("lnk/precious.txt"));
+    set.finish().unwrap();
+    assert_eq!(
+        std::fs::read(elsewhere.join("precious.txt")).unwrap(),
+        b"precious"
+    );
+}
+
+/// `write` into a sub-folder that is a link to another folder replaces the
+/// link by a folder of the set; the other folder is not written.
+#[cfg(unix)]
+#[test]
+fn a_linked_sub_folder_is_replaced_not_followed() {
+    let outer = dir();
+    let (d, elsewhere) = (outer.path().join("results"), outer.path().join("elsewhere"));
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, d.join("hpsoga")).unwrap();
+    let mut set = ResultSet::begin(&d).unwrap();
+    set.write("hpsoga/solution.json", b"{}").unwrap();
+    set.finish().unwrap();
+    assert_eq!(std::fs::read_dir(&elsewhere).unwrap().count(), 0);
+    let sub = std::fs::symlink_metadata(d.join("hpsoga")).unwrap();
+    assert!(sub.is_dir() && !sub.file_type().is_symlink());
+    assert!(ResultSet::is_complete(&d).unwrap());
+}
+
+/// A manifest listing a folder, a name with NUL, the lock, a name twice
+/// or garbage: the next runs are not made to fail by it, each bad name is
+/// reported, and the next manifest replaces it.
+#[test]
+fn a_bad_manifest_is_reported_and_replaced_not_obeyed() {
+    let d = dir();
+    std::fs::create_dir(d.path().join("sub")).unwrap();
+    std::fs::write(d.path().join("sub/keep.txt"), b"mine").unwrap();
+    let planted = r#"{"complete": false, "files": [
+        {"name": "sub", "bytes": 0, "fnv1a": ""},
+        {"name": "a\u0000b", "bytes": 0, "fnv1a": ""},
+        {"name": ".hpsoga.lock", "bytes": 0, "fnv1a": ""},
+        {"name": "old.txt", "bytes": 0, "fnv1a": ""},
+        {"name": "old.txt", "bytes": 0, "fnv1a": ""}]}"#;
+    for round in 0..2 {
+        std::fs::write(d.path().join("old.txt"), b"stale").unwrap();
+        std::fs::write(d.path().join(MANIFEST), planted).unwrap();
+        let mut set = ResultSet::begin(d.path()).unwrap();
+        assert_eq!(set.ignored().len(), 4, "round {round}: {:?}", set.ignored());
+        set.write("new.txt", b"new").unwrap();
+        set.finish().unwrap();
+        assert!(ResultSet::is_complete(d.path()).unwrap());
+        assert!(
+            !d.path().join("old.txt").exists(),
+            "the good name is obeyed"
+        );
+        assert_eq!(
+            std::fs::read(d.path().join("sub/keep.txt")).unwrap(),
+            b"mine"
+        );
+        // The next set finds nothing to ignore: the manifest was replaced.
+        assert!(ResultSet::begin(d.path()).unwrap().ignored().is_empty());
+    }
+    for garbage in ["{", "[1, 2]", "\u{0}\u{1}"] {
+        std::fs::write(d.path().join(MANIFEST), garbage).unwrap();
+        let set = ResultSet::begin(d.path()).unwrap();
+        assert_eq!(set.ignored().len(), 1);
+        assert!(
+            set.ignored()[0].contains("not a manifest"),
+            "{:?}",
+            set.ignored()
+        );
+        set.finish().unwrap();
+        assert!(ResultSet::is_complete(d.path()).unwrap());
+    }
+}
+
+/// A listed name that is a link to `/dev/zero`, or a file longer than
+/// listed, is judged without reading it whole.
+#[cfg(unix)]
+#[test]
+fn a_check_of_completeness_reads_no_more_than_listed() {
+    let d = dir();
+    let mut set = ResultSet::begin(d.path()).unwrap();
+    set.write("a.bin", b"0123").unwrap();
+    set.finish().unwrap();
+    std::fs::remove_file(d.path().join("a.bin")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", d.path().join("a.bin")).unwrap();
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
+    std::fs::remove_file(d.path().join("a.bin")).unwrap();
+    let big = std::fs::File::create(d.path().join("a.bin")).unwrap();
+    big.set_len(1 << 40).unwrap(); // sparse: a terabyte read would never end
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
+    // A manifest that lists a file larger than the cap is not believed.
+    let planted =
+        r#"{"complete": true, "files": [{"name": "a.bin", "bytes": 1099511627776, "fnv1a": "0"}]}"#;
+    std::fs::write(d.path().join(MANIFEST), planted).unwrap();
+    assert!(!ResultSet::is_complete(d.path()).unwrap());
+}
+
+/// Two runs into one folder: the second is refused, naming the first,
+/// until the first ends; then it may go.
+#[test]
+fn a_second_set_in_one_folder_is_refused_while_the_first_runs() {
+    let d = dir();
+    let mut first = ResultSet::begin(d.path()).unwrap();
+    first.write("x.txt", b"1").unwrap();
+    let err = ResultSet::begin(d.path()).unwrap_err();
+    assert!(matches!(err, Error::FolderInUse { .. }), "{err}");
+    assert!(
+        err.to_string()
+            .contains(&format!("process {}", std::process::id())),
+        "{err}"
+    );
+    first.finish().unwrap();
+    let second = ResultSet::begin(d.path()).unwrap();
+    second.finish().unwrap();
+    // The lock file is not part of the set.
+    assert!(ResultSet::is_complete(d.path()).unwrap());
+}
+
+/// What killed writes left (temporaries of the manifest, of a listed file
+/// in a sub-folder) is swept by the next set; a file merely named like one
+/// but not a temporary of a listed file stays.
+#[test]
+fn the_next_set_sweeps_the_temporaries_of_killed_writes() {
+    let d = dir();
+    let mut set = ResultSet::begin(d.path()).unwrap();
+    set.write("hpsoga/solution.json", b"{}").unwrap();
+    set.finish().unwrap();
+    let left = [
+        ".manifest.json.Ab12Cd.tmp",
+        "hpsoga/.solution.json.x9Y8z7.tmp",
+    ];
+    let kept = [
+        ".manifest.json.toolong1.tmp",
+        "hpsoga/.other.json.abcdef.tmp",
+        "notes.tmp",
+    ];
+    for name in left.iter().chain(&kept) {
+        std::fs::write(d.path().join(name), b"half").unwrap();
+    }
+    drop(ResultSet::begin(d.path()).unwrap());
+    for name in left {
+        assert!(!d.path().join(name).exists(), "{name} swept");
+    }
+    for name in kept {
+        assert!(d.path().join(name).exists(), "{name} kept");
+    }
+}
+
+/// FNV-1a as the manifest writes it (the published 64-bit parameters).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
