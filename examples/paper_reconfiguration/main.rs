@@ -101,16 +101,74 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e, 2),
     };
+    if let Err(e) = check_resume(&args, &setup) {
+        return fail(e, 2);
+    }
+    // The folder is ours from before the first evaluation to the last
+    // file: a second run into it is refused here, naming this one.
+    let mut set = match ResultSet::begin(&args.out) {
+        Ok(set) => set,
+        Err(e @ Error::FolderInUse { .. }) => return fail(e, 2),
+        Err(e) => return fail(e, 1),
+    };
+    for line in set.ignored() {
+        eprintln!("paper_reconfiguration: warning: {line}");
+    }
     println!("{} (--preset paper|tuned|memetic)", setup.preset);
     let done = match args.seeds {
-        Some(k) => seeds(&args, &setup, k),
-        None => single(&args, &setup),
+        Some(k) => seeds(&args, &setup, k, &mut set),
+        None => single(&args, &setup, &mut set),
     };
-    match done {
-        Ok(()) => ExitCode::SUCCESS,
+    match done.and_then(|()| set.finish()) {
+        Ok(()) => {
+            eprintln!("wrote {}", args.out.display());
+            ExitCode::SUCCESS
+        }
         Err(e @ (Error::InvalidSetting { .. } | Error::Checkpoint { .. })) => fail(e, 2),
         Err(e) => fail(e, 1),
     }
+}
+
+/// The checkpoint of `algorithm` under `--out`.
+fn checkpoint_path(args: &Args, algorithm: Algorithm) -> PathBuf {
+    (args.out)
+        .join(algorithm.name().to_lowercase())
+        .join("checkpoint.bin")
+}
+
+/// `--resume` continues at least one algorithm, and each from a file that
+/// is there: a dangling link or a folder in a checkpoint's place is
+/// refused, not taken for "no checkpoint yet".
+fn check_resume(args: &Args, s: &Setup) -> Result<(), Error> {
+    if !args.resume {
+        return Ok(());
+    }
+    let mut found = 0;
+    for &a in &s.algorithms {
+        let path = checkpoint_path(args, a);
+        match (std::fs::symlink_metadata(&path), std::fs::metadata(&path)) {
+            (Err(_), _) => eprintln!(
+                "paper_reconfiguration: no checkpoint of {} yet at {}: it starts from the beginning",
+                a.name(),
+                path.display()
+            ),
+            (Ok(_), Ok(m)) if m.is_file() => found += 1,
+            (Ok(_), _) => {
+                return Err(Error::Checkpoint {
+                    path: path.display().to_string(),
+                    reason: "not a regular file (a dangling link or a folder?)".into(),
+                });
+            }
+        }
+    }
+    if found == 0 {
+        return Err(Error::setting(
+            "--resume",
+            args.out.display(),
+            "a folder holding a checkpoint of at least one algorithm (none found: run without --resume to start)",
+        ));
+    }
+    Ok(())
 }
 
 struct Setup {
@@ -161,6 +219,13 @@ fn setup(args: &Args) -> Result<Setup, Error> {
         .collect::<Result<_, _>>()?;
     algorithms.sort();
     algorithms.dedup();
+    if args.seeds.is_some() && (args.checkpoint_every.is_some() || args.resume) {
+        return Err(Error::setting(
+            "--seeds",
+            "with --checkpoint-every or --resume",
+            "--seeds alone: a seed study runs without checkpoints (checkpoint single runs)",
+        ));
+    }
     if let Some(k) = args.checkpoint_every {
         let _ = Checkpointing::every(k, "checkpoint.bin")?;
     }
@@ -172,7 +237,7 @@ fn setup(args: &Args) -> Result<Setup, Error> {
     })
 }
 
-fn single(args: &Args, s: &Setup) -> Result<(), Error> {
+fn single(args: &Args, s: &Setup, set: &mut ResultSet) -> Result<(), Error> {
     // The algorithms run side by side: the local stage's solver is serial,
     // so one run alone leaves a core idle. Each result is the one its seed
     // gives on any number of threads.
@@ -187,10 +252,7 @@ fn single(args: &Args, s: &Setup) -> Result<(), Error> {
                 bar.set_message(format!("best {:.4e}", p.best.penalized()));
                 Control::Continue
             };
-            let path = args
-                .out
-                .join(a.name().to_lowercase())
-                .join("checkpoint.bin");
+            let path = checkpoint_path(args, a);
             let every = (args.checkpoint_every)
                 .map(|k| Checkpointing::every(k, &path))
                 .transpose()?;
@@ -214,7 +276,6 @@ fn single(args: &Args, s: &Setup) -> Result<(), Error> {
         "{}",
         Solution::table(&runs.iter().map(|r| r.0.clone()).collect::<Vec<_>>())
     );
-    let mut set = ResultSet::begin(&args.out)?;
     let curves: Vec<(String, Vec<f64>)> = runs
         .iter()
         .map(|(sol, r)| (sol.algorithm.clone(), r.best_values().collect()))
@@ -235,8 +296,6 @@ fn single(args: &Args, s: &Setup) -> Result<(), Error> {
             set.write(&format!("{dir}/{file}"), svg.as_bytes())?;
         }
     }
-    set.finish()?;
-    eprintln!("wrote {}", args.out.display());
     Ok(())
 }
 
@@ -245,7 +304,7 @@ fn progress(len: u64, template: &str) -> ProgressBar {
     ProgressBar::new(len).with_style(style.progress_chars("=> "))
 }
 
-fn seeds(args: &Args, s: &Setup, k: u64) -> Result<(), Error> {
+fn seeds(args: &Args, s: &Setup, k: u64, set: &mut ResultSet) -> Result<(), Error> {
     let total = k.saturating_mul(s.algorithms.len() as u64);
     let bar = progress(
         total,
@@ -264,7 +323,6 @@ fn seeds(args: &Args, s: &Setup, k: u64) -> Result<(), Error> {
         "settings": s.preset.record(),
         "study": study,
     });
-    let mut set = ResultSet::begin(&args.out)?;
     let text = serde_json::to_string_pretty(&record).map_err(|e| Error::Format {
         what: "statistics",
         reason: e.to_string(),
@@ -275,7 +333,5 @@ fn seeds(args: &Args, s: &Setup, k: u64) -> Result<(), Error> {
         .collect();
     let boxplot = figures::boxplot(&samples)?;
     set.write("objectives_boxplot.svg", boxplot.as_bytes())?;
-    set.finish()?;
-    eprintln!("wrote {}", args.out.display());
     Ok(())
 }

@@ -121,10 +121,16 @@ where
         let mut message = Vec::new();
         let mut own_error = None;
         if transport.rank() == 0 {
-            let found = match path.try_exists() {
-                Ok(false) => Ok(None),
-                Ok(true) => read_checkpoint(path).map(Some),
+            // Anything at the path is read: a dangling link or a folder in
+            // a checkpoint's place is refused, not taken for a fresh start.
+            let found = match std::fs::symlink_metadata(path) {
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                    crate::files::sweep_temporaries(path).map(|_| None)
+                }
                 Err(e) => Err(refuse(&shown, e.to_string())),
+                Ok(_) => crate::files::sweep_temporaries(path)
+                    .and_then(|_| read_checkpoint(path))
+                    .map(Some),
             };
             match found {
                 Ok(None) => message.push(NOTHING),

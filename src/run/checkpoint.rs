@@ -146,19 +146,86 @@ pub(crate) fn unframe<'b>(magic: &[u8; 8], bytes: &'b [u8], path: &str) -> Resul
     Ok(payload)
 }
 
-/// Reads a checkpoint file: regular files only (a FIFO or device would
-/// block or never end).
+/// The largest checkpoint file this crate writes or reads, 1 GiB: a run
+/// whose state would be larger is refused at its first checkpoint (it
+/// could never be resumed), and a larger file is refused from its header
+/// alone, before it is read.
+///
+/// ```
+/// // A population of 1,000 points of 10,000 coordinates is 80 MB of state.
+/// assert!(1_000 * 10_000 * 8 < hpsoga::checkpoint::MAX_CHECKPOINT_BYTES);
+/// ```
+pub const MAX_CHECKPOINT_BYTES: u64 = 1 << 30;
+
+/// Reads a checkpoint file: a regular file only (a FIFO or device would
+/// block or never end), its header checked (format version, declared
+/// length against the file's, [`MAX_CHECKPOINT_BYTES`]) before the rest
+/// is read, and never more than the header declared.
 pub(crate) fn read_checkpoint(path: &Path) -> Result<Vec<u8>> {
+    use std::io::Read;
     let shown = path.display().to_string();
+    let cannot = |e: std::io::Error| refuse(&shown, format!("cannot read: {e}"));
     match std::fs::metadata(path) {
         Ok(m) if !m.is_file() => return Err(refuse(&shown, "not a regular file")),
-        _ => {}
+        Ok(_) => {}
+        Err(e) => return Err(cannot(e)),
     }
-    std::fs::read(path).map_err(|e| refuse(&shown, format!("cannot read: {e}")))
+    let mut file = std::fs::File::open(path).map_err(cannot)?;
+    let len = file.metadata().map_err(cannot)?.len();
+    let mut head = [0u8; HEADER_LEN];
+    if len < HEADER_LEN as u64 {
+        return Err(refuse(&shown, "not a checkpoint file of this kind"));
+    }
+    file.read_exact(&mut head).map_err(cannot)?;
+    let format = u32::from_le_bytes(head[8..12].try_into().expect("4 bytes"));
+    if format != FORMAT_VERSION {
+        // The magic is checked with the payload; a wrong one is named so.
+        if &head[..7] != b"HPSOGA-" {
+            return Err(refuse(&shown, "not a checkpoint file of this kind"));
+        }
+        return Err(refuse(
+            &shown,
+            format!("format version {format}, this crate reads {FORMAT_VERSION}"),
+        ));
+    }
+    let declared = u64::from_le_bytes(head[12..20].try_into().expect("8 bytes"));
+    if len > MAX_CHECKPOINT_BYTES {
+        return Err(refuse(
+            &shown,
+            format!("{len} bytes, more than the {MAX_CHECKPOINT_BYTES} a checkpoint may have"),
+        ));
+    }
+    if declared != len - HEADER_LEN as u64 {
+        return Err(refuse(
+            &shown,
+            format!(
+                "truncated or padded: {} payload bytes, the header says {declared}",
+                len - HEADER_LEN as u64
+            ),
+        ));
+    }
+    let mut bytes = Vec::with_capacity(len as usize);
+    bytes.extend_from_slice(&head);
+    // `take`: a file that grew since its length was read is cut, and then
+    // fails its checksum, rather than being read without end.
+    (&mut file)
+        .take(declared)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    Ok(bytes)
 }
 
 /// Writes checkpoint bytes atomically, creating the folder.
 pub(crate) fn write_checkpoint(path: &Path, bytes: &[u8]) -> Result<()> {
+    if bytes.len() as u64 > MAX_CHECKPOINT_BYTES {
+        return Err(refuse(
+            &path.display().to_string(),
+            format!(
+                "the run's state is {} bytes, more than the {MAX_CHECKPOINT_BYTES} a checkpoint may have",
+                bytes.len()
+            ),
+        ));
+    }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| Error::file(dir, "create", e))?;
     }
@@ -379,6 +446,8 @@ where
         checkpointing: &Checkpointing,
     ) -> Result<Report> {
         let every = checkpointing.every;
+        // The temporaries of checkpoint writes a kill cut short.
+        crate::files::sweep_temporaries(&checkpointing.path)?;
         self.minimize_until(problem, observer, &mut |run| {
             if run.is_finished() || run.iterations() % every == 0 {
                 run.save(&checkpointing.path)?;

@@ -386,7 +386,9 @@ impl Preset {
 
     /// As [`solve`](Self::solve), continued from the checkpoint at
     /// `resume_from` if that file exists (a finished run ends at once with
-    /// its report), and writing checkpoints as `checkpoints` says.
+    /// its report), and writing checkpoints as `checkpoints` says. Nothing
+    /// at `resume_from` starts a fresh run; anything there but a checkpoint
+    /// (a dangling link, a folder) is refused.
     ///
     /// # Errors
     /// As [`solve`](Self::solve); [`Error::Checkpoint`] for a checkpoint of
@@ -480,7 +482,11 @@ impl Checkpointed<'_> {
         use crate::run::Run;
         let bounds = self.problem.bounds();
         let mut run = match self.resume_from {
-            Some(path) if path.exists() => Run::resume(engine, bounds, self.options, path)?,
+            // Anything at the path is resumed from: a dangling link or a folder
+            // in a checkpoint's place is refused, not taken for a fresh start.
+            Some(path) if std::fs::symlink_metadata(path).is_ok() => {
+                Run::resume(engine, bounds, self.options, path)?
+            }
             _ => Run::new(engine, bounds, self.options.clone())?,
         };
         match self.checkpoints {

@@ -211,3 +211,123 @@ fn a_run_with_a_local_stage_resumes_to_the_same_bits() {
     let refused = Run::from_checkpoint_bytes(Pso::new().population(10), p.bounds(), &other, &bytes);
     assert!(refusal(refused).contains("stages differ"));
 }
+
+/// A huge file is judged by its header alone: another format, a declared
+/// length that is not the file's, or a length over the cap are refused
+/// without reading the rest (a sparse terabyte would take hours).
+#[test]
+fn a_checkpoint_file_is_refused_from_its_header_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = problem();
+    let path = dir.path().join("run.ckpt");
+    let mut run = Run::new(Pso::new().population(8), p.bounds(), options()).unwrap();
+    let results = evaluate(&p, run.ask());
+    run.tell(&results).unwrap();
+    let bytes = run.to_checkpoint_bytes().unwrap();
+    let resume = |path: &std::path::Path| {
+        refusal(Run::resume(
+            Pso::new().population(8),
+            p.bounds(),
+            &options(),
+            path,
+        ))
+    };
+    let sparse = |head: &[u8], len: u64| {
+        std::fs::write(&path, head).unwrap();
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .unwrap()
+            .set_len(len)
+            .unwrap();
+    };
+    // Zeros: not a checkpoint at all.
+    sparse(&[], 1 << 40);
+    assert!(
+        resume(&path).contains("not a checkpoint"),
+        "{}",
+        resume(&path)
+    );
+    // A true header, then a terabyte the header does not declare.
+    sparse(&bytes[..28], 1 << 40);
+    assert!(resume(&path).contains("more than"), "{}", resume(&path));
+    // A true header declaring a terabyte, on a file that holds less.
+    let mut head = bytes[..28].to_vec();
+    head[12..20].copy_from_slice(&(1u64 << 40).to_le_bytes());
+    sparse(&head, 1 << 20);
+    assert!(
+        resume(&path).contains("truncated or padded"),
+        "{}",
+        resume(&path)
+    );
+    // The cap is the one documented, and the real checkpoint still reads.
+    assert_eq!(hpsoga::checkpoint::MAX_CHECKPOINT_BYTES, 1 << 30);
+    std::fs::write(&path, &bytes).unwrap();
+    assert!(Run::resume(Pso::new().population(8), p.bounds(), &options(), &path).is_ok());
+}
+
+/// The temporaries that kills during checkpoint writes leave beside the
+/// checkpoint are removed by the next checkpointed run; other files stay.
+#[test]
+fn a_checkpointed_run_sweeps_the_temporaries_of_killed_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.ckpt");
+    for left in [".run.ckpt.Ab3dE9.tmp", ".run.ckpt.000000.tmp"] {
+        std::fs::write(dir.path().join(left), b"half a checkpoint").unwrap();
+    }
+    for other in [
+        ".run.ckpt.toolong7.tmp",
+        ".other.ckpt.Ab3dE9.tmp",
+        "notes.txt",
+    ] {
+        std::fs::write(dir.path().join(other), b"not ours").unwrap();
+    }
+    let p = problem();
+    let every = Checkpointing::every(4, &path).unwrap();
+    Run::new(Pso::new().population(8), p.bounds(), options())
+        .unwrap()
+        .minimize_checkpointed(&p, &mut NoObserver, &every)
+        .unwrap();
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            ".other.ckpt.Ab3dE9.tmp",
+            ".run.ckpt.toolong7.tmp",
+            "notes.txt",
+            "run.ckpt"
+        ]
+    );
+}
+
+/// A dangling link where the checkpoint goes is refused, not taken for a
+/// fresh start.
+#[cfg(unix)]
+#[test]
+fn a_dangling_link_as_the_checkpoint_is_refused() {
+    use hpsoga::formation::Scenario;
+    use hpsoga::study::{Algorithm, Preset};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.ckpt");
+    std::os::unix::fs::symlink(dir.path().join("gone"), &path).unwrap();
+    let mut preset = Preset::tuned();
+    preset.iterations = 2;
+    preset.population = 8;
+    let problem = preset.problem(Scenario::duan2013()).unwrap();
+    let result = preset.solve_checkpointed(
+        Algorithm::Pso,
+        &problem,
+        1,
+        &mut NoObserver,
+        None,
+        Some(&path),
+    );
+    assert!(
+        matches!(result, Err(Error::Checkpoint { .. })),
+        "{result:?}"
+    );
+}
