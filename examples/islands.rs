@@ -83,7 +83,12 @@ fn main() -> ExitCode {
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e @ (Error::InvalidSetting { .. } | Error::Checkpoint { .. })) => {
+        Err(
+            e @ (Error::InvalidSetting { .. }
+            | Error::Checkpoint { .. }
+            | Error::OtherProblem { .. }
+            | Error::RanksDisagree { .. }),
+        ) => {
             eprintln!("islands: {e}");
             ExitCode::from(2)
         }
@@ -156,6 +161,15 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
             value: "none".to_string(),
             expected: "at least one engine",
         });
+    }
+    // Before the engines are built: a number of islands past the limit
+    // would allocate them all first.
+    if args.islands == 0 || args.islands > hpsoga::islands::MAX_ISLANDS {
+        return Err(Error::setting(
+            "--islands",
+            args.islands,
+            "1 to MAX_ISLANDS (4096) islands",
+        ));
     }
     let engines: Vec<AnyEngine> = (0..args.islands)
         .map(|i| match kinds[i % kinds.len()] {

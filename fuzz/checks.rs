@@ -221,7 +221,7 @@ pub fn checkpoint(data: &[u8]) {
         return;
     };
     let mut bytes = b"HPSOGA-C".to_vec();
-    bytes.extend_from_slice(&5u32.to_le_bytes());
+    bytes.extend_from_slice(&6u32.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     // FNV-1a 64, the checkpoint's checksum, computed as a forger would.
     let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {

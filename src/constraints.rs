@@ -24,7 +24,7 @@ use crate::problem::{
 /// ```
 /// use hpsoga::{ConstraintCounts, ViolationMeasure};
 ///
-/// let m = ViolationMeasure::new(ConstraintCounts::new(2, 1))
+/// let m = ViolationMeasure::new(ConstraintCounts::new(2, 1))?
 ///     .with_inequality_scales(vec![1.0, 10.0])?;
 /// // g = (0.5, 20) violates by 0.5 / 1 + 20 / 10; h = 0.00005 is within 1e-4.
 /// assert_eq!(m.total(&[0.5, 20.0], &[0.00005]), 2.5);
@@ -68,12 +68,18 @@ fn check_scales(what: &'static str, scales: &[f64], expected: usize) -> Result<(
 impl ViolationMeasure {
     /// Unit scales and an equality tolerance of 1e-4 for this many
     /// constraints.
-    pub fn new(counts: ConstraintCounts) -> Self {
-        ViolationMeasure {
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for counts past
+    /// [`MAX_CONSTRAINTS`](crate::MAX_CONSTRAINTS), before anything is
+    /// allocated.
+    pub fn new(counts: ConstraintCounts) -> Result<Self> {
+        counts.check()?;
+        Ok(ViolationMeasure {
             inequality_scales: vec![1.0; counts.inequality],
             equality_scales: vec![1.0; counts.equality],
             equality_tolerance: 1e-4,
-        }
+        })
     }
 
     /// The number of constraints it measures.
@@ -159,7 +165,7 @@ impl ViolationMeasure {
 ///     }
 /// }
 ///
-/// let problem = VectorConstrained::new(Example(Bounds::uniform(2, 0.0, 4.0)?));
+/// let problem = VectorConstrained::new(Example(Bounds::uniform(2, 0.0, 4.0)?))?;
 /// let report = De::new().minimize(&problem, &Termination::new().max_evaluations(40_000), 1)?;
 /// assert!(report.best.is_feasible());
 /// // The optimum is x = (sqrt 2, 1 / sqrt 2), f = 3 / sqrt 2.
@@ -210,6 +216,13 @@ pub trait ConstrainedProblem: Sync {
             "this problem offers no derivatives (its derivative_pattern is None)",
         ))
     }
+
+    /// What identifies the problem (see [`Problem::fingerprint`]); `None`
+    /// by default. [`VectorConstrained`] adds its measure's scales and
+    /// tolerance to it.
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        None
+    }
 }
 
 /// A [`ConstrainedProblem`] as a [`Problem`]: its violation is the
@@ -226,9 +239,13 @@ pub struct VectorConstrained<P> {
 
 impl<P: ConstrainedProblem> VectorConstrained<P> {
     /// With unit scales and an equality tolerance of 1e-4.
-    pub fn new(problem: P) -> Self {
-        let measure = ViolationMeasure::new(problem.constraint_counts());
-        Self::wrap(problem, measure)
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for a problem with more constraints than
+    /// [`MAX_CONSTRAINTS`](crate::MAX_CONSTRAINTS).
+    pub fn new(problem: P) -> Result<Self> {
+        let measure = ViolationMeasure::new(problem.constraint_counts())?;
+        Ok(Self::wrap(problem, measure))
     }
 
     /// With a measure of one's own (scales, tolerance).
@@ -267,8 +284,22 @@ impl<P: ConstrainedProblem> VectorConstrained<P> {
         &self.measure
     }
 
+    /// The problem's constraint counts, if still those of the measure: a
+    /// problem whose counts changed after it was wrapped would have its
+    /// extra constraints weighed by no scale, that is, ignored.
+    fn current_counts(&self) -> Result<ConstraintCounts, EvaluationFailure> {
+        let (now, then) = (self.problem.constraint_counts(), self.measure.counts());
+        if now != then {
+            return Err(EvaluationFailure::new(format!(
+                "the problem now has {} inequality and {} equality constraints, {} and {} when it was wrapped",
+                now.inequality, now.equality, then.inequality, then.equality
+            )));
+        }
+        Ok(now)
+    }
+
     fn evaluate_into(&self, x: &[f64], buffer: &mut Vec<f64>) -> EvaluationResult {
-        let counts = self.problem.constraint_counts();
+        let counts = self.current_counts()?;
         buffer.clear();
         buffer.resize(counts.total(), 0.0);
         let (g, h) = buffer.split_at_mut(counts.inequality);
@@ -317,6 +348,7 @@ impl<P: ConstrainedProblem> Problem for VectorConstrained<P> {
         inequality: &mut [f64],
         equality: &mut [f64],
     ) -> EvaluationResult {
+        self.current_counts()?;
         let f = self
             .problem
             .objective_and_constraints(x, inequality, equality)?;
@@ -340,5 +372,17 @@ impl<P: ConstrainedProblem> Problem for VectorConstrained<P> {
     /// ranking does.
     fn constraint_scales(&self) -> Option<&[f64]> {
         Some(&self.scales)
+    }
+
+    /// The wrapped problem's, with the measure that turns its constraints
+    /// into a violation.
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        let m = &self.measure;
+        Some(
+            self.problem
+                .fingerprint()?
+                .with_f64s("violation scales", &self.scales)
+                .with_f64s("equality tolerance", &[m.equality_tolerance]),
+        )
     }
 }

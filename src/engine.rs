@@ -184,6 +184,16 @@ pub trait Engine {
     /// population the run draws for it.
     fn population_size(&self) -> usize;
 
+    /// Every setting, as text that differs when a setting does: what the
+    /// ranks of one [`Archipelago`](crate::islands::Archipelago) compare
+    /// before their first evaluation, so that ranks started with other
+    /// settings are refused instead of computing another answer. Empty by
+    /// default: then only the name and the population size are compared.
+    /// The crate's engines give their `Debug` form.
+    fn description(&self) -> String {
+        String::new()
+    }
+
     /// The state after the initial population, already evaluated (failed
     /// and invalid evaluations replaced by [`Evaluation::WORST`]). The
     /// context's best is the best of it.

@@ -136,6 +136,31 @@ pub enum Error {
         source: IoError,
     },
 
+    /// A run (or its checkpoint) handed a problem other than the one it
+    /// began with: the same bounds, but other constraint counts or another
+    /// [`Fingerprint`](crate::Fingerprint).
+    #[error(
+        "not the run's problem: its {part} differs; a run goes on only with the problem it began with"
+    )]
+    OtherProblem {
+        /// What differs: the constraint counts, or the first part of the
+        /// fingerprint that does.
+        part: String,
+    },
+
+    /// Ranks of one archipelago started with other settings than rank 0
+    /// (another seed, population, number of islands, problem): refused on
+    /// every rank before the first evaluation.
+    #[error(
+        "rank {rank} was started with other settings than rank 0: its {part} differs; start every rank with the same settings"
+    )]
+    RanksDisagree {
+        /// The first rank that differs.
+        rank: usize,
+        /// The first setting in which it does.
+        part: String,
+    },
+
     /// A result folder another run is writing: its lock (`files::FolderLock`,
     /// feature `serde`) is held.
     #[error(

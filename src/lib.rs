@@ -97,6 +97,7 @@ pub mod engines;
 mod error;
 #[cfg(feature = "serde")]
 pub mod files;
+mod fingerprint;
 #[cfg(feature = "serde")]
 mod float_serde;
 pub mod formation;
@@ -131,12 +132,14 @@ pub use engines::{
     Topology, VelocityAfterGa,
 };
 pub use error::{Error, IoError, Result};
+pub use fingerprint::Fingerprint;
 pub use local::{BasinHopping, LocalSearch, LocalSolver};
 pub use optimizer::Optimizer;
 pub use parallel::Parallelism;
 pub use population::{Population, PopulationView};
 pub use problem::{
-    Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
+    Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, MAX_CONSTRAINTS,
+    Problem,
 };
 pub use ranking::Ranking;
 #[cfg(feature = "serde")]

@@ -467,13 +467,54 @@ pub trait Problem: Sync {
     /// #     fn objective_and_constraints(&self, x: &[f64], g: &mut [f64], _: &mut [f64])
     /// #         -> Result<f64, hpsoga::EvaluationFailure> { g[0] = 1e6 - x[0]; Ok(x[0]) }
     /// # }
-    /// let measure = ViolationMeasure::new(ConstraintCounts::new(1, 0))
+    /// let measure = ViolationMeasure::new(ConstraintCounts::new(1, 0))?
     ///     .with_inequality_scales(vec![1e6])?;
     /// let volume = VectorConstrained::with_measure(Volume(hpsoga::Bounds::uniform(1, 0.0, 2e6)?), measure)?;
     /// assert_eq!(volume.constraint_scales(), Some(&[1e6][..]));
     /// # Ok::<(), hpsoga::Error>(())
     /// ```
     fn constraint_scales(&self) -> Option<&[f64]> {
+        None
+    }
+
+    /// What identifies this problem among those with the same bounds: a
+    /// [`Run`](crate::Run) keeps the fingerprint of the problem it first
+    /// evaluates (its checkpoint too) and refuses to go on with a problem
+    /// whose fingerprint differs, naming the first part that does.
+    ///
+    /// `None` (the default): the run checks only the bounds and the
+    /// constraint counts, and a checkpoint resumes on any problem that has
+    /// the same; a problem whose evaluations depend on data, a model or
+    /// settings should give them here. The crate's own problems do.
+    ///
+    /// ```
+    /// use hpsoga::{Bounds, Evaluation, EvaluationResult, Fingerprint, Problem};
+    ///
+    /// /// Least squares against measured data.
+    /// struct Fit { bounds: Bounds, data: Vec<f64> }
+    /// impl Problem for Fit {
+    ///     fn bounds(&self) -> &Bounds { &self.bounds }
+    ///     fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+    ///         let sse = self.data.iter().map(|d| (d - x[0]).powi(2)).sum();
+    ///         Ok(Evaluation::new(sse, 0.0))
+    ///     }
+    ///     fn fingerprint(&self) -> Option<Fingerprint> {
+    ///         Some(Fingerprint::new("fit").with_f64s("data", &self.data))
+    ///     }
+    /// }
+    ///
+    /// use hpsoga::{NoObserver, Pso, Run, RunOptions, Termination};
+    /// let bounds = Bounds::uniform(1, -10.0, 10.0)?;
+    /// let monday = Fit { bounds: bounds.clone(), data: vec![1.0, 2.0] };
+    /// let tuesday = Fit { bounds: bounds.clone(), data: vec![1.0, 2.5] };
+    /// let options = RunOptions::new(Termination::new().max_iterations(3), 1);
+    /// let mut run = Run::new(Pso::new().population(4), &bounds, options)?;
+    /// run.minimize(&monday, &mut NoObserver)?;
+    /// let refused = run.minimize(&tuesday, &mut NoObserver).unwrap_err();
+    /// assert!(refused.to_string().contains("data"));
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
         None
     }
 
@@ -555,6 +596,9 @@ impl<P: Problem + ?Sized> Problem for &P {
     ) -> std::result::Result<(), EvaluationFailure> {
         (**self).derivatives(x, gradient, jacobian)
     }
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        (**self).fingerprint()
+    }
 }
 
 /// How many inequality and equality constraints a problem reports one by
@@ -575,6 +619,13 @@ pub struct ConstraintCounts {
     pub equality: usize,
 }
 
+/// The most constraints of each kind a problem may have, 2^24: a run
+/// keeps rows of this length per point (the local stage a Jacobian of it
+/// times the dimension), so more would exhaust a machine's memory rather
+/// than run. Checked ([`ConstraintCounts::check`]) before anything of
+/// that size is allocated.
+pub const MAX_CONSTRAINTS: usize = 1 << 24;
+
 impl ConstraintCounts {
     /// `inequality` constraints `g <= 0` and `equality` constraints `h = 0`.
     pub fn new(inequality: usize, equality: usize) -> Self {
@@ -586,6 +637,32 @@ impl ConstraintCounts {
 
     /// Both together.
     pub fn total(&self) -> usize {
-        self.inequality + self.equality
+        self.inequality.saturating_add(self.equality)
+    }
+
+    /// `Ok` when neither count passes [`MAX_CONSTRAINTS`]; a run, a
+    /// [`ViolationMeasure`](crate::ViolationMeasure) and
+    /// [`VectorConstrained`](crate::VectorConstrained) check it before
+    /// they allocate rows of these lengths.
+    ///
+    /// ```
+    /// use hpsoga::ConstraintCounts;
+    /// assert!(ConstraintCounts::new(351, 0).check().is_ok());
+    /// let huge = ConstraintCounts::new(1 << 40, 0).check().unwrap_err();
+    /// assert!(huge.to_string().contains("1099511627776"));
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// counts.
+    pub fn check(&self) -> crate::Result<()> {
+        if self.inequality > MAX_CONSTRAINTS || self.equality > MAX_CONSTRAINTS {
+            return Err(crate::Error::setting(
+                "constraint counts",
+                format!("({}, {})", self.inequality, self.equality),
+                "at most MAX_CONSTRAINTS (2^24) inequality and as many equality constraints",
+            ));
+        }
+        Ok(())
     }
 }

@@ -68,6 +68,9 @@ macro_rules! test_function {
             fn evaluate(&self, x: &[f64]) -> EvaluationResult {
                 Ok(Evaluation::feasible(Self::value(x)))
             }
+            fn fingerprint(&self) -> Option<crate::Fingerprint> {
+                Some(crate::Fingerprint::new($label))
+            }
         }
 
         impl Benchmark for $name {

@@ -124,7 +124,11 @@ fn main() -> ExitCode {
             eprintln!("wrote {}", args.out.display());
             ExitCode::SUCCESS
         }
-        Err(e @ (Error::InvalidSetting { .. } | Error::Checkpoint { .. })) => fail(e, 2),
+        Err(
+            e @ (Error::InvalidSetting { .. }
+            | Error::Checkpoint { .. }
+            | Error::OtherProblem { .. }),
+        ) => fail(e, 2),
         Err(e) => fail(e, 1),
     }
 }

@@ -410,6 +410,11 @@ impl Engine for AnyEngine {
         self.0.population_size()
     }
 
+    /// The engine inside's `Debug` form.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+
     fn start(&self, context: &mut Context<'_>, initial: &Population) -> AnyState {
         let live = OnceLock::new();
         let _ = live.set(self.0.start(context, initial));

@@ -139,6 +139,11 @@ impl Engine for De {
         "DE"
     }
 
+    /// The `Debug` form: every setting.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+
     fn validate(&self, _: &Termination) -> Result<()> {
         De::validate(self)
     }

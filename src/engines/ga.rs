@@ -133,6 +133,11 @@ impl Engine for Ga {
         "GA"
     }
 
+    /// The `Debug` form: every setting.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+
     fn validate(&self, _: &Termination) -> Result<()> {
         Ga::validate(self)
     }

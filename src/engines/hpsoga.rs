@@ -305,6 +305,11 @@ impl Engine for Hpsoga {
         "HPSOGA"
     }
 
+    /// The `Debug` form: every setting.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+
     fn validate(&self, termination: &Termination) -> Result<()> {
         Hpsoga::validate(self)?;
         let has_length = termination.get_max_iterations().is_some()

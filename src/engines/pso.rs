@@ -102,6 +102,11 @@ impl Engine for Pso {
         "PSO"
     }
 
+    /// The `Debug` form: every setting.
+    fn description(&self) -> String {
+        format!("{self:?}")
+    }
+
     fn validate(&self, termination: &Termination) -> Result<()> {
         Pso::validate(self)?;
         self.swarm.check_schedule(termination)

@@ -230,10 +230,4 @@ pub fn sweep_temporaries(path: &Path) -> Result<usize> {
     Ok(removed)
 }
 
-/// FNV-1a, 64 bits: a check against torn or edited files, not a
-/// cryptographic hash.
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
+pub(crate) use crate::fingerprint::fnv1a;

@@ -513,6 +513,49 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
         &self.bounds
     }
 
+    /// Every value an evaluation depends on, a part each: each vehicle's
+    /// start (and its model's constants, where the model gives them), the
+    /// slots and their frame, the distances, the discretisation, the
+    /// objective, the penalties and the tolerances. Not the scenario's
+    /// name, nor the instruction set, which change no result.
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        let sc = &self.scenario;
+        let mut f = crate::Fingerprint::new("formation reconfiguration");
+        for (i, (start, vehicle)) in sc.initial.iter().zip(&sc.vehicles).enumerate() {
+            f = f.with_f64s(format!("start of vehicle {}", i + 1), start.as_slice());
+            if let Some(model) = vehicle.fingerprint() {
+                f = f.with_parts_of(&format!("model of vehicle {}", i + 1), &model);
+            }
+        }
+        let slots: Vec<f64> = sc.slots.iter().flat_map(|s| s.iter().copied()).collect();
+        let axis = sc.axis.as_slice();
+        let objective = match self.objective.time_effort_weights() {
+            Some((a, b)) => format!("{} {:?} {:?}", self.objective.name(), a, b),
+            None => self.objective.name().to_string(),
+        };
+        let sizes = [sc.centre, sc.intervals, sc.substeps].map(|n| n as u64);
+        let f = f
+            .with_f64s("slots", &slots)
+            .with_text("slot frame", &format!("{:?}", sc.slot_frame))
+            .with_text("alignment", &format!("{:?} {axis:?}", sc.alignment))
+            .with_f64s(
+                "safety and communication distances",
+                &[sc.safety_distance, sc.communication_distance],
+            )
+            .with_u64s("centre, intervals and sub-steps", &sizes)
+            .with_f64s(
+                "interval length bounds",
+                &[sc.interval_length.0, sc.interval_length.1],
+            )
+            .with_f64s("solution tolerance", &[sc.solution_tolerance])
+            .with_text("objective", &objective)
+            .with_text("penalties", &format!("{:?}", self.penalties))
+            .with_text("path measure", &format!("{:?}", self.path_measure))
+            .with_f64s("terminal tolerance", &[self.terminal_tolerance])
+            .with_f64s("control scale", &self.control_scale);
+        Some(f)
+    }
+
     /// A decision of the wrong length, with a value that is not finite or
     /// out of bounds (a negative interval length would fly backwards in
     /// time) is a failure naming the entry.

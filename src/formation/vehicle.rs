@@ -150,6 +150,15 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
         [""; S]
     }
 
+    /// What identifies this model among others of its type (its
+    /// constants), for the formation problem's
+    /// [`fingerprint`](crate::Problem::fingerprint): a run resumed with a
+    /// model whose constants changed is then refused. `None` (the
+    /// default): the model's constants are not checked.
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        None
+    }
+
     /// Names of the controls, for trajectories written to files.
     fn control_names(&self) -> [&'static str; C] {
         [""; C]
@@ -481,6 +490,27 @@ impl Vehicle<6, 3> for PointMassAircraft {
     /// Thrust times speed.
     fn power(&self, s: &SVector<f64, 6>, u: &SVector<f64, 3>) -> Option<f64> {
         Some(u[0] * s[0])
+    }
+
+    /// Every constant of the model.
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        let p = &self.params;
+        let constants = [
+            p.gravity,
+            p.mass,
+            p.wing_area,
+            p.air_density,
+            p.zero_lift_drag,
+            p.induced_drag,
+            p.max_thrust_to_weight,
+            p.load_factor.0,
+            p.load_factor.1,
+            p.max_bank,
+            p.speed.0,
+            p.speed.1,
+            p.max_flight_path,
+        ];
+        Some(crate::Fingerprint::new("point-mass aircraft").with_f64s("constants", &constants))
     }
 
     fn state_names(&self) -> [&'static str; 6] {

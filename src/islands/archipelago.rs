@@ -276,8 +276,10 @@ where
     /// As [`minimize`](Self::minimize), on every rank;
     /// [`Error::InvalidSetting`] when the islands cannot be shared evenly
     /// (more ranks than islands, or a number of islands that is not a
-    /// multiple of the ranks); [`Error::Transport`] when an exchange fails
-    /// or another rank failed.
+    /// multiple of the ranks); [`Error::RanksDisagree`] on every rank,
+    /// before the first evaluation, when a rank's archipelago or problem
+    /// is not rank 0's (another seed, population, number of islands...);
+    /// [`Error::Transport`] when an exchange fails or another rank failed.
     pub fn minimize_on(
         &self,
         problem: &dyn Problem,
@@ -285,6 +287,7 @@ where
         transport: &dyn Transport,
     ) -> Result<ArchipelagoReport> {
         let clock = Instant::now();
+        self.check_ranks_agree(problem, transport)?;
         let state = self.start(problem, transport)?;
         let state = self.drive(state, problem, observer, transport, &mut |_, _| Ok(()))?;
         Ok(self.report(&state, clock))
@@ -353,6 +356,13 @@ where
         transport: &dyn Transport,
         after: &mut AfterExchange<'_, E>,
     ) -> Result<Islands<E>> {
+        // Each island records the problem the first time and, resumed,
+        // refuses another one (bounds, constraint counts, fingerprint).
+        let known = st
+            .runs
+            .iter_mut()
+            .try_for_each(|r| r.check_problem(problem));
+        agree(transport, known)?;
         while !st.done {
             let target = (st.epoch + 1).saturating_mul(self.migration.every());
             self.each_island(&mut st.runs, &|run| advance(run, problem, target));

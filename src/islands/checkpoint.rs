@@ -115,6 +115,7 @@ where
         checkpointing: &Checkpointing,
     ) -> Result<ArchipelagoReport> {
         let clock = Instant::now();
+        self.check_ranks_agree(problem, transport)?;
         let path = checkpointing.path();
         let shown = path.display().to_string();
         // Rank 0 looks; every rank learns what it found.

@@ -14,6 +14,7 @@
 //! from its own seed, evaluates on its own thread, and every rank applies
 //! the same migrations from the same exchanged records.
 
+mod agreement;
 mod archipelago;
 #[cfg(feature = "serde")]
 mod checkpoint;

@@ -139,6 +139,10 @@ impl<S: Stage> Stage for BasinHopping<S> {
         self.inner.validate()
     }
 
+    fn check_problem(&self, problem: &dyn crate::Problem) -> Result<()> {
+        self.inner.check_problem(problem)
+    }
+
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
         let budget = input.budget;
         let part = |share: f64| (budget as f64 * share) as u64;

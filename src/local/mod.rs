@@ -15,6 +15,7 @@ mod basin_hopping;
 // iterate by iterate, and a diff against upstream stays readable.
 #[allow(clippy::undocumented_unsafe_blocks)]
 mod kraft;
+mod memory;
 mod settings;
 mod solve;
 mod stage;

@@ -121,6 +121,27 @@ impl Default for LocalSearch {
 }
 
 impl LocalSearch {
+    /// The most memory a solver may allocate for one start, 2 GiB: its
+    /// dense workspace grows as the square of the variables and
+    /// constraints (SLSQP needs about 3.5 n^2 + 4 n m numbers), so a run
+    /// whose stage would need more is refused when it first meets the
+    /// problem, before its first evaluation, with the figure.
+    ///
+    /// ```
+    /// use hpsoga::{De, Error, LocalSearch, NoObserver, Run, RunOptions, Termination};
+    /// use hpsoga::testfns::Sphere;
+    ///
+    /// let big = Sphere::new(20_000)?;
+    /// let options = RunOptions::new(Termination::new().max_evaluations(10_000), 1)
+    ///     .stage(LocalSearch::new());
+    /// let mut run = Run::new(De::new().population(4), hpsoga::Problem::bounds(&big), options)?;
+    /// let refused = run.minimize(&big, &mut NoObserver).unwrap_err();
+    /// assert!(refused.to_string().contains("GB"), "{refused}");
+    /// assert_eq!(run.evaluations(), 0);
+    /// # Ok::<(), Error>(())
+    /// ```
+    pub const MAX_SOLVER_BYTES: u64 = 1 << 31;
+
     /// SLSQP on 40 % of the budget from up to 3 starts at least 0.05 apart
     /// (RMS, in the unit box), with a margin of 1e-3, equality tolerance
     /// 1e-4, difference step 1e-7, ending a start after 30 steps that

@@ -2,6 +2,7 @@
 //! and the engine's memory, then handed to the solver.
 
 use crate::error::Result;
+use crate::problem::Problem;
 use crate::run::{LocalStart, Stage, StageInput, StageSink};
 
 use super::solve::{Job, run_stage};
@@ -21,6 +22,12 @@ impl Stage for LocalSearch {
 
     fn validate(&self) -> Result<()> {
         LocalSearch::validate(self)
+    }
+
+    /// Refuses a problem whose solver workspace would pass
+    /// [`LocalSearch::MAX_SOLVER_BYTES`].
+    fn check_problem(&self, problem: &dyn Problem) -> Result<()> {
+        super::memory::check(self, problem)
     }
 
     /// Starts from the input's best point and from up to

@@ -20,8 +20,9 @@ use rand::SeedableRng;
 
 use crate::engine::{Context, Engine, SearchRng};
 use crate::error::{Error, Result};
+use crate::fingerprint::Fingerprint;
 use crate::population::{Population, PopulationView};
-use crate::problem::{Bounds, Evaluation, EvaluationResult, Problem};
+use crate::problem::{Bounds, ConstraintCounts, Evaluation, EvaluationResult, Problem};
 use crate::ranking::{Ranking, admit, offer};
 use crate::termination::StopReason;
 
@@ -112,8 +113,45 @@ pub struct Run<E: Engine> {
     stop: Option<StopReason>,
     elapsed: Duration,
     local: Option<LocalReport>,
+    /// The problem the run first evaluated with: it goes on with no other.
+    problem: Option<ProblemIdentity>,
     #[cfg_attr(feature = "serde", serde(skip))]
     evals: Vec<Evaluation>,
+}
+
+/// What a run knows of its problem beyond the bounds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+struct ProblemIdentity {
+    counts: ConstraintCounts,
+    fingerprint: Option<Fingerprint>,
+}
+
+impl ProblemIdentity {
+    fn of(problem: &dyn Problem) -> Self {
+        ProblemIdentity {
+            counts: problem.constraint_counts(),
+            fingerprint: problem.fingerprint(),
+        }
+    }
+
+    /// What differs between the run's problem (`self`) and `other`.
+    fn difference(&self, other: &ProblemIdentity) -> Option<String> {
+        if self.counts != other.counts {
+            let c = |c: &ConstraintCounts| format!("({}, {})", c.inequality, c.equality);
+            return Some(format!(
+                "constraint counts (inequality, equality): {}, the run's {}",
+                c(&other.counts),
+                c(&self.counts)
+            ));
+        }
+        match (&self.fingerprint, &other.fingerprint) {
+            (None, None) => None,
+            (Some(a), Some(b)) => a.first_difference(b),
+            (Some(_), None) => Some("fingerprint: none, the run's problem had one".into()),
+            (None, Some(_)) => Some("fingerprint: one, the run's problem had none".into()),
+        }
+    }
 }
 
 /// Most numbers a population's points may hold, population x dimension
@@ -209,6 +247,7 @@ impl<E: Engine> Run<E> {
             stop: None,
             elapsed: Duration::ZERO,
             local: None,
+            problem: None,
             evals: Vec::new(),
         })
     }
@@ -476,7 +515,10 @@ impl<E: Engine> Run<E> {
                 .is_none_or(|n| n.saturating_mul(dim) <= self.all_candidates().len())
     }
 
-    fn check_problem(&self, problem: &dyn Problem) -> Result<()> {
+    /// Checks that `problem` is the run's: its bounds, and its constraint
+    /// counts and fingerprint against those of the problem the run first
+    /// met (which it records, the first time).
+    pub(crate) fn check_problem(&mut self, problem: &dyn Problem) -> Result<()> {
         let dim = problem.dimension();
         if problem.bounds().dimension() != dim || dim != self.bounds.dimension() {
             return Err(Error::LengthMismatch {
@@ -491,6 +533,21 @@ impl<E: Engine> Run<E> {
                 "bounds differ from the run's",
                 "the problem the run was made for",
             ));
+        }
+        let seen = ProblemIdentity::of(problem);
+        match &self.problem {
+            None => {
+                seen.counts.check()?;
+                if let Some(stage) = &self.options.stage {
+                    stage.get().check_problem(problem)?;
+                }
+                self.problem = Some(seen);
+            }
+            Some(known) => {
+                if let Some(part) = known.difference(&seen) {
+                    return Err(Error::OtherProblem { part });
+                }
+            }
         }
         Ok(())
     }

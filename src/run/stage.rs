@@ -234,6 +234,18 @@ pub trait Stage: fmt::Debug + Send + Sync {
     /// bad value.
     fn validate(&self) -> Result<()>;
 
+    /// Checks that the stage can run on `problem` (its size, the memory it
+    /// would need); called when the run first meets the problem, before
+    /// its first evaluation. Accepts every problem by default.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming what
+    /// the stage cannot do.
+    fn check_problem(&self, problem: &dyn crate::Problem) -> Result<()> {
+        let _ = problem;
+        Ok(())
+    }
+
     /// Runs the stage on `input.budget` evaluations at most, handing every
     /// evaluation to `sink`, and returns each start it made.
     ///

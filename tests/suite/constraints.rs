@@ -16,6 +16,7 @@ use crate::common::{
 #[test]
 fn the_measure_is_the_normalised_sum_of_positive_parts() {
     let m = ViolationMeasure::new(ConstraintCounts::new(3, 2))
+        .unwrap()
         .with_inequality_scales(vec![2.0, 1.0, 4.0])
         .unwrap()
         .with_equality_scales(vec![1.0, 0.5])
@@ -34,15 +35,18 @@ fn the_measure_is_the_normalised_sum_of_positive_parts() {
     let counts = ConstraintCounts::new(2, 0);
     assert!(
         ViolationMeasure::new(counts)
+            .unwrap()
             .with_inequality_scales(vec![1.0])
             .is_err()
     );
     let e = ViolationMeasure::new(counts)
+        .unwrap()
         .with_inequality_scales(vec![1.0, 0.0])
         .unwrap_err();
     assert!(e.to_string().contains("index 1"), "{e}");
     assert!(
         ViolationMeasure::new(counts)
+            .unwrap()
             .with_equality_tolerance(-1.0)
             .is_err()
     );

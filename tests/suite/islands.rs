@@ -639,3 +639,56 @@ fn a_users_topology_is_checked_and_used() {
         .unwrap();
     assert!(report.migrations > 0);
 }
+
+/// Ranks started with another seed, population, number of islands or
+/// problem are refused on every rank with the same error, naming the
+/// first rank and setting that differ, before any evaluation.
+#[test]
+fn ranks_started_with_other_settings_are_refused_on_every_rank_naming_the_setting() {
+    let problem = Rastrigin::new(4).unwrap();
+    let make = |islands: usize, population: usize, seed: u64| {
+        let options = RunOptions::new(Termination::new().max_iterations(20), seed);
+        let engines = vec![AnyEngine::from(Pso::new().population(population)); islands];
+        Archipelago::new(
+            engines,
+            MigrationTopology::Ring,
+            Migration::new(5, 1).unwrap(),
+            options,
+        )
+        .unwrap()
+    };
+    let base = make(4, 8, 1);
+    let cases: [(Archipelago<AnyEngine>, &str); 3] = [
+        (make(4, 8, 2), "seed"),
+        (make(4, 9, 1), "engine of island 0"),
+        (make(2, 8, 1), "number of islands"),
+    ];
+    for (other, part) in &cases {
+        let results = on_ranks(2, |t| {
+            let mine = if t.rank() == 1 { other } else { &base };
+            mine.minimize_on(&problem, &mut NoObserver, t)
+        });
+        for r in results {
+            match r {
+                Err(Error::RanksDisagree { rank: 1, part: p }) => assert_eq!(&p, part),
+                other => panic!("expected a refusal naming {part}, got {other:?}"),
+            }
+        }
+    }
+    // Another problem of the same bounds on rank 1.
+    let sphere = Sphere::new(4).unwrap();
+    let results = on_ranks(2, |t| {
+        let p: &dyn Problem = if t.rank() == 1 { &sphere } else { &problem };
+        base.minimize_on(p, &mut NoObserver, t)
+    });
+    for r in results {
+        assert!(
+            matches!(&r, Err(Error::RanksDisagree { part, .. }) if part == "problem kind"),
+            "{r:?}"
+        );
+    }
+    // The same settings run.
+    for r in on_ranks(2, |t| base.minimize_on(&problem, &mut NoObserver, t)) {
+        assert!(r.is_ok());
+    }
+}

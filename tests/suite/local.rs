@@ -34,7 +34,7 @@ impl ConstrainedProblem for Hyperbola {
 }
 
 fn hyperbola() -> VectorConstrained<Hyperbola> {
-    VectorConstrained::new(Hyperbola(Bounds::uniform(2, 0.0, 4.0).unwrap()))
+    VectorConstrained::new(Hyperbola(Bounds::uniform(2, 0.0, 4.0).unwrap())).unwrap()
 }
 
 fn with_local(limit: u64, seed: u64, local: LocalSearch) -> RunOptions {
@@ -351,7 +351,8 @@ impl ConstrainedProblem for FloorAndCeiling {
 #[test]
 fn screening_merges_the_far_constraints_and_keeps_the_optimum() {
     let d = 6;
-    let problem = VectorConstrained::new(FloorAndCeiling(Bounds::uniform(d, 0.0, 10.0).unwrap()));
+    let problem =
+        VectorConstrained::new(FloorAndCeiling(Bounds::uniform(d, 0.0, 10.0).unwrap())).unwrap();
     let run = |screen: Option<f64>| {
         let local = LocalSearch::new()
             .budget_share(0.8)
@@ -425,7 +426,8 @@ impl ConstrainedProblem for ExactHyperbola {
 fn exact_derivatives_reach_the_optimum_and_are_counted_at_their_cost() {
     let problem = VectorConstrained::new(ExactHyperbola(Hyperbola(
         Bounds::uniform(2, 0.0, 4.0).unwrap(),
-    )));
+    )))
+    .unwrap();
     assert!(
         hpsoga::check_derivatives(&problem, &[1.0, 2.0], None)
             .unwrap()
@@ -494,7 +496,8 @@ fn a_failing_solver_never_hands_the_problem_a_point_outside_its_box() {
     let problem = VectorConstrained::new(NeverWithMargin {
         bounds: Bounds::uniform(10, 0.0, 1.0).unwrap(),
         bad: std::sync::atomic::AtomicUsize::new(0),
-    });
+    })
+    .unwrap();
     let report = minimize(
         De::new().population(20),
         &problem,
@@ -583,6 +586,7 @@ impl ConstrainedProblem for Huge {
 #[test]
 fn the_margin_is_in_each_rows_own_scale() {
     let measure = hpsoga::ViolationMeasure::new(ConstraintCounts::new(1, 0))
+        .unwrap()
         .with_inequality_scales(vec![1e6])
         .unwrap();
     let problem =

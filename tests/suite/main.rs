@@ -20,6 +20,7 @@ mod json_roundtrip;
 mod lanes;
 mod local;
 mod operators;
+mod problem_identity;
 mod run;
 mod scenario_file;
 mod user_engine;

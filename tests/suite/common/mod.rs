@@ -69,6 +69,7 @@ pub fn pressure_vessel() -> VectorConstrained<PressureVessel> {
     // The volume constraint is in cubic inches: scale it to a fraction of
     // the required volume, so that the four weigh alike.
     let measure = ViolationMeasure::new(ConstraintCounts::new(4, 0))
+        .unwrap()
         .with_inequality_scales(vec![1.0, 1.0, 1_296_000.0, 240.0])
         .unwrap();
     VectorConstrained::with_measure(PressureVessel(bounds), measure).unwrap()
