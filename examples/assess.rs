@@ -15,8 +15,11 @@
 //! an independent re-simulation with the adaptive Dormand-Prince
 //! integrator at tolerances near machine precision, sampled ten times as
 //! finely, so that a solution can be confirmed without trusting the
-//! simulation that found it. A file that is not such a vector is refused on
-//! stderr, naming the entry, with exit status 2.
+//! simulation that found it. A re-simulation that fails (a flight that
+//! leaves the model's domain, as random decisions do) is reported there as
+//! a failed check, with why. The exit status is 0 when both say the
+//! decision is a solution, 1 when either does not. A file that is not such
+//! a vector is refused on stderr, naming the entry, with exit status 2.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -74,12 +77,22 @@ fn main() -> ExitCode {
         Err(e) => return refuse(e),
     };
     let mut out = json!(a);
-    match resimulate(&problem, &x) {
-        Ok(check) => out["dopri5"] = check,
-        Err(e) => return refuse(format!("the Dopri5 re-simulation failed: {e}")),
-    }
+    // A valid decision is always assessed: a re-simulation that cannot
+    // fly it is a failed independent check, not malformed input.
+    let check = resimulate(&problem, &x).unwrap_or_else(|e| {
+        json!({
+            "is_solution": false,
+            "failed": format!("the Dopri5 re-simulation failed: {e}"),
+        })
+    });
+    let confirmed = a.is_solution && check["is_solution"] == json!(true);
+    out["dopri5"] = check;
     println!("{out}");
-    ExitCode::SUCCESS
+    if confirmed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
 }
 
 /// Samples per control interval in the re-simulation (RK4 has 20 nodes).

@@ -9,7 +9,9 @@ After each kill the folder must either hold a manifest that says complete
 and whose every file matches its recorded length and FNV-1a hash, or one
 that says incomplete; every JSON file present must
 parse (no torn file); a link planted in the folder must keep its target.
-Prints the counts; exits 1 if any kill broke a rule.
+A run after the kills must leave no temporary file of theirs (result
+files and checkpoints alike). Prints the counts; exits 1 if any kill
+broke a rule.
 """
 import json
 import os
@@ -22,7 +24,8 @@ import tempfile
 import time
 
 EXAMPLE = "target/release/examples/paper_reconfiguration"
-FLAGS = ["--preset", "tuned", "--iterations", "15", "--population", "16", "--algorithms", "HPSOGA,PSO,GA"]
+FLAGS = ["--preset", "tuned", "--iterations", "15", "--population", "16", "--algorithms", "HPSOGA,PSO,GA",
+         "--checkpoint-every", "1"]
 
 
 def fnv1a(data):
@@ -60,6 +63,16 @@ def inspect(out, victim):
     return True, torn, followed
 
 
+def temporaries(out):
+    """Files named as the crate's atomic writes name their temporaries."""
+    return sum(
+        1
+        for _, _, files in os.walk(out)
+        for f in files
+        if f.startswith(".") and f.endswith(".tmp")
+    )
+
+
 def main():
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 50
     work = tempfile.mkdtemp()
@@ -92,9 +105,14 @@ def main():
         counts[key] += 1
         counts["torn"] += torn
         counts["link followed"] += int(followed)
+    left = temporaries(out)
+    subprocess.run(base + ["--seed", "1"], check=True, capture_output=True)
+    counts["temporaries before the last run"] = left
+    counts["temporaries after it"] = temporaries(out)
     shutil.rmtree(work)
     print(f"{runs} runs killed at random over an older set (a whole run: {whole:.1f} s): {counts}")
     bad = counts["lying manifest"] + counts["torn"] + counts["link followed"] + counts["bad exit"]
+    bad += counts["temporaries after it"]
     sys.exit(1 if bad else 0)
 
 

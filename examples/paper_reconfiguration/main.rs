@@ -223,6 +223,9 @@ fn setup(args: &Args) -> Result<Setup, Error> {
         .collect::<Result<_, _>>()?;
     algorithms.sort();
     algorithms.dedup();
+    if let Some(k) = args.seeds {
+        SeedStudy::check_seeds(args.seed, k)?;
+    }
     if args.seeds.is_some() && (args.checkpoint_every.is_some() || args.resume) {
         return Err(Error::setting(
             "--seeds",

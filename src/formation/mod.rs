@@ -63,8 +63,9 @@ pub use objective::{
 };
 pub use problem::{AircraftFormation, FormationProblem, MAX_BATCH_STATES};
 pub use scenario::{
-    Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_INTERVALS, MAX_STEPS,
-    MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario, ScenarioBuilder, SlotFrame,
+    Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_DISTANCE,
+    MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario,
+    ScenarioBuilder, SlotFrame,
 };
 pub use trajectory::Trajectory;
 pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};

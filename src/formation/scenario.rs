@@ -8,6 +8,22 @@ use crate::error::{Error, Result, check_positive};
 
 use super::vehicle::{PointMassAircraft, Vehicle};
 
+/// The farthest from the origin, in metres, a start, a slot or a distance
+/// of a scenario may be: 10^9 m, a million kilometres. Beyond it a flight
+/// cannot be simulated (squared distances and the integrator's error
+/// estimates overflow long before `f64::MAX`), so it is refused when the
+/// scenario is built, before any evaluation.
+///
+/// ```
+/// use hpsoga::formation::{MAX_DISTANCE, Scenario};
+/// let far = Scenario::from_toml_str(
+///     "centre = 1\n[[uav]]\nposition_km = [0, 0, 1]\nslot_km = [0, 0, 0]\n\
+///      [[uav]]\nposition_km = [1e305, 10, 2]\nslot_km = [-10, 10, 0]\n");
+/// assert!(far.unwrap_err().to_string().contains("MAX_DISTANCE"));
+/// assert_eq!(MAX_DISTANCE, 1e9);
+/// ```
+pub const MAX_DISTANCE: f64 = 1e9;
+
 /// Most vehicles a scenario may hold: one evaluation keeps every state on
 /// the stack, so that it allocates nothing.
 pub const MAX_VEHICLES: usize = 64;
@@ -549,6 +565,13 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         }
         check_positive("safety_distance", self.safety_distance)?;
         check_positive("communication_distance", self.communication_distance)?;
+        if self.communication_distance > MAX_DISTANCE {
+            return Err(Error::setting(
+                "communication_distance",
+                format!("{:?} m", self.communication_distance),
+                "at most MAX_DISTANCE (1e9 m)",
+            ));
+        }
         if self.safety_distance >= self.communication_distance {
             return Err(Error::setting(
                 "safety_distance",
@@ -602,6 +625,14 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
                     "finite values",
                 ));
             }
+            let reach = model.position(x).amax();
+            if reach > MAX_DISTANCE {
+                return Err(Error::setting(
+                    "initial state",
+                    format!("vehicle {}: a position coordinate of {reach:?} m", i + 1),
+                    "positions within MAX_DISTANCE (1e9 m) of the origin",
+                ));
+            }
             let outside = model.envelope_violation(x);
             if outside > 0.0 || !model.is_integrable(x) {
                 return Err(Error::setting(
@@ -612,11 +643,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             }
         }
         for (i, s) in self.slots.iter().enumerate() {
-            if !s.iter().all(|v| v.is_finite()) {
+            if !s.iter().all(|v| v.is_finite() && v.abs() <= MAX_DISTANCE) {
                 return Err(Error::setting(
                     "slot",
                     format!("vehicle {}: {:?}", i + 1, s.as_slice()),
-                    "finite values",
+                    "finite values within MAX_DISTANCE (1e9 m)",
                 ));
             }
         }

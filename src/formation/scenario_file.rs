@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-use super::scenario::{Alignment, RelativeAlignment, Scenario, SlotFrame};
+use super::scenario::{Alignment, MAX_DISTANCE, RelativeAlignment, Scenario, SlotFrame};
 use super::vehicle::{AircraftParams, PointMassAircraft};
 
 const KM: f64 = 1000.0;
@@ -32,7 +32,11 @@ struct File {
     intervals: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     substeps: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     interval_length_s: Option<[f64; 2]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     solution_tolerance_m: Option<f64>,
@@ -56,8 +60,18 @@ struct Aircraft {
     zero_lift_drag: Option<f64>,
     induced_drag: Option<f64>,
     max_thrust_to_weight: Option<f64>,
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     load_factor: Option<[f64; 2]>,
     max_bank_rad: Option<f64>,
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     speed_mps: Option<[f64; 2]>,
     max_flight_path_rad: Option<f64>,
 }
@@ -65,13 +79,29 @@ struct Aircraft {
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct Uav {
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     position_km: Option<[f64; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     position_m: Option<[f64; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     slot_km: Option<[f64; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
     slot_m: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     speed_mps: Option<f64>,
@@ -100,6 +130,40 @@ struct Relative {
     flight_path_rad: f64,
 }
 
+/// An array of exactly `K` numbers (integers or floats), or the error
+/// that says how many: serde's own arrays ignore extra elements.
+fn exactly<'de, D, const K: usize>(d: D) -> std::result::Result<Option<[f64; K]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    use serde::de::{self, IgnoredAny, SeqAccess, Visitor};
+    struct Exactly<const K: usize>;
+    impl<'de, const K: usize> Visitor<'de> for Exactly<K> {
+        type Value = [f64; K];
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "an array of exactly {K} numbers")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> std::result::Result<[f64; K], A::Error> {
+            let mut out = [0.0; K];
+            for (i, slot) in out.iter_mut().enumerate() {
+                *slot = seq
+                    .next_element::<f64>()?
+                    .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            }
+            if seq.next_element::<IgnoredAny>()?.is_some() {
+                return Err(de::Error::custom(format!(
+                    "an array of more than {K} numbers, expected exactly {K} numbers"
+                )));
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_seq(Exactly::<K>).map(Some)
+}
+
 fn refuse(reason: impl Into<String>) -> Error {
     Error::Format {
         what: "scenario file",
@@ -123,12 +187,38 @@ fn finite_all<const K: usize>(key: &str, values: [f64; K]) -> Result<[f64; K]> {
     Ok(values)
 }
 
+/// `metres` (given as `value` under `key`), refused unless its magnitude
+/// is at most [`MAX_DISTANCE`]: beyond it a flight cannot be simulated.
+fn within_reach(key: &str, value: f64, metres: f64) -> Result<f64> {
+    if metres.abs() > MAX_DISTANCE {
+        return Err(refuse(format!(
+            "{key} = {value:?} is beyond MAX_DISTANCE ({MAX_DISTANCE:e} m) from the origin"
+        )));
+    }
+    Ok(metres)
+}
+
+/// Numbers given in `unit` metres, each finite and within reach; in m.
+fn lengths<const K: usize>(key: &str, values: [f64; K], unit: f64) -> Result<[f64; K]> {
+    let mut out = finite_all(key, values)?;
+    for (i, (m, v)) in out.iter_mut().zip(values).enumerate() {
+        *m = within_reach(&format!("{key}[{i}]"), v, v * unit)?;
+    }
+    Ok(out)
+}
+
 /// A length given in km or in m, not both; in m.
 fn length(key: &str, km: Option<f64>, m: Option<f64>) -> Result<Option<f64>> {
     match (km, m) {
         (Some(_), Some(_)) => Err(refuse(format!("give {key}_km or {key}_m, not both"))),
-        (Some(k), None) => Ok(Some(finite(&format!("{key}_km"), k)? * KM)),
-        (None, Some(m)) => Ok(Some(finite(&format!("{key}_m"), m)?)),
+        (Some(k), None) => {
+            let key = format!("{key}_km");
+            within_reach(&key, k, finite(&key, k)? * KM).map(Some)
+        }
+        (None, Some(m)) => {
+            let key = format!("{key}_m");
+            within_reach(&key, m, finite(&key, m)?).map(Some)
+        }
         (None, None) => Ok(None),
     }
 }
@@ -137,8 +227,8 @@ fn length(key: &str, km: Option<f64>, m: Option<f64>) -> Result<Option<f64>> {
 fn point(key: &str, km: Option<[f64; 3]>, m: Option<[f64; 3]>) -> Result<Vector3<f64>> {
     match (km, m) {
         (Some(_), Some(_)) => Err(refuse(format!("give {key}_km or {key}_m, not both"))),
-        (Some(k), None) => Ok(Vector3::from(finite_all(&format!("{key}_km"), k)?) * KM),
-        (None, Some(m)) => Ok(Vector3::from(finite_all(&format!("{key}_m"), m)?)),
+        (Some(k), None) => Ok(Vector3::from(lengths(&format!("{key}_km"), k, KM)?)),
+        (None, Some(m)) => Ok(Vector3::from(lengths(&format!("{key}_m"), m, 1.0)?)),
         (None, None) => Err(refuse(format!("{key}_km (or {key}_m) is required"))),
     }
 }

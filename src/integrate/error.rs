@@ -51,7 +51,7 @@ pub enum Error {
     },
 
     /// The adaptive step size fell below its minimum.
-    #[error("step size {step} fell below the minimum {min_step} at t = {t}")]
+    #[error("step size {step:e} fell below the minimum {min_step:e} at t = {t}")]
     StepSizeUnderflow {
         /// Time at which the step was attempted.
         t: f64,

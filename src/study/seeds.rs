@@ -110,6 +110,38 @@ pub struct SeedStudy {
 }
 
 impl SeedStudy {
+    /// `Ok` when `seeds` seeds from `first_seed` make a study: at least
+    /// one, at most [`MAX_SEEDS`], the last at most `u64::MAX`. What
+    /// [`run`](Self::run) checks first, for a caller to check before it
+    /// prepares anything.
+    ///
+    /// ```
+    /// use hpsoga::study::SeedStudy;
+    /// assert!(SeedStudy::check_seeds(2013, 20).is_ok());
+    /// assert!(SeedStudy::check_seeds(u64::MAX, 2).is_err());
+    /// assert!(SeedStudy::check_seeds(1, 0).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] naming the count or the first seed.
+    pub fn check_seeds(first_seed: u64, seeds: u64) -> Result<()> {
+        if !(1..=MAX_SEEDS).contains(&seeds) {
+            return Err(Error::setting(
+                "seeds",
+                seeds,
+                "from 1 to MAX_SEEDS (100000)",
+            ));
+        }
+        if first_seed.checked_add(seeds - 1).is_none() {
+            return Err(Error::setting(
+                "first seed",
+                first_seed,
+                "a first seed whose last (first + seeds - 1) is at most u64::MAX",
+            ));
+        }
+        Ok(())
+    }
+
     /// Runs each engine of `algorithms` (duplicates run once) under
     /// `preset` on seeds `first_seed`, `first_seed + 1`, ... (`seeds` of
     /// them). Runs go in parallel with the `parallel` feature, each serial
@@ -153,20 +185,7 @@ impl SeedStudy {
         if chosen.is_empty() {
             return Err(Error::setting("algorithms", "[]", "at least one algorithm"));
         }
-        if !(1..=MAX_SEEDS).contains(&seeds) {
-            return Err(Error::setting(
-                "seeds",
-                seeds,
-                "from 1 to MAX_SEEDS (100000)",
-            ));
-        }
-        if first_seed.checked_add(seeds - 1).is_none() {
-            return Err(Error::setting(
-                "first seed",
-                first_seed,
-                "a first seed whose last (first + seeds - 1) is at most u64::MAX",
-            ));
-        }
+        Self::check_seeds(first_seed, seeds)?;
         preset.budget()?;
         let jobs: Vec<(Algorithm, u64)> = chosen
             .iter()

@@ -376,10 +376,11 @@ fn settings_that_do_not_fit_are_refused_before_any_evaluation() {
     }
 }
 
-/// A rank that cannot start its islands ends the run on every rank with
-/// an error that names it, rather than leaving the others waiting.
+/// A rank handed another problem (one it could not even start islands
+/// for) ends the run on every rank with one error that names the rank and
+/// what differs, rather than failing alone and leaving the others waiting.
 #[test]
-fn a_failing_rank_fails_every_rank() {
+fn a_rank_with_another_problem_fails_every_rank() {
     let islands = Archipelago::new(
         mixed(100),
         MigrationTopology::Ring,
@@ -394,13 +395,18 @@ fn a_failing_rank_fails_every_rank() {
         let problem: &dyn Problem = if t.rank() == 1 { &huge } else { &small };
         islands.minimize_on(problem, &mut NoObserver, t)
     });
-    let own = results[1].as_ref().unwrap_err().to_string();
-    assert!(own.contains("population"), "{own}");
-    let other = results[0].as_ref().unwrap_err().to_string();
-    assert!(
-        other.contains("rank 1") && other.contains("population"),
-        "{other}"
-    );
+    for r in &results {
+        match r {
+            Err(Error::RanksDisagree { rank: 1, part }) => assert_eq!(part, "problem bounds"),
+            other => panic!("{other:?}"),
+        }
+    }
+    // The same too-large problem on every rank: each refuses it itself.
+    let results = on_ranks(2, |t| islands.minimize_on(&huge, &mut NoObserver, t));
+    for r in &results {
+        let e = r.as_ref().unwrap_err().to_string();
+        assert!(e.contains("population"), "{e}");
+    }
 }
 
 /// The observer sees every exchange; when it stops, the run stops on every

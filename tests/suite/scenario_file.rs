@@ -90,6 +90,37 @@ fn bad_files_are_refused_naming_the_key_and_line() {
         ),
         ("[alignment]\nlevel_rad = -0.1\n".into(), "level tolerance"),
         ("slot_frame = \"body\"\n".into(), "slot_frame"),
+        // A fixed-size array takes exactly its numbers: no more, no text.
+        (
+            uav("position_km = [-12, 10, 2, 999]\nslot_km = [0, 0, 0]"),
+            "exactly 3 numbers",
+        ),
+        (
+            uav("position_km = [-12, \"10\", 2]\nslot_km = [0, 0, 0]"),
+            "line 3",
+        ),
+        (
+            "interval_length_s = [1, 2, 3]\n".into(),
+            "exactly 2 numbers",
+        ),
+        ("[aircraft]\nspeed_mps = [100, \"350\"]\n".into(), "line 2"),
+        (
+            "[aircraft]\nload_factor = [0, 3, 4]\n".into(),
+            "exactly 2 numbers",
+        ),
+        // Finite, but so far that the flight cannot be simulated.
+        (
+            uav("position_km = [1e305, 10, 2]\nslot_km = [0, 0, 0]"),
+            "uav 1: position_km[0] = 1e305",
+        ),
+        (
+            uav("position_km = [0, 0, 1]\nslot_km = [0, -1e300, 0]"),
+            "uav 1: slot_km[1] = -1e300",
+        ),
+        (
+            "safety_distance_km = 1e306\n".into(),
+            "safety_distance_km = 1e306",
+        ),
     ];
     for (text, needle) in cases {
         let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
