@@ -33,8 +33,9 @@ impl Bytes<'_> {
     }
 }
 
-/// A scenario file: never a panic; one that reads writes back and reads
-/// back equal; a small one evaluates its midpoint to a finite evaluation.
+/// A scenario file: never a panic; one that reads holds no start, slot or
+/// distance beyond `MAX_DISTANCE`, writes back and reads back equal; a
+/// small one evaluates its midpoint to a finite evaluation.
 pub fn scenario_toml(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
@@ -42,6 +43,13 @@ pub fn scenario_toml(data: &[u8]) {
     let Ok(s) = Scenario::from_toml_str(text) else {
         return;
     };
+    // Nothing read that a flight could not be simulated from.
+    let far = |v: f64| !(v.abs() <= hpsoga::formation::MAX_DISTANCE);
+    for (x, slot) in s.initial_states().iter().zip(s.slots()) {
+        assert!(!x.iter().skip(3).any(|&v| far(v)), "a start at {x:?}");
+        assert!(!slot.iter().any(|&v| far(v)), "a slot at {slot:?}");
+    }
+    assert!(!far(s.communication_distance()));
     if let Ok(t) = s.to_toml_string() {
         assert_eq!(Scenario::from_toml_str(&t).expect("reads back"), s);
     }

@@ -1,7 +1,7 @@
 //! [`LocalSearch`] as a [`Stage`]: its starts chosen from the run's best
 //! and the engine's memory, then handed to the solver.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::problem::Problem;
 use crate::run::{LocalStart, Stage, StageInput, StageSink};
 
@@ -25,9 +25,12 @@ impl Stage for LocalSearch {
     }
 
     /// Refuses a problem whose solver workspace would pass
-    /// [`LocalSearch::MAX_SOLVER_BYTES`].
+    /// [`LocalSearch::MAX_SOLVER_BYTES`], or whose
+    /// [`constraint_scales`](Problem::constraint_scales) are not one
+    /// positive, finite scale per constraint row.
     fn check_problem(&self, problem: &dyn Problem) -> Result<()> {
-        super::memory::check(self, problem)
+        super::memory::check(self, problem)?;
+        check_scales(problem)
     }
 
     /// Starts from the input's best point and from up to
@@ -35,6 +38,8 @@ impl Stage for LocalSearch {
     /// engine's memory, each at least
     /// [`min_separation`](LocalSearch::min_separation) from the others.
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
+        // Again here: a stage run by hand has met no run's check.
+        self.check_problem(input.problem)?;
         let starts = starts::choose(
             input.problem.bounds(),
             input.ranking,
@@ -53,4 +58,32 @@ impl Stage for LocalSearch {
         };
         Ok(run_stage(job, sink))
     }
+}
+
+/// The problem's constraint scales, if it gives them, are one positive,
+/// finite number per row: the stage divides each row by its scale.
+fn check_scales(problem: &dyn Problem) -> Result<()> {
+    let Some(scales) = problem.constraint_scales() else {
+        return Ok(());
+    };
+    let rows = problem.constraint_counts().total();
+    if scales.len() != rows {
+        return Err(Error::LengthMismatch {
+            what: "constraint scales",
+            actual: scales.len(),
+            expected: rows,
+        });
+    }
+    if let Some((i, s)) = scales
+        .iter()
+        .enumerate()
+        .find(|(_, s)| !(s.is_finite() && **s > 0.0))
+    {
+        return Err(Error::setting(
+            "constraint scale",
+            format!("row {i}: {s}"),
+            "a positive, finite scale per constraint row",
+        ));
+    }
+    Ok(())
 }

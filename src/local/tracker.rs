@@ -110,6 +110,8 @@ impl<'a> Tracker<'a> {
     ) -> Self {
         let n = problem.dimension();
         let counts = problem.constraint_counts();
+        // Of the right length and positive: the stage refused the problem
+        // before the run's first evaluation otherwise.
         let scales = match problem.constraint_scales() {
             Some(scales) if scales.len() == counts.total() => scales.to_vec(),
             _ => vec![1.0; counts.total()],

@@ -5,7 +5,7 @@
 use hpsoga::formation::{FormationProblem, Scenario};
 use hpsoga::{
     Bounds, ConstrainedProblem, ConstraintCounts, De, Hpsoga, NoObserver, Optimizer, Problem,
-    Ranking, RunOptions, Termination, ViolationMeasure,
+    Ranking, RunOptions, Termination, VectorConstrained, ViolationMeasure,
 };
 use rand::{RngExt, SeedableRng};
 
@@ -194,4 +194,73 @@ fn the_formation_constraint_vector_agrees_with_the_total_violation() {
     let mut outside = x.clone();
     outside[0] -= 1.0;
     assert!(problem.constraints(&outside, &mut g, &mut []).is_err());
+}
+
+/// Sizes past the documented limits are refused with an error naming
+/// them, before anything of that size is allocated (an abort otherwise).
+#[test]
+fn constraint_counts_past_the_limit_are_refused_before_allocating() {
+    for (ineq, eq) in [
+        (1usize << 40, 0),
+        (usize::MAX, 0),
+        (0, usize::MAX),
+        (usize::MAX, usize::MAX),
+    ] {
+        let counts = ConstraintCounts::new(ineq, eq);
+        assert!(counts.check().is_err());
+        let e = ViolationMeasure::new(counts).unwrap_err().to_string();
+        assert!(e.contains("MAX_CONSTRAINTS"), "{e}");
+        // The total saturates rather than overflowing.
+        assert!(counts.total() >= ineq.max(eq));
+    }
+    let edge = ConstraintCounts::new(hpsoga::MAX_CONSTRAINTS, 0);
+    assert!(edge.check().is_ok());
+    assert!(
+        ConstraintCounts::new(hpsoga::MAX_CONSTRAINTS + 1, 0)
+            .check()
+            .is_err()
+    );
+}
+
+/// A problem whose constraint counts change after it was wrapped has
+/// every later evaluation fail, naming both counts, instead of its extra
+/// constraints being weighed by no scale, that is, ignored.
+#[test]
+fn constraint_counts_that_change_after_wrapping_are_detected() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    struct Growing(Bounds, AtomicUsize);
+    impl ConstrainedProblem for Growing {
+        fn bounds(&self) -> &Bounds {
+            &self.0
+        }
+        fn constraint_counts(&self) -> ConstraintCounts {
+            ConstraintCounts::new(self.1.load(Ordering::Relaxed), 0)
+        }
+        fn objective_and_constraints(
+            &self,
+            x: &[f64],
+            g: &mut [f64],
+            _h: &mut [f64],
+        ) -> Result<f64, hpsoga::EvaluationFailure> {
+            g.fill(1.0); // every constraint violated
+            Ok(x[0])
+        }
+    }
+    let p = VectorConstrained::new(Growing(
+        Bounds::uniform(1, 0.0, 1.0).unwrap(),
+        AtomicUsize::new(1),
+    ))
+    .unwrap();
+    assert_eq!(p.evaluate(&[0.5]).unwrap().violation, 1.0);
+    p.inner().1.store(2, Ordering::Relaxed);
+    let e = p.evaluate(&[0.5]).unwrap_err().to_string();
+    assert!(
+        e.contains("now has 2 inequality") && e.contains("1 and 0"),
+        "{e}"
+    );
+    let mut g = [0.0; 2];
+    assert!(
+        p.evaluate_with_constraints(&[0.5], &mut g, &mut [])
+            .is_err()
+    );
 }

@@ -688,3 +688,76 @@ fn the_observer_sees_the_stage_and_can_stop_it() {
     assert!(stage.starts[0].steps > 5, "{stage:?}");
     assert!(serial.evaluations < 20_000);
 }
+
+/// A local stage whose solver would need more than its documented memory
+/// is refused with the figure before the run's first evaluation (COBYLA
+/// at a million variables panicked inside its crate; SLSQP at 5 x 10^4
+/// asked for tens of gigabytes).
+#[test]
+fn a_local_stage_too_large_for_memory_is_refused_before_any_evaluation() {
+    use hpsoga::testfns::Sphere;
+    for (solver, n) in [
+        (LocalSolver::Slsqp, 50_000),
+        (LocalSolver::Cobyla { initial_step: 0.1 }, 100_000),
+        (LocalSolver::Cobyla { initial_step: 0.1 }, 1_000_000),
+    ] {
+        let problem = Sphere::new(n).unwrap();
+        let options = RunOptions::new(Termination::new().max_evaluations(10_000), 1)
+            .stage(LocalSearch::new().solver(solver));
+        let mut run = Run::new(De::new().population(4), problem.bounds(), options).unwrap();
+        let e = run
+            .minimize(&problem, &mut NoObserver)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("GB") && e.contains(&format!("{n} variables")),
+            "{e}"
+        );
+        assert_eq!(run.evaluations(), 0);
+    }
+    // The formation problem's size is far inside the limit.
+    assert!(LocalSearch::MAX_SOLVER_BYTES >= 1 << 31);
+}
+
+/// Constraint scales of the wrong length, or not positive, are refused
+/// before the first evaluation instead of being replaced by unit scales.
+#[test]
+fn constraint_scales_of_the_wrong_shape_are_refused() {
+    struct Scaled(Bounds, Vec<f64>);
+    impl Problem for Scaled {
+        fn bounds(&self) -> &Bounds {
+            &self.0
+        }
+        fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+            Ok(Evaluation::new(x[0], (0.5 - x[0]).max(0.0)))
+        }
+        fn constraint_counts(&self) -> ConstraintCounts {
+            ConstraintCounts::new(1, 0)
+        }
+        fn constraints(
+            &self,
+            x: &[f64],
+            g: &mut [f64],
+            _: &mut [f64],
+        ) -> Result<(), EvaluationFailure> {
+            g[0] = 0.5 - x[0];
+            Ok(())
+        }
+        fn constraint_scales(&self) -> Option<&[f64]> {
+            Some(&self.1)
+        }
+    }
+    for (scales, needle) in [
+        (vec![1.0, 1.0], "length 2"),
+        (vec![0.0], "row 0"),
+        (vec![f64::NAN], "row 0"),
+    ] {
+        let p = Scaled(Bounds::uniform(2, 0.0, 1.0).unwrap(), scales);
+        let options =
+            RunOptions::new(Termination::new().max_evaluations(1_000), 1).stage(LocalSearch::new());
+        let mut run = Run::new(De::new().population(4), p.bounds(), options).unwrap();
+        let e = run.minimize(&p, &mut NoObserver).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+        assert_eq!(run.evaluations(), 0);
+    }
+}
