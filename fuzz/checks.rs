@@ -44,7 +44,7 @@ pub fn scenario_toml(data: &[u8]) {
         return;
     };
     // Nothing read that a flight could not be simulated from.
-    let far = |v: f64| !(v.abs() <= hpsoga::formation::MAX_DISTANCE);
+    let far = |v: f64| v.is_nan() || v.abs() > hpsoga::formation::MAX_DISTANCE;
     for (x, slot) in s.initial_states().iter().zip(s.slots()) {
         assert!(!x.iter().skip(3).any(|&v| far(v)), "a start at {x:?}");
         assert!(!slot.iter().any(|&v| far(v)), "a slot at {slot:?}");

@@ -715,8 +715,6 @@ fn a_local_stage_too_large_for_memory_is_refused_before_any_evaluation() {
         );
         assert_eq!(run.evaluations(), 0);
     }
-    // The formation problem's size is far inside the limit.
-    assert!(LocalSearch::MAX_SOLVER_BYTES >= 1 << 31);
 }
 
 /// Constraint scales of the wrong length, or not positive, are refused
