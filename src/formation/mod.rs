@@ -47,6 +47,7 @@ mod neighbours;
 mod objective;
 mod problem;
 mod scenario;
+mod scenario_builder;
 #[cfg(feature = "serde")]
 mod scenario_file;
 mod simulate;
@@ -63,9 +64,11 @@ pub use objective::{
 };
 pub use problem::{AircraftFormation, FormationProblem, MAX_BATCH_STATES};
 pub use scenario::{
-    Alignment, DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, MAX_DISTANCE,
-    MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES, RelativeAlignment, Scenario,
-    ScenarioBuilder, SlotFrame,
+    Alignment, MAX_DISTANCE, MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES,
+    RelativeAlignment, Scenario, SlotFrame,
+};
+pub use scenario_builder::{
+    DEFAULT_COMMUNICATION_DISTANCE, DEFAULT_SAFETY_DISTANCE, ScenarioBuilder,
 };
 pub use trajectory::Trajectory;
 pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};
