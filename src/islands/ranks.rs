@@ -97,6 +97,11 @@ impl Transport for MpiTransport {
         self.world
             .all_reduce_into(&(mine.len() as u64), &mut total, SystemOperation::sum());
         count(usize::try_from(total).unwrap_or(usize::MAX), "a gather")?;
+        // Nothing to send: every rank knows it, and MPI refuses a
+        // collective over empty buffers (MPI_ERR_ARG).
+        if total == 0 {
+            return Ok((self.world.rank() == 0).then(|| vec![Vec::new(); self.ranks()]));
+        }
         let length = mine.len() as Count;
         if self.world.rank() != 0 {
             root.gather_into(&length);
@@ -134,6 +139,9 @@ impl Transport for MpiTransport {
         root.broadcast_into(&mut length);
         let n = usize::try_from(length).unwrap_or(usize::MAX);
         count(n, "a broadcast")?;
+        if n == 0 {
+            return Ok(Vec::new());
+        }
         let mut buffer = if self.world.rank() == 0 {
             bytes.to_vec()
         } else {
