@@ -43,6 +43,15 @@ pub(crate) fn solver_bytes(solver: &LocalSolver, n: usize, counts: ConstraintCou
             let mc = ineq + 2 * eq + 2 * n;
             n * (3 * n + 2 * mc + 11) + 4 * mc + 6 + m * n
         }
+        // IPOPT: its copy of the dense Jacobian with two 32-bit indices
+        // per entry (two numbers' worth), a factor of the KKT matrix of
+        // n + m' rows that may fill in completely, and this crate's
+        // Jacobian and its derivatives.
+        LocalSolver::Ipopt => {
+            let mc = ineq + 2 * eq;
+            let kkt = n + mc;
+            2 * mc * n + kkt * kkt + 3 * m * n + 20 * n
+        }
     };
     values * 8
 }

@@ -10,6 +10,8 @@
 //! defaults.
 
 mod basin_hopping;
+#[cfg(feature = "ipopt")]
+mod ipopt;
 // The copy of the slsqp crate keeps its upstream form, unsafe blocks
 // without SAFETY comments included: it is compared with the original
 // iterate by iterate, and a diff against upstream stays readable.

@@ -34,12 +34,33 @@ pub enum LocalSolver {
         /// First trust-region radius, a fraction of each coordinate's range.
         initial_step: f64,
     },
+    /// IPOPT, the primal-dual interior-point method (Wächter and Biegler
+    /// 2006), with the constraint Jacobian the stage forms (forward
+    /// differences, or the problem's own derivatives with
+    /// [`LocalSearch::exact_derivatives`]) and a limited-memory BFGS
+    /// Hessian; [`LocalSearch::tolerance`] is its KKT tolerance `tol`. It
+    /// starts warm (a barrier of 1e-5, points pushed 1e-8 into the box),
+    /// pays for a point's derivatives only where it asks for them (its
+    /// line search asks for values alone), and ends by its own
+    /// convergence test, not the stall limit. One IPOPT solve runs at a
+    /// time in a process (its sequential MUMPS is not thread-safe).
+    /// Needs the crate's `ipopt` feature and the IPOPT library
+    /// (`libipopt`, Debian's `coinor-libipopt-dev`); without the feature
+    /// a stage asking for it is refused when it is validated.
+    ///
+    /// ```
+    /// use hpsoga::{LocalSearch, LocalSolver};
+    /// let ipopt = LocalSearch::new().solver(LocalSolver::Ipopt);
+    /// // Accepted in a build with the feature, refused by name without.
+    /// assert_eq!(ipopt.validate().is_ok(), cfg!(feature = "ipopt"));
+    /// ```
+    Ipopt,
 }
 
 impl std::str::FromStr for LocalSolver {
     type Err = crate::Error;
-    /// `slsqp`, or `cobyla` (with a first trust-region radius of 0.02 of
-    /// each range).
+    /// `slsqp`, `cobyla` (with a first trust-region radius of 0.02 of
+    /// each range) or `ipopt`.
     ///
     /// ```
     /// use hpsoga::LocalSolver;
@@ -51,7 +72,12 @@ impl std::str::FromStr for LocalSolver {
         match s {
             "slsqp" => Ok(LocalSolver::Slsqp),
             "cobyla" => Ok(LocalSolver::Cobyla { initial_step: 0.02 }),
-            _ => Err(crate::Error::setting("local solver", s, "slsqp or cobyla")),
+            "ipopt" => Ok(LocalSolver::Ipopt),
+            _ => Err(crate::Error::setting(
+                "local solver",
+                s,
+                "slsqp, cobyla or ipopt",
+            )),
         }
     }
 }
@@ -213,14 +239,18 @@ impl LocalSearch {
     }
 
     /// A start ends after this many solver steps without a significant
-    /// improvement of its best point.
+    /// improvement of its best point (not with IPOPT, whose iterates
+    /// leave the boundary before they improve: it ends by its own
+    /// convergence test or the budget).
     pub fn stall(mut self, steps: usize) -> Self {
         self.stall = steps;
         self
     }
 
     /// What counts as significant: a relative decrease of the objective
-    /// (or of the violation, while infeasible) by more than this.
+    /// (or of the violation, while infeasible) by more than this. It is
+    /// also SLSQP's relative tolerance on the objective and IPOPT's KKT
+    /// tolerance `tol`.
     pub fn tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
         self
@@ -310,6 +340,13 @@ impl LocalSearch {
         }
         if self.starts == 0 {
             return Err(Error::setting("starts", 0, "at least 1 start"));
+        }
+        if self.solver == LocalSolver::Ipopt && !cfg!(feature = "ipopt") {
+            return Err(Error::setting(
+                "local solver",
+                "ipopt",
+                "a build of the crate with its ipopt feature (cargo add hpsoga --features ipopt)",
+            ));
         }
         if self.exact_derivatives == Some(0) {
             return Err(Error::setting(

@@ -41,7 +41,7 @@ pub(crate) struct Job<'a> {
 /// than a margin inside it.
 pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalStart> {
     let s = stage.settings;
-    let gradients = matches!(s.solver, LocalSolver::Slsqp);
+    let gradients = matches!(s.solver, LocalSolver::Slsqp | LocalSolver::Ipopt);
     let exact = s
         .exact_derivatives
         .filter(|_| stage.problem.constraint_counts().total() > 0)
@@ -93,6 +93,16 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             let solver_stop = match s.solver {
                 LocalSolver::Slsqp => slsqp(&mut tracker, x0),
                 LocalSolver::Cobyla { initial_step } => cobyla(&mut tracker, x0, initial_step),
+                #[cfg(feature = "ipopt")]
+                LocalSolver::Ipopt => {
+                    let limit = solver_limit(&tracker);
+                    super::ipopt::solve(&mut tracker, x0, limit)
+                }
+                // Refused when the settings were validated.
+                #[cfg(not(feature = "ipopt"))]
+                LocalSolver::Ipopt => {
+                    LocalStop::SolverFailed("IPOPT needs the crate's ipopt feature".into())
+                }
             };
             LocalStart {
                 from: e0,

@@ -13,6 +13,7 @@ impl Stage for LocalSearch {
         match self.solver {
             LocalSolver::Slsqp => "SLSQP",
             LocalSolver::Cobyla { .. } => "COBYLA",
+            LocalSolver::Ipopt => "IPOPT",
         }
     }
 

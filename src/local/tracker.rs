@@ -12,7 +12,9 @@ use crate::ranking::Ranking;
 use crate::run::{Control, LocalStop, StageSink};
 
 use super::LocalSearch;
-use super::unit_box::{from_unit, from_unit_coordinate, to_unit};
+use super::unit_box::{from_unit, to_unit};
+
+mod derivatives;
 
 /// Failed points in a row after which a start ends.
 const MAX_FAILURES: usize = 10;
@@ -62,6 +64,16 @@ pub(crate) struct Tracker<'a> {
     failures: usize,
     pub(crate) best: (Vec<f64>, Evaluation),
     since_progress: usize,
+    /// Whether derivatives wait until the solver asks for them at a point
+    /// (an interior-point method's line search asks for values only).
+    lazy: bool,
+    /// Whether the derivatives at the last point have been formed.
+    derived: bool,
+    /// A lazy start's last row, until its derivatives are formed.
+    base_row: Option<(EvaluationResult, Vec<f64>)>,
+    /// Steps without progress after which the start ends
+    /// ([`LocalSearch::stall`], unless the solver has its own test).
+    stall_limit: usize,
     /// The solver's points not dominated in (objective, largest violation)
     /// by another: its progress while its iterates are still infeasible,
     /// which the best point does not show (a filter, as filter SQP methods
@@ -158,6 +170,10 @@ impl<'a> Tracker<'a> {
             failures: 0,
             best: (start.0.to_vec(), start.1),
             since_progress: 0,
+            stall_limit: settings.stall,
+            lazy: false,
+            derived: false,
+            base_row: None,
             front: Vec::new(),
             steps: 0,
             observer_stop: false,
@@ -180,6 +196,7 @@ impl<'a> Tracker<'a> {
             return;
         }
         self.update(u0);
+        self.derive();
         if self.stop.is_some() || self.failures > 0 || !self.have {
             return;
         }
@@ -204,6 +221,21 @@ impl<'a> Tracker<'a> {
         self.c = screen.project(&self.c);
         self.jacobian = jacobian;
         self.screen = Some(screen);
+    }
+
+    /// Lets the solver run without the stall limit: an interior-point
+    /// method first moves away from a start on the constraints' boundary
+    /// and ends by its own convergence test.
+    #[cfg(feature = "ipopt")]
+    pub(crate) fn without_stall_limit(&mut self) {
+        self.stall_limit = usize::MAX;
+    }
+
+    /// Forms derivatives only where the solver asks for them, each point
+    /// costing one evaluation and its derivatives the rest of a step.
+    #[cfg(feature = "ipopt")]
+    pub(crate) fn lazy_derivatives(&mut self) {
+        self.lazy = true;
     }
 
     /// Number of constraints the solver sees (each equality as two).
@@ -256,6 +288,7 @@ impl<'a> Tracker<'a> {
     pub(crate) fn objective(&mut self, u: &[f64], gradient: Option<&mut [f64]>) -> f64 {
         self.update(u);
         if let Some(g) = gradient {
+            self.derive();
             g.copy_from_slice(&self.gradient);
         }
         self.f
@@ -266,6 +299,7 @@ impl<'a> Tracker<'a> {
     pub(crate) fn constraint(&mut self, u: &[f64], i: usize, gradient: Option<&mut [f64]>) -> f64 {
         self.update(u);
         if let Some(g) = gradient {
+            self.derive();
             let n = g.len();
             g.copy_from_slice(&self.jacobian[i * n..(i + 1) * n]);
         }
@@ -306,7 +340,9 @@ impl<'a> Tracker<'a> {
             ));
             return;
         }
-        let cost = self.step_cost();
+        // A lazy start pays for a point's derivatives only when the solver
+        // asks for them there.
+        let cost = if self.lazy { 1 } else { self.step_cost() };
         if self.budget.saturating_sub(self.spent) < cost {
             self.freeze(LocalStop::BudgetExhausted);
             return;
@@ -316,24 +352,12 @@ impl<'a> Tracker<'a> {
         self.to_problem(u, &mut x);
         self.points.clear();
         self.points.extend_from_slice(&x);
-        // Each neighbour's actual step in the unit box, after the map back
-        // to the problem's coordinates rounded it.
-        let differences = self.gradients && self.exact.is_none();
-        let mut du = vec![0.0; if differences { n } else { 0 }];
-        if differences {
-            let b = self.problem.bounds();
-            for j in 0..n {
-                let h = self.settings.step;
-                let uj = u[j].clamp(0.0, 1.0);
-                let target = if uj + h <= 1.0 { uj + h } else { uj - h };
-                let (lo, hi) = (b.lower()[j], b.upper()[j]);
-                let xj = from_unit_coordinate(target, lo, hi);
-                du[j] = (xj - x[j]) / (hi - lo);
-                self.points.extend_from_slice(&x);
-                let row = self.points.len() - n;
-                self.points[row + j] = xj;
-            }
-        }
+        let differences = self.gradients && self.exact.is_none() && !self.lazy;
+        let du = if differences {
+            self.push_neighbours(u, &x)
+        } else {
+            Vec::new()
+        };
         // The point first, on its own: a point the solver cannot use (a
         // line-search step too far) then costs one evaluation, not a
         // gradient's worth.
@@ -373,118 +397,24 @@ impl<'a> Tracker<'a> {
                 .iter_mut()
                 .for_each(|c| *c = c.max(0.0) + FAILED_VIOLATION);
             self.have = true;
+            self.derived = true;
             return;
         };
         self.failures = 0;
         self.have = true;
         (self.f, self.c) = base;
-        if self.exact.is_some() {
-            if !self.exact_gradients(&x, &rows[0]) {
-                self.freeze(LocalStop::NonFiniteGradient);
-                return;
-            }
-        } else if self.gradients {
-            for j in 0..n {
-                let Some((fj, cj)) = self.solver_values(&rows[j + 1]) else {
-                    self.freeze(LocalStop::NonFiniteGradient);
-                    return;
-                };
-                let d = du[j];
-                if d == 0.0 {
-                    self.freeze(LocalStop::NonFiniteGradient);
-                    return;
-                }
-                self.gradient[j] = (fj - self.f) / d;
-                for (i, (a, b)) in cj.iter().zip(&self.c).enumerate() {
-                    self.jacobian[i * n + j] = (a - b) / d;
-                }
-            }
-            let finite = self
-                .gradient
-                .iter()
-                .chain(&self.jacobian)
-                .all(|v| v.is_finite());
-            if !finite {
-                self.freeze(LocalStop::NonFiniteGradient);
+        if self.lazy {
+            self.derived = false;
+            self.base_row = Some(rows.swap_remove(0));
+        } else {
+            self.derived = true;
+            if !self.derivatives(&x, &rows[0], &rows, &du) {
                 return;
             }
         }
-        if self.since_progress >= self.settings.stall {
+        if self.since_progress >= self.stall_limit {
             self.freeze(LocalStop::Stalled);
         }
-    }
-
-    /// The solver's gradient and Jacobian at `x` (the problem's point of
-    /// the unit-box point) from the problem's own derivatives, the call
-    /// counted as its cost in evaluations; `false` when they fail or are
-    /// not finite.
-    fn exact_gradients(&mut self, x: &[f64], row: &(EvaluationResult, Vec<f64>)) -> bool {
-        let (result, raw) = row;
-        let Some((pattern, cost)) = &self.exact else {
-            return false;
-        };
-        let n = x.len();
-        let mut gradient = vec![0.0; n];
-        let mut values = vec![0.0; pattern.len()];
-        let ok = crate::derivatives::derivatives_at(
-            self.problem,
-            pattern,
-            x,
-            &mut gradient,
-            &mut values,
-        )
-        .is_ok();
-        for _ in 0..*cost {
-            self.sink.count(result);
-        }
-        self.spent += cost;
-        if !ok {
-            return false;
-        }
-        let b = self.problem.bounds();
-        let width = |j: usize| b.upper()[j] - b.lower()[j];
-        for (j, (out, g)) in self.gradient.iter_mut().zip(&gradient).enumerate() {
-            *out = g * width(j) / self.objective_scale;
-        }
-        // The problem's rows in the unit box: inequalities as they are
-        // (the margin shifts them only), each equality twice, + and -.
-        let mut dense = vec![0.0; pattern.rows() * n];
-        for (&(r, c), &v) in pattern.entries().iter().zip(&values) {
-            dense[r * n + c] = v * width(c) / self.scales[r];
-        }
-        let mut rows: Vec<&[f64]> =
-            Vec::with_capacity(self.counts.inequality + 2 * self.counts.equality);
-        let negated: Vec<Vec<f64>> = (self.counts.inequality..pattern.rows())
-            .map(|r| dense[r * n..(r + 1) * n].iter().map(|v| -v).collect())
-            .collect();
-        for r in 0..self.counts.inequality {
-            rows.push(&dense[r * n..(r + 1) * n]);
-        }
-        for (e, r) in (self.counts.inequality..pattern.rows()).enumerate() {
-            rows.push(&dense[r * n..(r + 1) * n]);
-            rows.push(&negated[e]);
-        }
-        let jacobian = match &self.screen {
-            None => rows.concat(),
-            Some(screen) => {
-                // The merged column's slope is that of the row attaining
-                // the maximum here.
-                let all = self.solver_rows(raw);
-                let top = screen
-                    .merged
-                    .iter()
-                    .copied()
-                    .fold(screen.merged[0], |t, i| if all[i] > all[t] { i } else { t });
-                screen
-                    .kept
-                    .iter()
-                    .chain(std::iter::once(&top))
-                    .flat_map(|&i| rows[i].iter().copied())
-                    .collect()
-            }
-        };
-        self.jacobian = jacobian;
-        true
     }
 
     /// Evaluates rows `from..to` of the points, on threads when it pays

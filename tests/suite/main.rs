@@ -15,6 +15,7 @@ mod formation;
 mod formation_derivatives;
 mod fuzz_regressions;
 mod integrate;
+mod ipopt;
 mod islands;
 mod json_roundtrip;
 mod lanes;
