@@ -2,8 +2,13 @@
 //! over several seeds.
 //!
 //! ```sh
-//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10] [--local 0.1]
+//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10] [--local 0.1] [--shifted-rotated]
 //! ```
+//!
+//! With `--shifted-rotated` each function is moved off the origin and off
+//! the axes (`testfns::ShiftedRotated`, drawn from the run's seed: every
+//! seed meets another instance), as the CEC suites do; Schwefel 2.26,
+//! whose minimum holds only inside its box, is left out.
 //!
 //! With `--local SHARE` every engine runs twice, as it is and followed by
 //! SLSQP on the last `SHARE` of the same budget (the memetic stage,
@@ -17,7 +22,9 @@
 
 use std::process::ExitCode;
 
-use hpsoga::testfns::{Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, Sphere};
+use hpsoga::testfns::{
+    Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, ShiftedRotated, Sphere,
+};
 use hpsoga::{
     De, Ga, Hpsoga, LocalSearch, NoObserver, Optimizer, Parallelism, Pso, RunOptions, Termination,
 };
@@ -27,6 +34,7 @@ struct Args {
     evals: u64,
     seeds: u64,
     local: Option<f64>,
+    shifted_rotated: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -35,6 +43,7 @@ fn parse_args() -> Result<Args, String> {
         evals: 200_000,
         seeds: 10,
         local: None,
+        shifted_rotated: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -62,9 +71,10 @@ fn parse_args() -> Result<Args, String> {
                 let share: f64 = v.parse().map_err(|e| format!("--local {v}: {e}"))?;
                 args.local = Some(share);
             }
+            "--shifted-rotated" => args.shifted_rotated = true,
             "-h" | "--help" => {
                 return Err(
-                    "usage: benchmark_functions [--dim N] [--evals N] [--seeds N] [--local SHARE]"
+                    "usage: benchmark_functions [--dim N] [--evals N] [--seeds N] [--local SHARE] [--shifted-rotated]"
                         .into(),
                 );
             }
@@ -102,14 +112,28 @@ fn main() -> ExitCode {
 
 fn run(args: &Args) -> Result<(), hpsoga::Error> {
     let d = args.dim;
-    let functions: Vec<Box<dyn Benchmark>> = vec![
-        Box::new(Sphere::new(d)?),
-        Box::new(Rosenbrock::new(d)?),
-        Box::new(Rastrigin::new(d)?),
-        Box::new(Ackley::new(d)?),
-        Box::new(Griewank::new(d)?),
-        Box::new(Schwefel::new(d)?),
-    ];
+    // The functions of one seed: plain, or shifted and rotated by draws
+    // from that seed.
+    let functions = |seed: u64| -> Result<Vec<Box<dyn Benchmark>>, hpsoga::Error> {
+        if args.shifted_rotated {
+            return Ok(vec![
+                Box::new(ShiftedRotated::new(Sphere::new(d)?, seed)?),
+                Box::new(ShiftedRotated::new(Rosenbrock::new(d)?, seed)?),
+                Box::new(ShiftedRotated::new(Rastrigin::new(d)?, seed)?),
+                Box::new(ShiftedRotated::new(Ackley::new(d)?, seed)?),
+                Box::new(ShiftedRotated::new(Griewank::new(d)?, seed)?),
+            ]);
+        }
+        Ok(vec![
+            Box::new(Sphere::new(d)?),
+            Box::new(Rosenbrock::new(d)?),
+            Box::new(Rastrigin::new(d)?),
+            Box::new(Ackley::new(d)?),
+            Box::new(Griewank::new(d)?),
+            Box::new(Schwefel::new(d)?),
+        ])
+    };
+    let count = functions(0)?.len();
     let engines: Vec<Box<dyn Optimizer>> = vec![
         Box::new(Pso::new().population(40)),
         Box::new(Ga::new().population(40)),
@@ -129,7 +153,8 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
 
     println!("function | engine | median | min | max | evals/s");
     println!("---|---|---|---|---|---");
-    for f in &functions {
+    for which in 0..count {
+        let name = functions(0)?[which].name();
         for (engine, local) in engines
             .iter()
             .flat_map(|e| stages.iter().map(move |l| (e, l)))
@@ -137,6 +162,7 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
             let mut best = Vec::new();
             let (mut evals, mut secs) = (0u64, 0.0f64);
             for seed in 0..args.seeds {
+                let f = &functions(seed)?[which];
                 let mut options =
                     RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
                 if let Some(l) = local {
@@ -149,8 +175,13 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
             }
             best.sort_by(f64::total_cmp);
             println!(
-                "{} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e}",
-                f.name(),
+                "{}{} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e}",
+                if args.shifted_rotated {
+                    "shifted rotated "
+                } else {
+                    ""
+                },
+                name,
                 match local {
                     Some(_) => format!("{} + SLSQP", engine.name()),
                     None => engine.name().to_string(),

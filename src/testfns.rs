@@ -10,6 +10,10 @@
 //! | [`Griewank`] | [-600, 600] | 0 | 0 |
 //! | [`Schwefel`] (2.26) | [-500, 500] | 420.9687... | 0 (to 1e-4 per coordinate) |
 //!
+//! [`ShiftedRotated`] moves any of them (but Schwefel's) off the origin
+//! and off the axes, as the CEC benchmarks do, so that neither a pull to
+//! the centre nor coordinate-wise moves find the optimum by construction.
+//!
 //! ```
 //! use hpsoga::{Problem, testfns::{Benchmark, Rastrigin}};
 //! let f = Rastrigin::new(3)?;
@@ -20,7 +24,10 @@
 use std::f64::consts::PI;
 
 use crate::error::{Error, Result};
+
+mod shifted_rotated;
 use crate::problem::{Bounds, Evaluation, EvaluationResult, Problem};
+pub use shifted_rotated::ShiftedRotated;
 
 /// A test function with a known optimum.
 pub trait Benchmark: Problem {
@@ -30,10 +37,17 @@ pub trait Benchmark: Problem {
     fn minimizer(&self) -> Vec<f64>;
     /// The minimum value.
     fn minimum(&self) -> f64;
+    /// Whether the minimum is the least value on the whole space, not
+    /// only inside the bounds: what a rotation, which moves part of the
+    /// box outside the original one, needs ([`ShiftedRotated`]). Schwefel
+    /// 2.26 falls without bound outside its box.
+    fn minimum_is_global(&self) -> bool {
+        true
+    }
 }
 
 macro_rules! test_function {
-    ($(#[$doc:meta])* $name:ident, $label:literal, $lo:expr, $hi:expr, $opt:expr, $min:expr, |$x:ident| $body:expr) => {
+    ($(#[$doc:meta])* $name:ident, $label:literal, $lo:expr, $hi:expr, $opt:expr, $min:expr, $global:expr, |$x:ident| $body:expr) => {
         $(#[$doc])*
         #[derive(Debug, Clone, PartialEq)]
         pub struct $name {
@@ -83,20 +97,23 @@ macro_rules! test_function {
             fn minimum(&self) -> f64 {
                 $min
             }
+            fn minimum_is_global(&self) -> bool {
+                $global
+            }
         }
     };
 }
 
 test_function!(
     /// Sphere, `sum x_i^2`: smooth, convex, separable.
-    Sphere, "sphere", -5.12, 5.12, 0.0, 0.0,
+    Sphere, "sphere", -5.12, 5.12, 0.0, 0.0, true,
     |x| x.iter().map(|v| v * v).sum()
 );
 
 test_function!(
     /// Rosenbrock, `sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2`: a curved
     /// narrow valley.
-    Rosenbrock, "rosenbrock", -5.0, 10.0, 1.0, 0.0,
+    Rosenbrock, "rosenbrock", -5.0, 10.0, 1.0, 0.0, true,
     |x| x
         .windows(2)
         .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2))
@@ -106,7 +123,7 @@ test_function!(
 test_function!(
     /// Rastrigin, `10 d + sum x_i^2 - 10 cos(2 pi x_i)`: a regular grid of
     /// local minima.
-    Rastrigin, "rastrigin", -5.12, 5.12, 0.0, 0.0,
+    Rastrigin, "rastrigin", -5.12, 5.12, 0.0, 0.0, true,
     |x| x
         .iter()
         .map(|v| v * v - 10.0 * (2.0 * PI * v).cos() + 10.0)
@@ -116,7 +133,7 @@ test_function!(
 test_function!(
     /// Ackley, `-20 exp(-0.2 sqrt(mean x_i^2)) - exp(mean cos(2 pi x_i)) + 20 + e`:
     /// a nearly flat outer region around a deep funnel.
-    Ackley, "ackley", -32.768, 32.768, 0.0, 0.0,
+    Ackley, "ackley", -32.768, 32.768, 0.0, 0.0, true,
     |x| {
         let n = x.len() as f64;
         let sq = x.iter().map(|v| v * v).sum::<f64>() / n;
@@ -129,7 +146,7 @@ test_function!(
 test_function!(
     /// Griewank, `1 + sum x_i^2 / 4000 - prod cos(x_i / sqrt(i))`: many
     /// shallow local minima on a wide parabola.
-    Griewank, "griewank", -600.0, 600.0, 0.0, 0.0,
+    Griewank, "griewank", -600.0, 600.0, 0.0, 0.0, true,
     |x| {
         let s = x.iter().map(|v| v * v).sum::<f64>() / 4000.0;
         let p = x
@@ -148,7 +165,7 @@ test_function!(
     /// Schwefel 2.26, `418.9829 d - sum x_i sin(sqrt |x_i|)`: the best
     /// minimum lies far from the next best, near the bounds. Its minimum is
     /// 0 to within 1e-4 per coordinate (the minimiser is known to 7 digits).
-    Schwefel, "schwefel", -500.0, 500.0, 420.968_746_359_982, 0.0,
+    Schwefel, "schwefel", -500.0, 500.0, 420.968_746_359_982, 0.0, false,
     |x| x
         .iter()
         .map(|v| SCHWEFEL_PEAK - v * v.abs().sqrt().sin())

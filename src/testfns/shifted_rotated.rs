@@ -1,0 +1,208 @@
+//! A test function moved off the origin and off the axes: `f(M (x - o) + x*)`
+//! for a random orthogonal `M` and a random shift `o`, as the CEC
+//! benchmark suites build their shifted and rotated functions.
+
+use nalgebra::{DMatrix, DVector};
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+
+use crate::engine::SearchRng;
+use crate::error::{Error, Result};
+use crate::problem::{Bounds, EvaluationResult, Problem};
+
+use super::Benchmark;
+
+/// `f(M (x - o) + x*)`: the function `f` with its minimiser `x*` moved to
+/// the shift `o` and its axes turned by the orthogonal matrix `M`, both
+/// drawn from a seed. Same bounds and minimum as `f`; the minimiser is
+/// `o`, drawn uniformly in the middle 80 % of each coordinate's range, so
+/// that it is neither the centre of the box nor on a face.
+///
+/// `M` is the Q factor of a matrix of standard normal draws, with the
+/// signs of R's diagonal taken out, which makes it uniformly distributed
+/// over the orthogonal group (Mezzadri 2007). A separable function becomes
+/// non-separable: each coordinate of `x` moves every coordinate of `z`.
+///
+/// ```
+/// use hpsoga::Problem;
+/// use hpsoga::testfns::{Benchmark, Rastrigin, ShiftedRotated};
+///
+/// let f = ShiftedRotated::new(Rastrigin::new(5)?, 1)?;
+/// let o = f.minimizer();
+/// assert!(f.evaluate(&o)?.objective.abs() < 1e-9);
+/// // Not at the origin, and not on an axis through the minimiser.
+/// assert!(f.evaluate(&vec![0.0; 5])?.objective > 1.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShiftedRotated<F> {
+    inner: F,
+    shift: Vec<f64>,
+    /// Row-major, dimension x dimension.
+    rotation: Vec<f64>,
+    /// The inner function's minimiser.
+    centre: Vec<f64>,
+    seed: u64,
+}
+
+impl<F: Benchmark> ShiftedRotated<F> {
+    /// `inner` shifted and rotated by draws from `seed`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for a function whose minimum holds only
+    /// inside its box ([`Benchmark::minimum_is_global`], Schwefel 2.26):
+    /// rotated, its box's corners would reach values below it.
+    pub fn new(inner: F, seed: u64) -> Result<Self> {
+        if !inner.minimum_is_global() {
+            return Err(Error::setting(
+                "shifted and rotated function",
+                inner.name(),
+                "a function whose minimum is the least value on the whole space",
+            ));
+        }
+        let d = inner.dimension();
+        let mut rng = SearchRng::seed_from_u64(seed);
+        let b = inner.bounds();
+        let shift: Vec<f64> = (0..d)
+            .map(|j| {
+                let (lo, hi) = (b.lower()[j], b.upper()[j]);
+                lo + (0.1 + 0.8 * rng.random::<f64>()) * (hi - lo)
+            })
+            .collect();
+        let draws: Vec<f64> = (0..d * d)
+            .map(|_| StandardNormal.sample(&mut rng))
+            .collect();
+        let qr = DMatrix::from_row_slice(d, d, &draws).qr();
+        let (q, r) = (qr.q(), qr.r());
+        let signs = DVector::from_iterator(d, (0..d).map(|i| r[(i, i)].signum()));
+        let mut rotation = vec![0.0; d * d];
+        for i in 0..d {
+            for j in 0..d {
+                // Q diag(sign r_jj): column j of Q times the sign.
+                rotation[i * d + j] = q[(i, j)] * if signs[j] == 0.0 { 1.0 } else { signs[j] };
+            }
+        }
+        let centre = inner.minimizer();
+        Ok(ShiftedRotated {
+            inner,
+            shift,
+            rotation,
+            centre,
+            seed,
+        })
+    }
+
+    /// The point `z = M (x - o) + x*` at which the inner function is
+    /// evaluated.
+    pub fn inner_point(&self, x: &[f64]) -> Vec<f64> {
+        let d = self.shift.len();
+        (0..d)
+            .map(|i| {
+                let row = &self.rotation[i * d..(i + 1) * d];
+                let turned: f64 = row
+                    .iter()
+                    .zip(x.iter().zip(&self.shift))
+                    .map(|(m, (x, o))| m * (x - o))
+                    .sum();
+                turned + self.centre[i]
+            })
+            .collect()
+    }
+
+    /// The rotation `M`, row after row.
+    pub fn rotation(&self) -> &[f64] {
+        &self.rotation
+    }
+}
+
+impl<F: Benchmark> Problem for ShiftedRotated<F> {
+    fn bounds(&self) -> &Bounds {
+        self.inner.bounds()
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        self.inner.evaluate(&self.inner_point(x))
+    }
+    fn fingerprint(&self) -> Option<crate::Fingerprint> {
+        let mut f = crate::Fingerprint::new("shifted and rotated")
+            .with_u64s("seed", &[self.seed])
+            .with_f64s("shift", &self.shift);
+        if let Some(inner) = self.inner.fingerprint() {
+            f = f.with_parts_of("inner", &inner);
+        }
+        Some(f)
+    }
+}
+
+impl<F: Benchmark> Benchmark for ShiftedRotated<F> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+    fn minimizer(&self) -> Vec<f64> {
+        self.shift.clone()
+    }
+    fn minimum(&self) -> f64 {
+        self.inner.minimum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testfns::{Ackley, Rastrigin, Rosenbrock, Schwefel, Sphere};
+    use proptest::prelude::*;
+
+    proptest! {
+        /// M is orthogonal (M Mᵀ = I to rounding), the shift lies in the
+        /// middle 80 % of the box, and the function's value at the shift
+        /// is the inner minimum; a rotation keeps distances, so the sphere
+        /// shifted and rotated is |x - o|^2.
+        #[test]
+        fn a_rotation_keeps_lengths_and_the_minimum_moves_to_the_shift(
+            d in 1usize..12,
+            seed in any::<u64>(),
+            x in proptest::collection::vec(-5.0f64..5.0, 12),
+        ) {
+            let f = ShiftedRotated::new(Sphere::new(d).unwrap(), seed).unwrap();
+            let m = f.rotation();
+            for i in 0..d {
+                for j in 0..d {
+                    let dot: f64 = (0..d).map(|k| m[i * d + k] * m[j * d + k]).sum();
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    prop_assert!((dot - want).abs() < 1e-12, "{i} {j}: {dot}");
+                }
+            }
+            let o = f.minimizer();
+            for v in &o {
+                prop_assert!((-5.12 * 0.8 - 1e-12..=5.12 * 0.8 + 1e-12).contains(v));
+            }
+            prop_assert!(f.evaluate(&o).unwrap().objective < 1e-20);
+            let x = &x[..d];
+            let direct: f64 = x.iter().zip(&o).map(|(a, b)| (a - b).powi(2)).sum();
+            let value = f.evaluate(x).unwrap().objective;
+            prop_assert!((value - direct).abs() <= 1e-12 * direct.max(1.0));
+            // The same seed draws the same function.
+            prop_assert_eq!(&ShiftedRotated::new(Sphere::new(d).unwrap(), seed).unwrap(), &f);
+        }
+    }
+
+    /// Every function's minimum moves with it, and a separable function
+    /// stops being separable: one coordinate's move changes several
+    /// coordinates of the inner point.
+    #[test]
+    fn minima_move_and_separability_goes() {
+        let r = ShiftedRotated::new(Rosenbrock::new(4).unwrap(), 3).unwrap();
+        assert!(r.evaluate(&r.minimizer()).unwrap().objective < 1e-20);
+        let a = ShiftedRotated::new(Ackley::new(4).unwrap(), 3).unwrap();
+        assert!(a.evaluate(&a.minimizer()).unwrap().objective.abs() < 1e-12);
+        let g = ShiftedRotated::new(Rastrigin::new(4).unwrap(), 3).unwrap();
+        let mut x = g.minimizer();
+        let before = g.inner_point(&x);
+        x[0] += 0.1;
+        let after = g.inner_point(&x);
+        let moved = before.iter().zip(&after).filter(|(a, b)| a != b).count();
+        assert!(moved >= 2, "{moved}");
+        // Schwefel's minimum holds in its box only: refused.
+        let e = ShiftedRotated::new(Schwefel::new(2).unwrap(), 1).unwrap_err();
+        assert!(e.to_string().contains("schwefel"), "{e}");
+    }
+}
