@@ -113,7 +113,8 @@ unsafe extern "C" {
 /// One solve at a time in the process: the sequential MUMPS that Debian's
 /// IPOPT factorises with keeps state in Fortran globals, so two solves on
 /// two threads could corrupt each other. Starts that run side by side
-/// wait here; their results do not depend on the order.
+/// wait here; their results do not depend on the order. While a thread
+/// holds it, its evaluations stay on that thread ([`Tracker::serial`]).
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 /// What the callbacks reach through IPOPT's user-data pointer.
@@ -326,6 +327,7 @@ pub(crate) fn solve(tracker: &mut Tracker<'_>, x0: &[f64], max_iterations: usize
     let mut u = tracker.to_unit(x0);
     tracker.without_stall_limit();
     tracker.lazy_derivatives();
+    tracker.serial();
     tracker.screen_at(&u);
     let (n, m) = (u.len(), tracker.columns());
     let (Ok(ni), Ok(mi), Some(Ok(nele))) = (

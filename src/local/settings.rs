@@ -43,7 +43,8 @@ pub enum LocalSolver {
     /// pays for a point's derivatives only where it asks for them (its
     /// line search asks for values alone), and ends by its own
     /// convergence test, not the stall limit. One IPOPT solve runs at a
-    /// time in a process (its sequential MUMPS is not thread-safe).
+    /// time in a process (its sequential MUMPS is not thread-safe), and
+    /// its evaluations run on the thread that solves.
     /// Needs the crate's `ipopt` feature and the IPOPT library
     /// (`libipopt`, Debian's `coinor-libipopt-dev`); without the feature
     /// a stage asking for it is refused when it is validated.

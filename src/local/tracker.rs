@@ -238,6 +238,15 @@ impl<'a> Tracker<'a> {
         self.lazy = true;
     }
 
+    /// Evaluates on the calling thread only. A solver that holds a lock
+    /// while it calls back must not wait inside rayon: a waiting thread
+    /// may steal another start's job, which would then wait for the lock
+    /// that thread already holds.
+    #[cfg(feature = "ipopt")]
+    pub(crate) fn serial(&mut self) {
+        self.use_threads = Some(false);
+    }
+
     /// Number of constraints the solver sees (each equality as two).
     pub(crate) fn columns(&self) -> usize {
         self.c.len()
