@@ -127,6 +127,9 @@ struct Context<'t, 'a> {
     panic: Option<Box<dyn std::any::Any + Send>>,
     /// A scratch row for the constraints' gradients.
     row: Vec<f64>,
+    /// The Jacobian's entries `(row, column)` IPOPT is given, when the
+    /// problem declares its pattern; `None`: all `m n`, row by row.
+    pattern: Option<Vec<(usize, usize)>>,
 }
 
 impl Context<'_, '_> {
@@ -230,8 +233,9 @@ extern "C" fn eval_jac_g(
     Context::with(data, |c| {
         let (n, m) = (c.n, c.m);
         if values.is_null() {
-            // The structure: dense, row after row.
-            // SAFETY: IPOPT's index arrays of `nele` = m n entries.
+            // The structure: the problem's pattern, or dense row by row.
+            // SAFETY: IPOPT's index arrays of `nele` entries, the count
+            // `solve` declared.
             let (r, k) = unsafe {
                 (
                     std::slice::from_raw_parts_mut(rows, nele as usize),
@@ -239,17 +243,34 @@ extern "C" fn eval_jac_g(
                 )
             };
             for (e, (ri, ci)) in r.iter_mut().zip(k.iter_mut()).enumerate() {
-                *ri = (e / n) as Index;
-                *ci = (e % n) as Index;
+                let (i, j) = c.pattern.as_ref().map_or((e / n, e % n), |p| p[e]);
+                *ri = i as Index;
+                *ci = j as Index;
             }
             return true;
         }
-        // SAFETY: the iterate (`n`) and the values' output (`m n`).
-        let (u, out) = unsafe { (numbers(x, n), numbers_mut(values, m * n)) };
+        // SAFETY: the iterate (`n`) and the values' output (`nele`).
+        let (u, out) = unsafe { (numbers(x, n), numbers_mut(values, nele as usize)) };
         let mut row = std::mem::take(&mut c.row);
-        for i in 0..m {
-            c.tracker.constraint(u, i, Some(&mut row));
-            out[i * n..(i + 1) * n].copy_from_slice(&row);
+        match c.pattern.take() {
+            None => {
+                for i in 0..m {
+                    c.tracker.constraint(u, i, Some(&mut row));
+                    out[i * n..(i + 1) * n].copy_from_slice(&row);
+                }
+            }
+            Some(pattern) => {
+                // Entries come row by row: one gradient per row.
+                let mut last = usize::MAX;
+                for (v, &(i, j)) in out.iter_mut().zip(&pattern) {
+                    if i != last {
+                        c.tracker.constraint(u, i, Some(&mut row));
+                        last = i;
+                    }
+                    *v = row[j];
+                }
+                c.pattern = Some(pattern);
+            }
         }
         c.row = row;
         out.iter().all(|v| v.is_finite())
@@ -330,10 +351,14 @@ pub(crate) fn solve(tracker: &mut Tracker<'_>, x0: &[f64], max_iterations: usize
     tracker.serial();
     tracker.screen_at(&u);
     let (n, m) = (u.len(), tracker.columns());
+    // The problem's pattern spares IPOPT's factorisation the structural
+    // zeros (9,576 of 53,001 entries for the reference scenario).
+    let pattern = tracker.solver_pattern();
+    let entries = pattern.as_ref().map_or(n.checked_mul(m), |p| Some(p.len()));
     let (Ok(ni), Ok(mi), Some(Ok(nele))) = (
         Index::try_from(n),
         Index::try_from(m),
-        n.checked_mul(m).map(Index::try_from),
+        entries.map(Index::try_from),
     ) else {
         return LocalStop::SolverFailed("too large for IPOPT's 32-bit indices".into());
     };
@@ -401,6 +426,7 @@ pub(crate) fn solve(tracker: &mut Tracker<'_>, x0: &[f64], max_iterations: usize
             m,
             panic: None,
             row: vec![0.0; n],
+            pattern,
         };
         let (mut g, mut mult_g) = (vec![0.0; m], vec![0.0; m]);
         let (mut mult_lower, mut mult_upper) = (vec![0.0; n], vec![0.0; n]);

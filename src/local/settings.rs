@@ -37,8 +37,10 @@ pub enum LocalSolver {
     /// IPOPT, the primal-dual interior-point method (Wächter and Biegler
     /// 2006), with the constraint Jacobian the stage forms (forward
     /// differences, or the problem's own derivatives with
-    /// [`LocalSearch::exact_derivatives`]) and a limited-memory BFGS
-    /// Hessian; [`LocalSearch::tolerance`] is its KKT tolerance `tol`. It
+    /// [`LocalSearch::exact_derivatives`]; in the problem's
+    /// [`derivative_pattern`](crate::Problem::derivative_pattern) where it
+    /// declares one) and a limited-memory BFGS Hessian;
+    /// [`LocalSearch::tolerance`] is its KKT tolerance `tol`. It
     /// starts warm (a barrier of 1e-5, points pushed 1e-8 into the box),
     /// pays for a point's derivatives only where it asks for them (its
     /// line search asks for values alone), and ends by its own

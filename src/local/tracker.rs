@@ -238,6 +238,35 @@ impl<'a> Tracker<'a> {
         self.lazy = true;
     }
 
+    /// The solver's rows' nonzero entries `(row, column)`, row by row,
+    /// when the problem declares its pattern and no rows are merged: each
+    /// inequality as the problem's row, each equality twice. `None`: dense.
+    #[cfg(feature = "ipopt")]
+    pub(crate) fn solver_pattern(&self) -> Option<Vec<(usize, usize)>> {
+        if self.screen.is_some() {
+            return None;
+        }
+        let pattern = crate::derivatives::checked_pattern(self.problem).ok()?;
+        let ineq = self.counts.inequality;
+        let mut entries = Vec::with_capacity(pattern.len() + pattern.len() / 2);
+        let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); pattern.rows()];
+        for &(r, c) in pattern.entries() {
+            by_row[r].push(c);
+        }
+        for (r, columns) in by_row.iter().enumerate() {
+            let rows = if r < ineq {
+                vec![r]
+            } else {
+                let e = ineq + 2 * (r - ineq);
+                vec![e, e + 1]
+            };
+            for row in rows {
+                entries.extend(columns.iter().map(|&c| (row, c)));
+            }
+        }
+        Some(entries)
+    }
+
     /// Evaluates on the calling thread only. A solver that holds a lock
     /// while it calls back must not wait inside rayon: a waiting thread
     /// may steal another start's job, which would then wait for the lock

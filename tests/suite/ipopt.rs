@@ -104,6 +104,64 @@ mod with_the_feature {
         }
     }
 
+    /// `n` coordinates, each held above 0.5 by its own row: the problem
+    /// declares that pattern (row i touches coordinate i only), or not.
+    struct Diagonal {
+        bounds: Bounds,
+        declared: bool,
+    }
+
+    impl Problem for Diagonal {
+        fn bounds(&self) -> &Bounds {
+            &self.bounds
+        }
+        fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+            let v: f64 = x.iter().map(|v| (0.25 - v * v).max(0.0)).sum();
+            Ok(hpsoga::Evaluation::new(x.iter().sum(), v))
+        }
+        fn constraint_counts(&self) -> ConstraintCounts {
+            ConstraintCounts::new(self.bounds.dimension(), 0)
+        }
+        fn constraints(
+            &self,
+            x: &[f64],
+            g: &mut [f64],
+            _: &mut [f64],
+        ) -> Result<(), EvaluationFailure> {
+            for (g, v) in g.iter_mut().zip(x) {
+                *g = 0.25 - v * v;
+            }
+            Ok(())
+        }
+        fn derivative_pattern(&self) -> Option<hpsoga::Sparsity> {
+            let n = self.bounds.dimension();
+            self.declared
+                .then(|| hpsoga::Sparsity::new(n, n, (0..n).map(|i| (i, i)).collect()).unwrap())
+        }
+    }
+
+    /// IPOPT given the problem's sparsity pattern ends where it ends with
+    /// the dense Jacobian: on the optimum, every coordinate at 0.5, to the
+    /// accuracy of forward differences.
+    #[test]
+    fn a_declared_pattern_gives_the_dense_answer() {
+        let end = |declared| {
+            let problem = Diagonal {
+                bounds: Bounds::uniform(6, 0.0, 2.0).unwrap(),
+                declared,
+            };
+            run(&problem, 2, 6_000, ipopt().budget_share(0.8).margin(0.0))
+        };
+        let (sparse, dense) = (end(true), end(false));
+        for report in [&sparse, &dense] {
+            assert!(report.best.is_feasible(), "{report}");
+            assert!((report.best.objective - 3.0).abs() < 1e-5, "{report}");
+        }
+        for (a, b) in sparse.best_point.iter().zip(&dense.best_point) {
+            assert!((a - b).abs() < 1e-5, "{a} {b}");
+        }
+    }
+
     /// Starts side by side on threads wait for one another inside IPOPT;
     /// the report is the same to the bit on one thread and on several.
     #[test]
