@@ -121,7 +121,6 @@ static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 struct Context<'t, 'a> {
     tracker: &'t mut Tracker<'a>,
     n: usize,
-    m: usize,
     /// A panic in the problem's code, carried over the C frames and
     /// resumed once IPOPT has returned.
     panic: Option<Box<dyn std::any::Any + Send>>,
@@ -231,7 +230,7 @@ extern "C" fn eval_jac_g(
     data: *mut c_void,
 ) -> Bool {
     Context::with(data, |c| {
-        let (n, m) = (c.n, c.m);
+        let n = c.n;
         if values.is_null() {
             // The structure: the problem's pattern, or dense row by row.
             // SAFETY: IPOPT's index arrays of `nele` entries, the count
@@ -251,28 +250,31 @@ extern "C" fn eval_jac_g(
         }
         // SAFETY: the iterate (`n`) and the values' output (`nele`).
         let (u, out) = unsafe { (numbers(x, n), numbers_mut(values, nele as usize)) };
-        let mut row = std::mem::take(&mut c.row);
-        match c.pattern.take() {
+        let Context {
+            tracker,
+            row,
+            pattern,
+            ..
+        } = c;
+        match pattern {
             None => {
-                for i in 0..m {
-                    c.tracker.constraint(u, i, Some(&mut row));
-                    out[i * n..(i + 1) * n].copy_from_slice(&row);
+                for (i, values) in out.chunks_exact_mut(n).enumerate() {
+                    tracker.constraint(u, i, Some(row));
+                    values.copy_from_slice(row);
                 }
             }
             Some(pattern) => {
                 // Entries come row by row: one gradient per row.
                 let mut last = usize::MAX;
-                for (v, &(i, j)) in out.iter_mut().zip(&pattern) {
+                for (v, &(i, j)) in out.iter_mut().zip(pattern.iter()) {
                     if i != last {
-                        c.tracker.constraint(u, i, Some(&mut row));
+                        tracker.constraint(u, i, Some(row));
                         last = i;
                     }
                     *v = row[j];
                 }
-                c.pattern = Some(pattern);
             }
         }
-        c.row = row;
         out.iter().all(|v| v.is_finite())
     })
 }
@@ -419,11 +421,10 @@ pub(crate) fn solve(tracker: &mut Tracker<'_>, x0: &[f64], max_iterations: usize
         ("mu_strategy", OptionValue::Text("monotone")),
     ];
     let set = options.into_iter().all(|(k, v)| option(problem, k, v));
-    let status = if set {
+    let (status, panic) = if set {
         let mut context = Context {
             tracker,
             n,
-            m,
             panic: None,
             row: vec![0.0; n],
             pattern,
@@ -447,18 +448,16 @@ pub(crate) fn solve(tracker: &mut Tracker<'_>, x0: &[f64], max_iterations: usize
                 (&raw mut context).cast::<c_void>(),
             )
         };
-        if let Some(payload) = context.panic.take() {
-            // SAFETY: created above, freed once.
-            unsafe { FreeIpoptProblem(problem) };
-            drop(guard);
-            resume_unwind(payload);
-        }
-        Some(status)
+        (Some(status), context.panic.take())
     } else {
-        None
+        (None, None)
     };
     // SAFETY: created above and freed once.
     unsafe { FreeIpoptProblem(problem) };
+    drop(guard);
+    if let Some(payload) = panic {
+        resume_unwind(payload);
+    }
     match status {
         None => LocalStop::SolverFailed("IPOPT refused an option".into()),
         Some(status) => reason(status),

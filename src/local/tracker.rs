@@ -67,9 +67,8 @@ pub(crate) struct Tracker<'a> {
     /// Whether derivatives wait until the solver asks for them at a point
     /// (an interior-point method's line search asks for values only).
     lazy: bool,
-    /// Whether the derivatives at the last point have been formed.
-    derived: bool,
-    /// A lazy start's last row, until its derivatives are formed.
+    /// A lazy start's last row, until its derivatives are formed there
+    /// (`None` once they are, or when the point failed).
     base_row: Option<(EvaluationResult, Vec<f64>)>,
     /// Steps without progress after which the start ends
     /// ([`LocalSearch::stall`], unless the solver has its own test).
@@ -172,7 +171,6 @@ impl<'a> Tracker<'a> {
             since_progress: 0,
             stall_limit: settings.stall,
             lazy: false,
-            derived: false,
             base_row: None,
             front: Vec::new(),
             steps: 0,
@@ -435,20 +433,16 @@ impl<'a> Tracker<'a> {
                 .iter_mut()
                 .for_each(|c| *c = c.max(0.0) + FAILED_VIOLATION);
             self.have = true;
-            self.derived = true;
+            self.base_row = None;
             return;
         };
         self.failures = 0;
         self.have = true;
         (self.f, self.c) = base;
         if self.lazy {
-            self.derived = false;
             self.base_row = Some(rows.swap_remove(0));
-        } else {
-            self.derived = true;
-            if !self.derivatives(&x, &rows[0], &rows, &du) {
-                return;
-            }
+        } else if !self.derivatives(&x, &rows, &du) {
+            return;
         }
         if self.since_progress >= self.stall_limit {
             self.freeze(LocalStop::Stalled);

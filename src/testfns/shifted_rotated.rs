@@ -2,7 +2,7 @@
 //! for a random orthogonal `M` and a random shift `o`, as the CEC
 //! benchmark suites build their shifted and rotated functions.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 
@@ -74,12 +74,12 @@ impl<F: Benchmark> ShiftedRotated<F> {
             .collect();
         let qr = DMatrix::from_row_slice(d, d, &draws).qr();
         let (q, r) = (qr.q(), qr.r());
-        let signs = DVector::from_iterator(d, (0..d).map(|i| r[(i, i)].signum()));
+        // Q diag(sign r_jj): column j of Q times the sign of R's diagonal
+        // entry (`signum` of 0 is 1).
         let mut rotation = vec![0.0; d * d];
         for i in 0..d {
             for j in 0..d {
-                // Q diag(sign r_jj): column j of Q times the sign.
-                rotation[i * d + j] = q[(i, j)] * if signs[j] == 0.0 { 1.0 } else { signs[j] };
+                rotation[i * d + j] = q[(i, j)] * r[(j, j)].signum();
             }
         }
         let centre = inner.minimizer();

@@ -43,12 +43,11 @@ mod with_the_feature {
     /// Hock and Schittkowski's problem 71: minimise
     /// `x0 x3 (x0 + x1 + x2) + x2` on [1, 5]^4 subject to
     /// `x0 x1 x2 x3 >= 25` and a sum of squares of exactly 40.
-    struct Hs71;
+    struct Hs71(Bounds);
 
     impl ConstrainedProblem for Hs71 {
         fn bounds(&self) -> &Bounds {
-            static B: std::sync::OnceLock<Bounds> = std::sync::OnceLock::new();
-            B.get_or_init(|| Bounds::uniform(4, 1.0, 5.0).unwrap())
+            &self.0
         }
         fn constraint_counts(&self) -> ConstraintCounts {
             ConstraintCounts::new(1, 1)
@@ -69,7 +68,7 @@ mod with_the_feature {
     /// (1, 4.743, 3.8211, 1.3794) (Hock and Schittkowski 1981).
     #[test]
     fn ipopt_reaches_hock_and_schittkowskis_problem_71() {
-        let problem = VectorConstrained::new(Hs71).unwrap();
+        let problem = VectorConstrained::new(Hs71(Bounds::uniform(4, 1.0, 5.0).unwrap())).unwrap();
         let local = ipopt()
             .budget_share(0.8)
             .margin(0.0)

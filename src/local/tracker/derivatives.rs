@@ -31,20 +31,19 @@ impl Tracker<'_> {
         du
     }
 
-    /// The gradient and Jacobian at the point `x`, whose row is `base`:
-    /// from the problem's derivatives, or from the neighbours' `rows`
-    /// (after the point's own) and their steps `du`. `false`, with the
-    /// start ended, when they cannot be formed.
+    /// The gradient and Jacobian at the point `x`, whose row is
+    /// `rows[0]`: from the problem's derivatives, or from the neighbours'
+    /// rows after it and their steps `du`. `false`, with the start ended,
+    /// when they cannot be formed.
     pub(super) fn derivatives(
         &mut self,
         x: &[f64],
-        base: &(EvaluationResult, Vec<f64>),
         rows: &[(EvaluationResult, Vec<f64>)],
         du: &[f64],
     ) -> bool {
         let n = x.len();
         if self.exact.is_some() {
-            if !self.exact_gradients(x, base) {
+            if !self.exact_gradients(x, &rows[0]) {
                 self.freeze(LocalStop::NonFiniteGradient);
                 return false;
             }
@@ -81,13 +80,12 @@ impl Tracker<'_> {
     /// asks for them there: the neighbours evaluated (or the problem's
     /// derivatives called) and counted then.
     pub(super) fn derive(&mut self) {
-        if self.derived || self.stop.is_some() || !self.have {
-            return;
-        }
-        self.derived = true;
         let Some(base) = self.base_row.take() else {
             return;
         };
+        if self.stop.is_some() || !self.have {
+            return;
+        }
         let extra = self.step_cost() - 1;
         if self.budget.saturating_sub(self.spent) < extra {
             self.freeze(LocalStop::BudgetExhausted);
@@ -110,8 +108,7 @@ impl Tracker<'_> {
                 self.since_progress = 0;
             }
         }
-        let base = rows[0].clone();
-        self.derivatives(&x, &base, &rows, &du);
+        self.derivatives(&x, &rows, &du);
     }
 
     /// The solver's gradient and Jacobian at `x` (the problem's point of
