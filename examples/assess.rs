@@ -15,7 +15,10 @@
 //! an independent re-simulation with the adaptive Dormand-Prince
 //! integrator at tolerances near machine precision, sampled ten times as
 //! finely, so that a solution can be confirmed without trusting the
-//! simulation that found it. A re-simulation that fails (a flight that
+//! simulation that found it. Under a slot assignment by type, both measure
+//! the terminal error under the slots the decision takes (printed as
+//! `assigned_slots`, numbered from 1; a solution file's record of them must
+//! agree). A re-simulation that fails (a flight that
 //! leaves the model's domain, as random decisions do) is reported there as
 //! a failed check, with why. The exit status is 0 when both say the
 //! decision is a solution, 1 when either does not. A file that is not such
@@ -25,7 +28,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use hpsoga::files::{MAX_INPUT_BYTES, read_text};
-use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Vehicle};
+use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, SlotAssignment, Vehicle};
 use hpsoga::integrate::Dopri5;
 use hpsoga::study::Solution;
 use nalgebra::{SVector, Vector3};
@@ -60,13 +63,18 @@ fn main() -> ExitCode {
         Ok(t) => t,
         Err(e) => return refuse(e),
     };
+    // The slots a solution file says its vehicles take, numbered from 1.
+    let mut recorded: Option<Vec<usize>> = None;
     let x = match serde_json::from_str::<Value>(&text) {
         Err(e) => return refuse(format!("{path} is not JSON: {e}")),
         Ok(Value::Array(_)) => match serde_json::from_str::<Vec<f64>>(&text) {
             Ok(x) => x,
             Err(e) => return refuse(format!("{path}: not an array of numbers: {e}")),
         },
-        Ok(_) => match Solution::from_json_str(&text).and_then(|s| s.decision_in(&problem)) {
+        Ok(_) => match Solution::from_json_str(&text).and_then(|s| {
+            recorded = s.assigned_slots.clone();
+            s.decision_in(&problem)
+        }) {
             Ok(x) => x,
             Err(e) => return refuse(format!("{path}: {e}")),
         },
@@ -76,10 +84,26 @@ fn main() -> ExitCode {
         Ok(a) => a,
         Err(e) => return refuse(e),
     };
+    // The slots the crate's simulation assigns; a file's record must agree.
+    let slots = match problem.assigned_slots(&x) {
+        Ok(s) => s,
+        Err(e) => return refuse(e),
+    };
+    if let Some(r) = &recorded {
+        let ours: Vec<usize> = slots.iter().map(|s| s + 1).collect();
+        if *r != ours {
+            return refuse(format!(
+                "{path}: assigned_slots {r:?}, but the decision takes slots {ours:?}"
+            ));
+        }
+    }
     let mut out = json!(a);
+    if problem.scenario().slot_assignment() != SlotAssignment::Listed {
+        out["assigned_slots"] = json!(slots.iter().map(|s| s + 1).collect::<Vec<_>>());
+    }
     // A valid decision is always assessed: a re-simulation that cannot
     // fly it is a failed independent check, not malformed input.
-    let check = resimulate(&problem, &x).unwrap_or_else(|e| {
+    let check = resimulate(&problem, &x, &slots).unwrap_or_else(|e| {
         json!({
             "is_solution": false,
             "failed": format!("the Dopri5 re-simulation failed: {e}"),
@@ -101,10 +125,12 @@ const SAMPLES: usize = 200;
 /// Every vehicle flown again with Dopri5 (rtol 1e-11), sampled `SAMPLES`
 /// times per interval by its continuous extension: the terminal slot error,
 /// the pair distances, the envelope at every sample, and whether that makes
-/// a solution under the scenario's own limits.
+/// a solution under the scenario's own limits. Vehicle `i` is measured
+/// against slot `slots[i]`.
 fn resimulate(
     problem: &FormationProblem<PointMassAircraft, 6, 3>,
     x: &[f64],
+    slots: &[usize],
 ) -> Result<Value, hpsoga::Error> {
     let sc = problem.scenario();
     let layout = problem.layout();
@@ -149,7 +175,7 @@ fn resimulate(
     let end = &positions[positions.len() - 1];
     let centre: Vector3<f64> = end[sc.centre()];
     let squared: f64 = (0..n)
-        .map(|i| ((end[i] - centre) - sc.slots()[i]).norm_squared())
+        .map(|i| ((end[i] - centre) - sc.slots()[slots[i]]).norm_squared())
         .sum();
     let rms = (squared / n as f64).sqrt();
     let is_solution = rms <= sc.solution_tolerance()

@@ -8,6 +8,7 @@ use crate::lanes::{Lanes, Mask, Real};
 use crate::problem::EvaluationResult;
 
 use super::assessment::Outcome;
+use super::assignment::{SlotAssignment, heading_rotation};
 use super::measures::{Measures, heading_frame_error, lower, raise, squared_distance};
 use super::problem::FormationProblem;
 use super::scenario::{MAX_VEHICLES, SlotFrame};
@@ -24,6 +25,19 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         m: &Measures<T>,
         w: &Scratch<'_, T, V::Control<T>, S, C>,
         lane: usize,
+    ) -> Outcome {
+        self.outcome_assigned(m, w, lane, None)
+    }
+
+    /// [`outcome`](Self::outcome), and the slot each vehicle takes in
+    /// `slot_of`, if given (under [`SlotAssignment::Listed`], left as it
+    /// is).
+    pub(super) fn outcome_assigned<T: Real>(
+        &self,
+        m: &Measures<T>,
+        w: &Scratch<'_, T, V::Control<T>, S, C>,
+        lane: usize,
+        slot_of: Option<&mut [usize]>,
     ) -> Outcome {
         let aborted_at = m.stopped.lane(lane).then(|| m.stopped_at.lane(lane));
         let alignment = if aborted_at.is_none() && !self.scenario.alignment.is_off() {
@@ -45,16 +59,26 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         } else {
             0.0
         };
-        let g1 = match self.scenario.slot_frame {
-            SlotFrame::Heading if aborted_at.is_none() => {
-                let c = self.scenario.centre;
-                let velocity = self.scenario.vehicles[c].velocity(
-                    &w.states[c].map(|v| v.lane(lane)),
-                    &w.controls[c].map(|v| v.lane(lane)),
-                );
-                let position = |i: usize| w.positions[i].map(|v| v.lane(lane));
-                heading_frame_error(&self.scenario.slots, c, velocity, position)
+        let sc = &self.scenario;
+        let c = sc.centre;
+        let position = |i: usize| w.positions[i].map(|v| v.lane(lane));
+        // The heading at T, for the lanes that flew to the end (a lane that
+        // stopped is measured in the world's frame, see `run`).
+        let heading = || {
+            let velocity = sc.vehicles[c].velocity(
+                &w.states[c].map(|v| v.lane(lane)),
+                &w.controls[c].map(|v| v.lane(lane)),
+            );
+            (velocity, heading_rotation(velocity))
+        };
+        let turned = sc.slot_frame == SlotFrame::Heading && aborted_at.is_none();
+        let g1 = match (sc.slot_assignment, turned) {
+            (SlotAssignment::ByType, _) => {
+                let rotation = if turned { heading().1 } else { (1.0, 0.0) };
+                let mut own = [0; MAX_VEHICLES];
+                sc.assigned_error(position, rotation, slot_of.unwrap_or(&mut own))
             }
+            (_, true) => heading_frame_error(&sc.slots, c, heading().0, position),
             _ => m.g1.lane(lane),
         };
         Outcome {

@@ -19,6 +19,7 @@ use crate::lanes::Dual;
 use crate::problem::EvaluationFailure;
 use crate::sparsity::Sparsity;
 
+use super::assignment::SlotAssignment;
 use super::problem::FormationProblem;
 use super::scenario::SlotFrame;
 use super::simulate::rk4_fleet;
@@ -320,13 +321,21 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             }
 
             // The terminal error, eq. (19): g = (sqrt(g1 / n) - tol) / tol*,
-            // g1 = sum_i |p_i - p_c - s_i|^2 at the last node.
+            // g1 = sum_i |p_i - p_c - s_i|^2 at the last node, s_i the slot
+            // vehicle i takes.
             let last = k * substeps;
             let c = sc.centre;
             let pc = flights[c].positions[last].map(|v| v.value);
-            let residual: Vec<Vector3<f64>> = (0..n)
-                .map(|i| flights[i].positions[last].map(|v| v.value) - pc - sc.slots[i])
-                .collect();
+            // Under a slot assignment by type, the best one for these
+            // positions: it is constant near them (where it is unique), so
+            // the derivative of the smallest error is that assignment's.
+            let end = |i: usize| flights[i].positions[last].map(|v| v.value);
+            let mut slot_of: Vec<usize> = (0..n).collect();
+            if sc.slot_assignment == SlotAssignment::ByType {
+                sc.assigned_error(end, (1.0, 0.0), &mut slot_of);
+            }
+            let residual: Vec<Vector3<f64>> =
+                (0..n).map(|i| end(i) - pc - sc.slots[slot_of[i]]).collect();
             let g1: f64 = residual.iter().map(|r| r.norm_squared()).sum();
             if g1 > 0.0 {
                 let dg = 1.0 / (2.0 * (g1 / n as f64).sqrt() * n as f64 * sc.solution_tolerance);

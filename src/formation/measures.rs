@@ -6,6 +6,7 @@ use nalgebra::{SVector, Vector3};
 
 use crate::lanes::{Mask, Real};
 
+use super::assignment::{heading_rotation, rotated};
 use super::simulate::pair_index;
 use super::vehicle::Vehicle;
 
@@ -284,19 +285,11 @@ pub(super) fn heading_frame_error(
     velocity: Vector3<f64>,
     position: impl Fn(usize) -> Vector3<f64>,
 ) -> f64 {
-    let horizontal = velocity.x.hypot(velocity.y);
-    let (cos, sin) = if horizontal > 0.0 && horizontal.is_finite() {
-        (velocity.x / horizontal, velocity.y / horizontal)
-    } else {
-        (1.0, 0.0)
-    };
+    let rotation = heading_rotation(velocity);
     let c = position(centre);
     slots
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            let target = Vector3::new(cos * s.x - sin * s.y, sin * s.x + cos * s.y, s.z);
-            (position(i) - c - target).norm_squared()
-        })
+        .map(|(i, s)| (position(i) - c - rotated(s, rotation)).norm_squared())
         .sum()
 }

@@ -38,6 +38,7 @@
 //! ```
 
 mod assessment;
+mod assignment;
 mod batch;
 mod cptd;
 mod derivatives;
@@ -57,6 +58,7 @@ mod vehicle;
 pub use assessment::{
     ABORT_VIOLATION, Assessment, ConstraintLayout, PathMeasure, Penalties, Violations,
 };
+pub use assignment::SlotAssignment;
 pub use cptd::{ControlSchedule, DecisionLayout};
 pub use derivatives::DIRECTIONS;
 pub use objective::{

@@ -6,6 +6,7 @@ use nalgebra::{SVector, Vector3};
 
 use crate::error::{Result, check_positive};
 
+use super::assignment::{SlotAssignment, TypeGroup};
 use super::scenario_builder::ScenarioBuilder;
 use super::vehicle::{PointMassAircraft, Vehicle};
 
@@ -166,6 +167,13 @@ pub struct Scenario<V, const S: usize, const C: usize> {
     pub(crate) centre: usize,
     pub(crate) slots: Vec<Vector3<f64>>,
     pub(crate) slot_frame: SlotFrame,
+    pub(crate) slot_assignment: SlotAssignment,
+    /// Each vehicle's type and each slot's, or none (one type for all).
+    pub(crate) vehicle_types: Vec<String>,
+    pub(crate) slot_types: Vec<String>,
+    /// Under [`SlotAssignment::ByType`], the vehicles and slots of each
+    /// type, the centre's left out; none otherwise.
+    pub(crate) groups: Vec<TypeGroup>,
     pub(crate) safety_distance: f64,
     pub(crate) communication_distance: f64,
     pub(crate) intervals: usize,
@@ -260,6 +268,55 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
     /// The frame the slots are given in.
     pub fn slot_frame(&self) -> SlotFrame {
         self.slot_frame
+    }
+
+    /// How the vehicles take the slots: the slot listed with each
+    /// (type 1, the default) or any slot of its own type (type 2).
+    ///
+    /// ```
+    /// use hpsoga::formation::{Scenario, SlotAssignment};
+    /// assert_eq!(Scenario::duan2013().slot_assignment(), SlotAssignment::Listed);
+    /// ```
+    pub fn slot_assignment(&self) -> SlotAssignment {
+        self.slot_assignment
+    }
+
+    /// Each vehicle's type, in order; empty when the scenario gives none
+    /// (every vehicle and slot then of one type).
+    ///
+    /// ```
+    /// use hpsoga::formation::{Scenario, SlotAssignment};
+    /// let s = Scenario::duan2013().into_builder()
+    ///     .slot_assignment(SlotAssignment::ByType)
+    ///     .vehicle_types(["lead", "wing", "lead", "wing", "wing"])
+    ///     .slot_types(["lead", "wing", "lead", "wing", "wing"])
+    ///     .build()?;
+    /// assert_eq!(s.vehicle_types()[2], "lead");
+    /// assert!(Scenario::duan2013().vehicle_types().is_empty());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn vehicle_types(&self) -> &[String] {
+        &self.vehicle_types
+    }
+
+    /// Each slot's type, in the order of [`slots`](Self::slots); empty
+    /// when the scenario gives none.
+    pub fn slot_types(&self) -> &[String] {
+        &self.slot_types
+    }
+
+    /// The builder that makes this scenario, to change some values and
+    /// build it again (every check runs again).
+    ///
+    /// ```
+    /// use hpsoga::formation::Scenario;
+    /// let wide = Scenario::duan2013().into_builder().safety_distance(4000.0).build()?;
+    /// assert_eq!(wide.safety_distance(), 4000.0);
+    /// assert_eq!(wide.slots(), Scenario::duan2013().slots());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn into_builder(self) -> ScenarioBuilder<V, S, C> {
+        ScenarioBuilder::from(self)
     }
 
     /// Safety distance D_safe, m.

@@ -5,6 +5,7 @@ use nalgebra::{SVector, Vector3};
 
 use crate::error::{Error, Result, check_positive};
 
+use super::assignment::{SlotAssignment, TypeGroup};
 use super::scenario::{
     Alignment, MAX_DISTANCE, MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES, Scenario,
     SlotFrame,
@@ -45,6 +46,18 @@ pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
     initial: Vec<SVector<f64, S>>,
     slots: Vec<Vector3<f64>>,
     slot_frame: SlotFrame,
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_listed"))]
+    slot_assignment: SlotAssignment,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    vehicle_types: Vec<String>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    slot_types: Vec<String>,
     centre: usize,
     safety_distance: f64,
     communication_distance: f64,
@@ -67,6 +80,9 @@ impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
             initial: Vec::new(),
             slots: Vec::new(),
             slot_frame: SlotFrame::World,
+            slot_assignment: SlotAssignment::Listed,
+            vehicle_types: Vec::new(),
+            slot_types: Vec::new(),
             centre: 0,
             safety_distance: DEFAULT_SAFETY_DISTANCE,
             communication_distance: DEFAULT_COMMUNICATION_DISTANCE,
@@ -79,6 +95,11 @@ impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
             solution_tolerance: 100.0,
         }
     }
+}
+
+#[cfg(feature = "serde")]
+fn is_listed(a: &SlotAssignment) -> bool {
+    *a == SlotAssignment::Listed
 }
 
 /// The builder's D_safe, m: aircraft scale (the reference scenario's 5 km).
@@ -104,6 +125,51 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self
     }
 
+    /// How the vehicles take the slots (default [`SlotAssignment::Listed`],
+    /// each the slot listed with it).
+    ///
+    /// ```
+    /// use hpsoga::formation::{Scenario, SlotAssignment};
+    /// let s = Scenario::duan2013().into_builder().slot_assignment(SlotAssignment::ByType).build()?;
+    /// assert_eq!(s.slot_assignment(), SlotAssignment::ByType);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    #[must_use]
+    pub fn slot_assignment(mut self, assignment: SlotAssignment) -> Self {
+        self.slot_assignment = assignment;
+        self
+    }
+
+    /// Each vehicle's type, in the order they were added (default none:
+    /// every vehicle and slot of one type). A scenario that types its
+    /// vehicles types its slots too ([`slot_types`](Self::slot_types)),
+    /// with as many slots of each type as vehicles.
+    ///
+    /// ```
+    /// use hpsoga::formation::{Scenario, SlotAssignment};
+    /// // Slot 2 is of a type no vehicle has.
+    /// let err = Scenario::duan2013().into_builder()
+    ///     .slot_assignment(SlotAssignment::ByType)
+    ///     .vehicle_types(["a"; 5])
+    ///     .slot_types(["a", "b", "a", "a", "a"])
+    ///     .build()
+    ///     .unwrap_err();
+    /// assert!(err.to_string().contains("slot 2's type \"b\""));
+    /// ```
+    #[must_use]
+    pub fn vehicle_types<T: Into<String>>(mut self, types: impl IntoIterator<Item = T>) -> Self {
+        self.vehicle_types = types.into_iter().map(Into::into).collect();
+        self
+    }
+
+    /// Each slot's type, in the order of the vehicles the slots were
+    /// listed with (default none).
+    #[must_use]
+    pub fn slot_types<T: Into<String>>(mut self, types: impl IntoIterator<Item = T>) -> Self {
+        self.slot_types = types.into_iter().map(Into::into).collect();
+        self
+    }
+
     /// Adds a vehicle with its initial state and its slot relative to the
     /// centre (m; the centre's own slot is zero).
     #[must_use]
@@ -111,6 +177,24 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self.vehicles.push(model);
         self.initial.push(initial);
         self.slots.push(slot);
+        self
+    }
+
+    /// Replaces every slot, in the order of the vehicles (the same count:
+    /// [`build`](Self::build) refuses another), keeping every other value.
+    ///
+    /// ```
+    /// use hpsoga::formation::Scenario;
+    /// use nalgebra::Vector3;
+    /// let s = Scenario::duan2013();
+    /// let mirrored: Vec<_> = s.slots().iter().map(|p| Vector3::new(p.x, -p.y, p.z)).collect();
+    /// let m = s.clone().into_builder().slots(mirrored).build()?;
+    /// assert_eq!(m.slots()[0].y, -s.slots()[0].y);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    #[must_use]
+    pub fn slots(mut self, slots: impl IntoIterator<Item = Vector3<f64>>) -> Self {
+        self.slots = slots.into_iter().collect();
         self
     }
 
@@ -185,6 +269,115 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self
     }
 
+    /// The vehicles and slots of each type, the centre's left out, under
+    /// [`SlotAssignment::ByType`] (none under `Listed`), after checking
+    /// the types: one per vehicle and per slot or none at all, no empty
+    /// name, no slot of a type no vehicle has, as many slots of each type
+    /// as vehicles, and the centre's slot of its own type (it keeps it);
+    /// under `Listed`, each vehicle's listed slot of its own type.
+    fn type_groups(&self) -> Result<Vec<TypeGroup>> {
+        let n = self.vehicles.len();
+        let (vt, st) = (&self.vehicle_types, &self.slot_types);
+        let typed = !vt.is_empty() || !st.is_empty();
+        if typed {
+            for (what, list) in [("vehicle_types", vt), ("slot_types", st)] {
+                if list.len() != n {
+                    let other = if list.is_empty() {
+                        " (a scenario that types its vehicles types every slot, and the other way round)"
+                    } else {
+                        ""
+                    };
+                    return Err(Error::setting(
+                        what,
+                        format!("{} names for {n} vehicles{other}", list.len()),
+                        "one type name per vehicle and per slot",
+                    ));
+                }
+            }
+            for (what, list) in [("vehicle", vt), ("slot", st)] {
+                if let Some(i) = list.iter().position(|t| t.trim().is_empty()) {
+                    return Err(Error::setting(
+                        "type",
+                        format!("{what} {}'s type {:?}", i + 1, list[i]),
+                        "a non-empty name",
+                    ));
+                }
+            }
+            if let Some(j) = st.iter().position(|t| !vt.contains(t)) {
+                return Err(Error::setting(
+                    "type",
+                    format!("slot {}'s type {:?}, which no vehicle has", j + 1, st[j]),
+                    "the type of one of the vehicles",
+                ));
+            }
+            let mut names: Vec<&String> = vt.iter().collect();
+            names.sort();
+            names.dedup();
+            for name in names {
+                let vehicles = vt.iter().filter(|t| *t == name).count();
+                let slots = st.iter().filter(|t| *t == name).count();
+                if vehicles != slots {
+                    return Err(Error::setting(
+                        "type",
+                        format!("{name:?}: {vehicles} vehicles but {slots} slots"),
+                        "as many slots of each type as vehicles",
+                    ));
+                }
+            }
+        }
+        fn type_of(list: &[String], i: usize) -> &str {
+            list.get(i).map_or("", String::as_str)
+        }
+        match self.slot_assignment {
+            SlotAssignment::Listed => {
+                if let Some(i) = (0..n).find(|&i| type_of(vt, i) != type_of(st, i)) {
+                    return Err(Error::setting(
+                        "type",
+                        format!(
+                            "vehicle {} of type {:?} listed with a slot of type {:?}",
+                            i + 1,
+                            vt[i],
+                            st[i]
+                        ),
+                        "each vehicle's listed slot of its own type (or SlotAssignment::ByType)",
+                    ));
+                }
+                Ok(Vec::new())
+            }
+            SlotAssignment::ByType => {
+                let c = self.centre;
+                if type_of(vt, c) != type_of(st, c) {
+                    return Err(Error::setting(
+                        "type",
+                        format!(
+                            "the centre, vehicle {}, of type {:?} with a slot of type {:?}",
+                            c + 1,
+                            vt[c],
+                            st[c]
+                        ),
+                        "the centre's own slot of its type: it keeps it, as the formation's origin",
+                    ));
+                }
+                let mut groups: Vec<(&str, TypeGroup)> = Vec::new();
+                for i in (0..n).filter(|&i| i != c) {
+                    let t = type_of(vt, i);
+                    if !groups.iter().any(|(name, _)| *name == t) {
+                        let vehicles = (0..n).filter(|&v| v != c && type_of(vt, v) == t);
+                        let slots = (0..n).filter(|&s| s != c && type_of(st, s) == t);
+                        groups.push((
+                            t,
+                            TypeGroup {
+                                vehicles: vehicles.collect(),
+                                slots: slots.collect(),
+                            },
+                        ));
+                    }
+                }
+                Ok(groups.into_iter().map(|(_, g)| g).collect())
+            }
+        }
+    }
+
     /// Checks everything and builds the scenario.
     ///
     /// # Errors
@@ -196,10 +389,15 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     /// a distance is the aircraft-scale default), zero intervals or
     /// sub-steps or more than [`MAX_INTERVALS`], [`MAX_SUBSTEPS`] or
     /// [`MAX_STEPS`], a bad interval length range, tolerance or axis, or
-    /// an axis alignment with slots in the heading frame.
+    /// an axis alignment with slots in the heading frame; types that do
+    /// not fit (see [`vehicle_types`](Self::vehicle_types): a list of the
+    /// wrong length, an empty name, a slot of a type no vehicle has, a
+    /// type with more vehicles than slots or fewer, the centre's slot of
+    /// another type, or under [`SlotAssignment::Listed`] a vehicle listed
+    /// with a slot of another type).
     pub fn build(self) -> Result<Scenario<V, S, C>> {
         let n = self.vehicles.len();
-        // Only a deserialised builder can get these out of step.
+        // Only a deserialised builder or `slots` can get these out of step.
         if self.initial.len() != n || self.slots.len() != n {
             return Err(Error::setting(
                 "scenario",
@@ -231,6 +429,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
                 "zero: slots are relative to the centre",
             ));
         }
+        let groups = self.type_groups()?;
         check_positive("safety_distance", self.safety_distance)?;
         check_positive("communication_distance", self.communication_distance)?;
         if self.communication_distance > MAX_DISTANCE {
@@ -380,6 +579,10 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             centre: self.centre,
             slots: self.slots,
             slot_frame: self.slot_frame,
+            slot_assignment: self.slot_assignment,
+            vehicle_types: self.vehicle_types,
+            slot_types: self.slot_types,
+            groups,
             safety_distance: self.safety_distance,
             communication_distance: self.communication_distance,
             intervals: self.intervals,
@@ -393,8 +596,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     }
 }
 
-/// A scenario serialises as the builder that makes it.
-#[cfg(feature = "serde")]
+/// A scenario is made by this builder, and can be changed through it.
 impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioBuilder<V, S, C> {
     fn from(s: Scenario<V, S, C>) -> Self {
         ScenarioBuilder {
@@ -403,6 +605,9 @@ impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioBuil
             initial: s.initial,
             slots: s.slots,
             slot_frame: s.slot_frame,
+            slot_assignment: s.slot_assignment,
+            vehicle_types: s.vehicle_types,
+            slot_types: s.slot_types,
             centre: s.centre,
             safety_distance: s.safety_distance,
             communication_distance: s.communication_distance,

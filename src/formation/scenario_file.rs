@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+use super::assignment::SlotAssignment;
 use super::scenario::{Alignment, MAX_DISTANCE, RelativeAlignment, Scenario, SlotFrame};
 use super::vehicle::{AircraftParams, PointMassAircraft};
 
@@ -42,6 +43,14 @@ struct File {
     solution_tolerance_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     slot_frame: Option<SlotFrame>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    slot_assignment: Option<SlotAssignment>,
+    #[serde(
+        default,
+        deserialize_with = "exactly",
+        skip_serializing_if = "Option::is_none"
+    )]
+    axis: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     aircraft: Option<Aircraft>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -103,6 +112,10 @@ struct Uav {
         skip_serializing_if = "Option::is_none"
     )]
     slot_m: Option<[f64; 3]>,
+    #[serde(rename = "type", skip_serializing_if = "Option::is_none")]
+    kind: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    slot_type: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     speed_mps: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -330,6 +343,23 @@ impl Scenario<PointMassAircraft, 6, 3> {
         };
         match file.uav {
             Some(uavs) => {
+                // Types: every UAV and slot typed, or none.
+                let kinds: Vec<Option<&String>> = uavs.iter().map(|u| u.kind.as_ref()).collect();
+                let slot_kinds: Vec<Option<&String>> =
+                    uavs.iter().map(|u| u.slot_type.as_ref()).collect();
+                if kinds.iter().chain(&slot_kinds).any(Option::is_some) {
+                    for (key, list) in [("type", &kinds), ("slot_type", &slot_kinds)] {
+                        if let Some(i) = list.iter().position(Option::is_none) {
+                            return Err(refuse(format!(
+                                "uav {}: {key} is missing, and other UAVs have types (a typed scenario gives every UAV a type and a slot_type)",
+                                i + 1
+                            )));
+                        }
+                    }
+                    b = b
+                        .vehicle_types(kinds.iter().flatten().map(|t| t.as_str()))
+                        .slot_types(slot_kinds.iter().flatten().map(|t| t.as_str()));
+                }
                 for (i, u) in uavs.iter().enumerate() {
                     let at = |e: Error| match e {
                         Error::Format { reason, .. } => refuse(format!("uav {}: {reason}", i + 1)),
@@ -388,6 +418,12 @@ impl Scenario<PointMassAircraft, 6, 3> {
         if let Some(frame) = file.slot_frame {
             b = b.slot_frame(frame);
         }
+        if let Some(a) = file.slot_assignment {
+            b = b.slot_assignment(a);
+        }
+        if let Some(axis) = file.axis {
+            b = b.axis(Vector3::from(finite_all("axis", axis)?));
+        }
         if let Some(al) = file.alignment {
             b = b.alignment(Alignment {
                 relative: al.relative.map(|r| RelativeAlignment {
@@ -438,14 +474,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
     ///
     /// # Errors
     /// [`Error::Format`] for a scenario the format cannot hold: vehicles
-    /// with different aircraft constants (the file has one `[aircraft]`),
-    /// or an axis set by hand ([`ScenarioBuilder::axis`](super::ScenarioBuilder::axis)).
+    /// with different aircraft constants (the file has one `[aircraft]`).
     pub fn to_toml_string(&self) -> Result<String> {
-        if self.axis_given.is_some() {
-            return Err(refuse(
-                "the scenario's axis was set by hand, which the file format cannot hold",
-            ));
-        }
         let aircraft = self.vehicles[0];
         if let Some(i) = self.vehicles.iter().position(|v| *v != aircraft) {
             return Err(refuse(format!(
@@ -472,7 +502,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
             .initial
             .iter()
             .zip(&self.slots)
-            .map(|(x, s)| {
+            .enumerate()
+            .map(|(i, (x, s))| {
                 let (position_km, position_m) = point_km_or_m(&Vector3::new(x[3], x[4], x[5]));
                 let (slot_km, slot_m) = point_km_or_m(s);
                 Uav {
@@ -480,6 +511,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
                     position_m,
                     slot_km,
                     slot_m,
+                    kind: self.vehicle_types.get(i).cloned(),
+                    slot_type: self.slot_types.get(i).cloned(),
                     speed_mps: Some(x[0]),
                     flight_path_rad: Some(x[1]),
                     heading_rad: Some(x[2]),
@@ -499,6 +532,9 @@ impl Scenario<PointMassAircraft, 6, 3> {
             interval_length_s: Some([self.interval_length.0, self.interval_length.1]),
             solution_tolerance_m: Some(self.solution_tolerance),
             slot_frame: Some(self.slot_frame),
+            slot_assignment: (self.slot_assignment != SlotAssignment::Listed)
+                .then_some(self.slot_assignment),
+            axis: self.axis_given.map(|a| [a.x, a.y, a.z]),
             aircraft: Some(Aircraft {
                 gravity_mps2: Some(p.gravity),
                 mass_kg: Some(p.mass),

@@ -10,7 +10,7 @@ use crate::files::{MAX_INPUT_BYTES, read_text, write_atomic};
 use crate::problem::{Bounds, Problem};
 use crate::run::{LocalReport, Report};
 
-use crate::formation::{Assessment, FormationProblem, Vehicle};
+use crate::formation::{Assessment, FormationProblem, SlotAssignment, Vehicle};
 
 /// How far outside a bound, in units in the last place, a stored value may
 /// read and still be taken as the bound: JSON readers that do not round
@@ -53,6 +53,15 @@ pub struct Solution {
     /// What the decision achieves
     /// ([`FormationProblem::assess`]).
     pub assessment: Assessment,
+    /// Under a slot assignment by type
+    /// ([`SlotAssignment::ByType`](crate::formation::SlotAssignment)),
+    /// the slot each vehicle takes
+    /// ([`FormationProblem::assigned_slots`]), numbered from 1 as files
+    /// number vehicles and slots: vehicle `i + 1` takes slot
+    /// `assigned_slots[i]` of the scenario's list. `None` when each takes
+    /// its listed slot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assigned_slots: Option<Vec<usize>>,
     /// Evaluations the run spent.
     pub evaluations: u64,
     /// Iterations it ran.
@@ -90,6 +99,7 @@ impl Solution {
             settings: serde_json::Value::Null,
             decision: report.best_point.clone(),
             assessment: problem.assess(&report.best_point)?,
+            assigned_slots: assigned_slots(problem, &report.best_point)?,
             evaluations: report.evaluations,
             iterations: report.iterations,
             local_stage: report.local.clone(),
@@ -140,6 +150,7 @@ impl Solution {
             settings: serde_json::Value::Null,
             decision: report.best_point.clone(),
             assessment: problem.assess(&report.best_point)?,
+            assigned_slots: assigned_slots(problem, &report.best_point)?,
             evaluations: report.evaluations,
             iterations: report
                 .islands
@@ -222,12 +233,26 @@ impl Solution {
     }
 }
 
+/// The slots `x` takes on `problem`, numbered from 1, under an
+/// assignment by type; `None` under the listed one.
+fn assigned_slots<V: Vehicle<S, C>, const S: usize, const C: usize>(
+    problem: &FormationProblem<V, S, C>,
+    x: &[f64],
+) -> Result<Option<Vec<usize>>> {
+    if problem.scenario().slot_assignment() == SlotAssignment::Listed {
+        return Ok(None);
+    }
+    let slots = problem.assigned_slots(x)?;
+    Ok(Some(slots.into_iter().map(|s| s + 1).collect()))
+}
+
 impl Solution {
     /// Solutions side by side as a Markdown table, one row each: whether it
     /// solves the scenario, T and T against the best T among the
     /// solutions, the RMS slot error, the pair-distance, speed and
     /// flight-path extremes, whether the best point is feasible, the
-    /// evaluations and wall time; then a line per local start.
+    /// evaluations and wall time; then the slots taken, where they were
+    /// assigned by type, and a line per local start.
     pub fn table(solutions: &[Solution]) -> String {
         let best = solutions
             .iter()
@@ -263,6 +288,16 @@ impl Solution {
                 s.evaluations,
                 s.wall_time_s
             );
+        }
+        for s in solutions {
+            if let Some(slots) = &s.assigned_slots {
+                let pairs: Vec<String> = slots
+                    .iter()
+                    .enumerate()
+                    .map(|(v, slot)| format!("{} -> {slot}", v + 1))
+                    .collect();
+                out += &format!("{}: vehicle -> slot {}\n", s.algorithm, pairs.join(", "));
+            }
         }
         for s in solutions {
             let Some(local) = &s.local_stage else {

@@ -14,8 +14,7 @@ use proptest::prelude::*;
 
 use crate::common::{Drifter, GUST};
 
-#[path = "../../examples/shared/flights.rs"]
-mod flights;
+use crate::common::flights;
 
 fn same(a: &EvaluationResult, b: &EvaluationResult) -> bool {
     match (a, b) {

@@ -24,4 +24,5 @@ mod operators;
 mod problem_identity;
 mod run;
 mod scenario_file;
+mod slot_assignment;
 mod user_engine;

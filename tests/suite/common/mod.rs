@@ -1,5 +1,9 @@
 //! Vehicle models and problems the integration tests share.
 
+/// Decisions of the reference scenario that fly the whole manoeuvre.
+#[path = "../../../examples/shared/flights.rs"]
+pub mod flights;
+
 use hpsoga::formation::Vehicle;
 use hpsoga::lanes::Real;
 use hpsoga::{
