@@ -158,25 +158,34 @@ pub fn convergence(curves: &[(String, Vec<f64>)]) -> Result<String, Error> {
 }
 
 /// Every figure of one algorithm's solution, as (file name, SVG).
+/// `slots`, when the slots were assigned by the search, names the one
+/// each UAV takes in every legend.
 pub fn solution_figures(
     name: &str,
     traj: &Trajectory<6, 3>,
+    slots: Option<&[usize]>,
     d_safe: f64,
     d_comm: f64,
 ) -> Result<Vec<(&'static str, String)>, Error> {
     let n = traj.vehicles();
+    let labels: Vec<String> = (0..n)
+        .map(|u| match slots {
+            Some(s) => format!("UAV {} to slot {}", u + 1, s[u]),
+            None => format!("UAV {}", u + 1),
+        })
+        .collect();
     let per_uav = |f: &dyn Fn(usize, usize) -> (f64, f64)| -> Vec<Series> {
         (0..n)
             .map(|u| {
                 (
-                    format!("UAV {}", u + 1),
+                    labels[u].clone(),
                     (0..traj.len()).map(|k| f(k, u)).collect(),
                 )
             })
             .collect()
     };
     let t = |k: usize| traj.times[k];
-    let mut out = vec![("trajectory_3d.svg", trajectory_3d(name, traj)?)];
+    let mut out = vec![("trajectory_3d.svg", trajectory_3d(name, traj, &labels)?)];
     let z = "z (km, the paper's axis: a climb lowers z)";
     for (file, view, y, axis) in [
         ("horizontal.svg", "horizontal", "y (km)", 1),
@@ -260,7 +269,7 @@ pub fn solution_figures(
 }
 
 /// Figs 4-5: the trajectories in 3-D, in an oblique projection.
-fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>) -> Result<String, Error> {
+fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>, labels: &[String]) -> Result<String, Error> {
     svg(|root| {
         let all =
             || (0..traj.len()).flat_map(move |k| (0..traj.vehicles()).map(move |u| km(traj, k, u)));
@@ -292,7 +301,7 @@ fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>) -> Result<String, Error> {
             };
             chart
                 .draw_series(LineSeries::new((0..traj.len()).map(p), c.stroke_width(2)))?
-                .label(format!("UAV {}", u + 1))
+                .label(labels[u].clone())
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2)));
             chart.draw_series([Circle::new(p(0), 5, c.stroke_width(2))])?;
             chart.draw_series([Text::new("*", p(traj.len() - 1), star(c))])?;

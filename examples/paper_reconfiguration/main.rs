@@ -295,11 +295,19 @@ fn single(args: &Args, s: &Setup, set: &mut ResultSet) -> Result<(), Error> {
         let json = sol.to_json_string()?;
         set.write(&format!("{dir}/solution.json"), json.as_bytes())?;
         let traj = s.problem.simulate(&sol.decision)?;
-        let csv = traj.to_csv(&sc.vehicles()[0]);
+        // Slots numbered from 1, as the solution file records them.
+        let slots = sol.assigned_slots.as_deref();
+        let csv = match slots {
+            Some(s) => {
+                let from_0: Vec<usize> = s.iter().map(|v| v - 1).collect();
+                traj.to_csv_with_slots(&sc.vehicles()[0], &from_0)?
+            }
+            None => traj.to_csv(&sc.vehicles()[0]),
+        };
         set.write(&format!("{dir}/trajectory.csv"), csv.as_bytes())?;
         set.write(&format!("{dir}/convergence.svg"), convergence.as_bytes())?;
         let d = (sc.safety_distance(), sc.communication_distance());
-        for (file, svg) in figures::solution_figures(&sol.algorithm, &traj, d.0, d.1)? {
+        for (file, svg) in figures::solution_figures(&sol.algorithm, &traj, slots, d.0, d.1)? {
             set.write(&format!("{dir}/{file}"), svg.as_bytes())?;
         }
     }

@@ -111,7 +111,54 @@ impl<const S: usize, const C: usize> Trajectory<S, C> {
     /// `u0`, `u1`, ... where a name is empty). Every number is written so
     /// that it reads back as the same `f64`.
     pub fn to_csv<V: Vehicle<S, C>>(&self, vehicle: &V) -> String {
-        let mut s = String::from("t,vehicle");
+        self.csv(vehicle, None)
+    }
+
+    /// [`to_csv`](Self::to_csv) with a column `slot` after `vehicle`: the
+    /// slot each vehicle takes (`slots[v]` for vehicle `v`, from
+    /// [`FormationProblem::assigned_slots`](super::FormationProblem::assigned_slots)),
+    /// numbered from 1 as the vehicles are.
+    ///
+    /// ```
+    /// use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario};
+    ///
+    /// let problem = FormationProblem::new(Scenario::duan2013())?;
+    /// let level = [PointMassAircraft::default().level_flight_drag(200.0), 1.0, 0.0];
+    /// let mut x: Vec<f64> = level.iter().copied().cycle().take(150).collect();
+    /// x.push(10.0);
+    /// let traj = problem.simulate(&x)?;
+    /// let csv = traj.to_csv_with_slots(&problem.scenario().vehicles()[0], &[4, 3, 2, 1, 0])?;
+    /// let mut rows = csv.lines();
+    /// assert!(rows.next().unwrap().starts_with("t,vehicle,slot,v,"));
+    /// assert!(rows.next().unwrap().starts_with("0,1,5,200,"));
+    /// assert!(traj.to_csv_with_slots(&problem.scenario().vehicles()[0], &[0]).is_err());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`](crate::Error::LengthMismatch) unless
+    /// there is one slot per vehicle.
+    pub fn to_csv_with_slots<V: Vehicle<S, C>>(
+        &self,
+        vehicle: &V,
+        slots: &[usize],
+    ) -> crate::Result<String> {
+        if slots.len() != self.vehicles {
+            return Err(crate::Error::LengthMismatch {
+                what: "slots of the trajectory's vehicles",
+                expected: self.vehicles,
+                actual: slots.len(),
+            });
+        }
+        Ok(self.csv(vehicle, Some(slots)))
+    }
+
+    fn csv<V: Vehicle<S, C>>(&self, vehicle: &V, slots: Option<&[usize]>) -> String {
+        let mut s = String::from(if slots.is_some() {
+            "t,vehicle,slot"
+        } else {
+            "t,vehicle"
+        });
         let column = |s: &mut String, name: &str, prefix: char, k: usize| {
             if name.is_empty() {
                 let _ = write!(s, ",{prefix}{k}");
@@ -132,6 +179,9 @@ impl<const S: usize, const C: usize> Trajectory<S, C> {
             for v in 0..self.vehicles {
                 let i = node * self.vehicles + v;
                 let _ = write!(s, "{t},{}", v + 1);
+                if let Some(slots) = slots {
+                    let _ = write!(s, ",{}", slots[v] + 1);
+                }
                 for x in self.states[i].iter().chain(self.controls[i].iter()) {
                     let _ = write!(s, ",{x}");
                 }
