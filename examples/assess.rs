@@ -124,7 +124,8 @@ const SAMPLES: usize = 200;
 
 /// Every vehicle flown again with Dopri5 (rtol 1e-11), sampled `SAMPLES`
 /// times per interval by its continuous extension: the terminal slot error,
-/// the pair distances, the envelope at every sample, and whether that makes
+/// the pair distances, the envelope and the no-fly zones at every sample,
+/// and whether that makes
 /// a solution under the scenario's own limits. Vehicle `i` is measured
 /// against slot `slots[i]`.
 fn resimulate(
@@ -163,7 +164,13 @@ fn resimulate(
         }
     }
     let (mut min_pair, mut max_pair) = (f64::INFINITY, 0.0f64);
+    let mut clearance = f64::INFINITY;
     for p in &positions {
+        for at in p {
+            for zone in sc.no_fly_zones() {
+                clearance = clearance.min(-zone.depth(at));
+            }
+        }
         for a in 0..n {
             for b in a + 1..n {
                 let d = (p[a] - p[b]).norm();
@@ -181,8 +188,9 @@ fn resimulate(
     let is_solution = rms <= sc.solution_tolerance()
         && min_pair >= sc.safety_distance()
         && max_pair <= sc.communication_distance()
-        && envelope_ok;
-    Ok(json!({
+        && envelope_ok
+        && clearance >= 0.0;
+    let mut out = json!({
         "samples_per_interval": SAMPLES,
         "rms_slot_error_m": rms,
         "min_pair_distance_m": min_pair,
@@ -191,5 +199,9 @@ fn resimulate(
         "max_speed_mps": max_speed,
         "max_abs_flight_path_rad": max_gamma,
         "is_solution": is_solution,
-    }))
+    });
+    if !sc.no_fly_zones().is_empty() {
+        out["min_zone_clearance_m"] = json!(clearance);
+    }
+    Ok(out)
 }

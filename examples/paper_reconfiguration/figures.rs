@@ -5,7 +5,7 @@
 //! atomically.
 
 use hpsoga::Error;
-use hpsoga::formation::Trajectory;
+use hpsoga::formation::{NoFlyZone, Trajectory};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -67,13 +67,15 @@ struct Chart<'a> {
     lines: &'a [(f64, &'a str)],
     markers: bool,
     log_y: bool,
+    /// Closed outlines drawn dashed in grey (the no-fly zones), labelled.
+    outlines: &'a [Series],
 }
 
 impl Chart<'_> {
     fn draw(&self, series: &[Series]) -> Result<String, Error> {
         svg(|root| {
             let tf = |v: f64| if self.log_y { v.max(1e-300).log10() } else { v };
-            let points = || series.iter().flat_map(|s| s.1.iter());
+            let points = || series.iter().chain(self.outlines).flat_map(|s| s.1.iter());
             let xs = span(points().map(|p| p.0));
             let ys = span(
                 points()
@@ -103,6 +105,14 @@ impl Chart<'_> {
                     chart.draw_series([Circle::new((x0, tf(y0)), 5, c.stroke_width(2))])?;
                     chart.draw_series([Text::new("*", (x1, tf(y1)), star(c))])?;
                 }
+            }
+            for (label, pts) in self.outlines {
+                let c = BLACK.mix(0.5);
+                let line = pts.iter().map(|&(x, y)| (x, tf(y)));
+                chart
+                    .draw_series(DashedLineSeries::new(line, 6, 4, c.stroke_width(2)))?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c));
             }
             for (i, &(y, label)) in self.lines.iter().enumerate() {
                 let c = BLACK.mix(0.6);
@@ -164,6 +174,7 @@ pub fn solution_figures(
     name: &str,
     traj: &Trajectory<6, 3>,
     slots: Option<&[usize]>,
+    zones: &[NoFlyZone],
     d_safe: f64,
     d_comm: f64,
 ) -> Result<Vec<(&'static str, String)>, Error> {
@@ -193,6 +204,11 @@ pub fn solution_figures(
     ] {
         let title = format!("{name}: {view} trajectory (o start, * end)");
         let series = per_uav(&|k, u| (km(traj, k, u)[0], km(traj, k, u)[axis]));
+        let outlines: Vec<Series> = zones
+            .iter()
+            .enumerate()
+            .map(|(i, z)| (format!("no-fly zone {}", i + 1), outline(z, axis)))
+            .collect();
         out.push((
             file,
             Chart {
@@ -200,6 +216,7 @@ pub fn solution_figures(
                 x: "x (km)",
                 y,
                 markers: true,
+                outlines: &outlines,
                 ..Chart::default()
             }
             .draw(&series)?,
@@ -268,6 +285,29 @@ pub fn solution_figures(
     Ok(out)
 }
 
+/// A zone's outline in km seen from above (`axis` 1: x-y) or from the
+/// side (`axis` 2: x-z), closed.
+fn outline(zone: &NoFlyZone, axis: usize) -> Vec<(f64, f64)> {
+    let circle = |cx: f64, cy: f64, r: f64| -> Vec<(f64, f64)> {
+        (0..=72)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 72.0;
+                ((cx + r * a.cos()) * 1e-3, (cy + r * a.sin()) * 1e-3)
+            })
+            .collect()
+    };
+    match *zone {
+        NoFlyZone::Cylinder { centre, radius, z } if axis == 2 => {
+            let (x0, x1) = ((centre[0] - radius) * 1e-3, (centre[0] + radius) * 1e-3);
+            let (z0, z1) = (z.0 * 1e-3, z.1 * 1e-3);
+            vec![(x0, z0), (x1, z0), (x1, z1), (x0, z1), (x0, z0)]
+        }
+        NoFlyZone::Cylinder { centre, radius, .. } => circle(centre[0], centre[1], radius),
+        NoFlyZone::Sphere { centre, radius } => circle(centre.x, centre[axis], radius),
+        _ => Vec::new(),
+    }
+}
+
 /// Figs 4-5: the trajectories in 3-D, in an oblique projection.
 fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>, labels: &[String]) -> Result<String, Error> {
     svg(|root| {
@@ -293,7 +333,7 @@ fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>, labels: &[String]) -> Resu
             .y_formatter(&|v| format!("z {v:.0} km"))
             .z_formatter(&|v| format!("y {v:.0} km"))
             .draw()?;
-        for u in 0..traj.vehicles() {
+        for (u, label) in labels.iter().enumerate() {
             let c = colour(u);
             let p = |k: usize| {
                 let [x, y, z] = km(traj, k, u);
@@ -301,7 +341,7 @@ fn trajectory_3d(name: &str, traj: &Trajectory<6, 3>, labels: &[String]) -> Resu
             };
             chart
                 .draw_series(LineSeries::new((0..traj.len()).map(p), c.stroke_width(2)))?
-                .label(labels[u].clone())
+                .label(label)
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2)));
             chart.draw_series([Circle::new(p(0), 5, c.stroke_width(2))])?;
             chart.draw_series([Text::new("*", p(traj.len() - 1), star(c))])?;

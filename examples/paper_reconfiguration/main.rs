@@ -307,7 +307,9 @@ fn single(args: &Args, s: &Setup, set: &mut ResultSet) -> Result<(), Error> {
         set.write(&format!("{dir}/trajectory.csv"), csv.as_bytes())?;
         set.write(&format!("{dir}/convergence.svg"), convergence.as_bytes())?;
         let d = (sc.safety_distance(), sc.communication_distance());
-        for (file, svg) in figures::solution_figures(&sol.algorithm, &traj, slots, d.0, d.1)? {
+        for (file, svg) in
+            figures::solution_figures(&sol.algorithm, &traj, slots, sc.no_fly_zones(), d.0, d.1)?
+        {
             set.write(&format!("{dir}/{file}"), svg.as_bytes())?;
         }
     }

@@ -125,6 +125,15 @@ pub struct Assessment {
     pub max_speed_mps: f64,
     /// Largest flight-path angle magnitude, rad.
     pub max_abs_flight_path_rad: f64,
+    /// The smallest distance from any vehicle to the surface of any
+    /// no-fly zone at any node, m, negative inside
+    /// ([`NoFlyZone::depth`](super::NoFlyZone::depth) with its sign
+    /// turned); `None` without zones.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub min_zone_clearance_m: Option<f64>,
     /// Control effort (see
     /// [`ObjectiveInputs::control_effort`](super::ObjectiveInputs)), s.
     pub control_effort: f64,
@@ -154,9 +163,11 @@ pub struct Assessment {
 /// 4. for each pair and interval, the pair's largest distance minus the
 ///    communication distance, relative to the communication distance
 ///    (eq. 13, whose inequality the paper prints the wrong way round);
-/// 5. for each vehicle, interval and envelope limit, the largest value of
-///    that limit over the interval's nodes
-///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)).
+/// 5. for each vehicle and interval: for each envelope limit, the largest
+///    value of that limit over the interval's nodes
+///    ([`Vehicle::envelope_limits`](super::Vehicle::envelope_limits)); then
+///    for each no-fly zone, the largest depth inside it over those nodes,
+///    relative to its radius.
 ///
 /// Every entry is thus relative to a scale of its own, so that a
 /// [`LocalSearch`](crate::LocalSearch) margin of 1e-3 means 0.1 m of slot
@@ -193,6 +204,9 @@ pub struct ConstraintLayout {
     pub vehicles: usize,
     /// Number of envelope limits per vehicle.
     pub envelope_limits: usize,
+    /// Number of no-fly zones: each a row per vehicle and interval, after
+    /// the envelope's.
+    pub zones: usize,
     /// Whether there is an alignment entry.
     pub alignment: bool,
 }
@@ -206,7 +220,8 @@ impl ConstraintLayout {
     /// Number of entries.
     pub fn len(&self) -> usize {
         self.first_path()
-            + (2 * self.pairs() + self.vehicles * self.envelope_limits) * self.intervals
+            + (2 * self.pairs() + self.vehicles * (self.envelope_limits + self.zones))
+                * self.intervals
     }
 
     /// Whether there is no entry (never: the terminal one is always there).
@@ -241,8 +256,15 @@ impl ConstraintLayout {
     /// Index of envelope limit `limit` of `vehicle` over `interval`.
     pub fn envelope(&self, vehicle: usize, interval: usize, limit: usize) -> usize {
         self.communication(self.pairs(), 0)
-            + (vehicle * self.intervals + interval) * self.envelope_limits
+            + (vehicle * self.intervals + interval) * (self.envelope_limits + self.zones)
             + limit
+    }
+
+    /// Index of no-fly zone `zone`'s constraint for `vehicle` over
+    /// `interval`: the largest depth inside the zone over the interval's
+    /// nodes, relative to its radius ([`NoFlyZone::depth`](super::NoFlyZone::depth)).
+    pub fn zone(&self, vehicle: usize, interval: usize, zone: usize) -> usize {
+        self.envelope(vehicle, interval, self.envelope_limits + zone)
     }
 }
 

@@ -16,6 +16,7 @@ use super::simulate::{
     BaseFlight, Buffers, MAX_PAIRS, Recording, Scratch, Sink, Start, fits_on_stack, pair_index,
 };
 use super::vehicle::Vehicle;
+use super::zones::{NoFlyZone, zone_limits};
 
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
     /// Lane `lane` of what [`run`](Self::run) measured, with the terminal
@@ -274,6 +275,7 @@ impl<T, const S: usize, const C: usize> Sink<T, S, C> for Quiet {
 /// nodes (the first interval also holds the initial node).
 pub(super) struct IntervalSink<'v, V, T> {
     pub(super) vehicles: &'v [V],
+    pub(super) zones: &'v [NoFlyZone],
     pub(super) intervals: usize,
     pub(super) substeps: usize,
     pub(super) limits: usize,
@@ -293,11 +295,12 @@ impl<'v, V, T: Real> IntervalSink<'v, V, T> {
         V: Vehicle<S, C>,
     {
         let sc = &problem.scenario;
-        let (n, k, limits) = (sc.vehicles.len(), sc.intervals, V::ENVELOPE_LIMITS);
+        let (n, k, limits) = (sc.vehicles.len(), sc.intervals, problem.path_limits());
         let pairs = n * (n - 1) / 2;
         let zero = T::splat(0.0);
         let mut sink = IntervalSink {
             vehicles: &sc.vehicles,
+            zones: &sc.zones,
             intervals: k,
             substeps: sc.substeps,
             limits,
@@ -421,7 +424,9 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
         let (k, limits) = (self.intervals, self.limits);
         for (i, (state, vehicle)) in states.iter().zip(self.vehicles).enumerate() {
             self.positions[i] = vehicle.position(state);
-            vehicle.envelope_limits(state, &mut self.values);
+            let (own, zones) = self.values.split_at_mut(V::ENVELOPE_LIMITS);
+            vehicle.envelope_limits(state, own);
+            zone_limits(self.zones, &self.positions[i], zones);
             for (l, &v) in self.values.iter().enumerate() {
                 let slot = &mut self.envelope[(i * k + interval) * limits + l];
                 raise(slot, v);
@@ -454,7 +459,9 @@ impl<V: Vehicle<S, C>, T: Real, const S: usize, const C: usize> Sink<T, S, C>
         for (i, (state, v)) in states.iter().zip(self.vehicles).enumerate() {
             self.positions[i] = v.position(state);
         }
-        self.vehicles[vehicle].envelope_limits(&states[vehicle], &mut self.values);
+        let (own, zones) = self.values.split_at_mut(V::ENVELOPE_LIMITS);
+        self.vehicles[vehicle].envelope_limits(&states[vehicle], own);
+        zone_limits(self.zones, &self.positions[vehicle], zones);
         for (l, &v) in self.values.iter().enumerate() {
             let slot = &mut self.envelope[(vehicle * k + interval) * limits + l];
             raise(slot, v);

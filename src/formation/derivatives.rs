@@ -24,6 +24,7 @@ use super::problem::FormationProblem;
 use super::scenario::SlotFrame;
 use super::simulate::rk4_fleet;
 use super::vehicle::Vehicle;
+use super::zones::zone_limits;
 
 /// Directions one dual flight carries: the 31 of a vehicle of the
 /// reference scenario (10 intervals of 3 controls, and the interval
@@ -110,7 +111,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         for i in 0..n {
             for interval in 0..k {
                 let cols = self.columns_through(&[i], interval);
-                for l in 0..V::ENVELOPE_LIMITS {
+                for l in 0..self.path_limits() {
                     rows[layout.envelope(i, interval, l)] = cols.clone();
                 }
             }
@@ -155,7 +156,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let h = dt / substeps as f64;
         let steps = (h, h * 0.5, h / 6.0);
         let nodes = k * substeps + 1;
-        let limits = V::ENVELOPE_LIMITS;
+        let limits = self.path_limits();
         let mut flight = Flight {
             positions: Vec::with_capacity(nodes),
             limits: Vec::with_capacity(nodes * limits),
@@ -163,8 +164,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let mut values = vec![D::constant(0.0); limits];
         let mut state = [sc.initial[vehicle].map(D::constant)];
         let mut note = |state: &SVector<D, S>, flight: &mut Flight| {
-            flight.positions.push(v.position(state));
-            v.envelope_limits(state, &mut values);
+            let p = v.position(state);
+            let (own, zones) = values.split_at_mut(V::ENVELOPE_LIMITS);
+            v.envelope_limits(state, own);
+            zone_limits(&sc.zones, &p, zones);
+            flight.positions.push(p);
             flight.limits.extend_from_slice(&values);
         };
         note(&state[0], &mut flight);
@@ -226,7 +230,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         let layout = self.constraint_layout();
         let (n, k, substeps) = (sc.vehicles.len(), sc.intervals, sc.substeps);
         let dim = self.layout.len();
-        let limits = V::ENVELOPE_LIMITS;
+        let limits = self.path_limits();
         let mut dense = vec![0.0; layout.len() * dim];
         let interval_nodes = |interval: usize| {
             // The first interval also holds the initial node.

@@ -1,14 +1,16 @@
 //! What one simulation measures node by node, lane by lane: the running
-//! extremes of each path constraint ([`Measures`]) and the check of one
-//! node that keeps them ([`NodeCheck`]).
+//! extremes of each path constraint ([`Measures`]), the check of one node
+//! that keeps them ([`NodeCheck`]), and the terminal alignment error.
 
 use nalgebra::{SVector, Vector3};
 
 use crate::lanes::{Mask, Real};
 
 use super::assignment::{heading_rotation, rotated};
+use super::problem::FormationProblem;
 use super::simulate::pair_index;
 use super::vehicle::Vehicle;
+use super::zones::{NoFlyZone, zone_violation};
 
 /// What one simulation measures, lane by lane. `stopped` marks the lanes
 /// whose model went singular, at `stopped_at`.
@@ -133,6 +135,7 @@ pub(super) fn store_whole<T: Real>(slot: &mut T, value: T) {
 /// keeps up to date in the lanes still flying.
 pub(super) struct NodeCheck<'s, 'w, V, T> {
     pub(super) vehicles: &'s [V],
+    pub(super) zones: &'s [NoFlyZone],
     pub(super) integral: bool,
     pub(super) d_safe: f64,
     pub(super) d_comm: f64,
@@ -165,7 +168,11 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
             for a in 0..3 {
                 at[a] = T::select(alive, p[a], at[a]);
             }
-            let e = vehicle.envelope_violation(&states[i]);
+            let mut e = vehicle.envelope_violation(&states[i]);
+            if !self.zones.is_empty() {
+                // A zone entered counts as the envelope left.
+                e = e + zone_violation(self.zones, &p);
+            }
             let old = self.envelope[i];
             let updated = match (self.integral, weight) {
                 (true, Some(w)) => old + e * w,
@@ -237,7 +244,10 @@ impl<V, T: Real> NodeCheck<'_, '_, V, T> {
                 at[a] = T::select(alive, p[a], at[a]);
             }
         }
-        let e = self.vehicles[vehicle].envelope_violation(&states[vehicle]);
+        let mut e = self.vehicles[vehicle].envelope_violation(&states[vehicle]);
+        if !self.zones.is_empty() {
+            e = e + zone_violation(self.zones, &self.positions[vehicle]);
+        }
         let old = self.envelope[vehicle];
         self.envelope[vehicle] = T::select(alive, e.max(old), old);
         let here = self.positions[vehicle];
@@ -292,4 +302,54 @@ pub(super) fn heading_frame_error(
         .enumerate()
         .map(|(i, s)| (position(i) - c - rotated(s, rotation)).norm_squared())
         .sum()
+}
+
+impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
+    /// The alignment errors at `t = T`, each beyond its tolerance and
+    /// relative to it, summed.
+    pub(super) fn alignment_error(
+        &self,
+        states: &[SVector<f64, S>],
+        controls: &[SVector<f64, C>],
+    ) -> f64 {
+        let sc = &self.scenario;
+        let a = &sc.alignment;
+        if a.is_off() {
+            return 0.0;
+        }
+        let angles = |i: usize| {
+            let v = sc.vehicles[i].velocity(&states[i], &controls[i]);
+            let speed = v.norm();
+            let heading = v.y.atan2(v.x);
+            let gamma = if speed > 0.0 {
+                (-v.z / speed).clamp(-1.0, 1.0).asin()
+            } else {
+                0.0
+            };
+            (speed, heading, gamma)
+        };
+        let beyond = |err: f64, tol: f64| (err.abs() - tol).max(0.0) / tol;
+        let wrap = |a: f64| {
+            let t = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
+            t - std::f64::consts::PI
+        };
+        let (vc, hc, gc) = angles(sc.centre);
+        let mut total = 0.0;
+        if let Some(r) = a.relative {
+            for i in (0..states.len()).filter(|&i| i != sc.centre) {
+                let (v, h, g) = angles(i);
+                total += beyond(v - vc, r.speed)
+                    + beyond(wrap(h - hc), r.heading)
+                    + beyond(g - gc, r.flight_path);
+            }
+        }
+        if let Some(tol) = a.level {
+            total += beyond(gc, tol);
+        }
+        if let Some(tol) = a.along_axis {
+            let axis = sc.axis.y.atan2(sc.axis.x);
+            total += beyond(wrap(hc - axis), tol);
+        }
+        total
+    }
 }

@@ -8,6 +8,9 @@
 //!   over `n_p` intervals of one free length, and the flat decision vector.
 //! - [`Scenario`]: vehicles, initial states, the target formation and the
 //!   distance constraints; [`Scenario::duan2013`] is the paper's Table 1.
+//!   Each vehicle takes its listed slot (type 1) or any slot of its type
+//!   ([`SlotAssignment`], type 2); [`NoFlyZone`]s are regions none may
+//!   enter.
 //! - [`FormationProblem`]: a [`Problem`](crate::Problem) whose evaluation
 //!   simulates the fleet and weighs its violations (eq. 22), eight
 //!   decisions at a time in SIMD lanes when the engines hand it a
@@ -54,6 +57,7 @@ mod scenario_file;
 mod simulate;
 mod trajectory;
 mod vehicle;
+mod zones;
 
 pub use assessment::{
     ABORT_VIOLATION, Assessment, ConstraintLayout, PathMeasure, Penalties, Violations,
@@ -74,3 +78,4 @@ pub use scenario_builder::{
 };
 pub use trajectory::Trajectory;
 pub use vehicle::{AircraftControl, AircraftParams, PointMassAircraft, Vehicle};
+pub use zones::NoFlyZone;

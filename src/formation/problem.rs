@@ -10,6 +10,7 @@ use crate::problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, Problem,
 };
 
+use super::assignment::SlotAssignment;
 use super::batch::Quiet;
 use super::cptd::DecisionLayout;
 use super::dispatch::Batch;
@@ -283,6 +284,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             intervals: self.scenario.intervals,
             vehicles: self.scenario.vehicles.len(),
             envelope_limits: V::ENVELOPE_LIMITS,
+            zones: self.scenario.zones.len(),
             alignment: !self.scenario.alignment.is_off(),
         }
     }
@@ -379,7 +381,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     }
 
     /// The trajectory of a decision already checked.
-    fn record(&self, x: &[f64]) -> Trajectory<S, C> {
+    pub(super) fn record(&self, x: &[f64]) -> Trajectory<S, C> {
         let n = self.scenario.vehicles.len();
         let nodes = self.scenario.intervals * self.scenario.substeps + 1;
         let mut traj = Trajectory::with_capacity(n, nodes);
@@ -404,6 +406,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             min_speed_mps: o.min_speed,
             max_speed_mps: o.max_speed,
             max_abs_flight_path_rad: o.max_abs_gamma,
+            min_zone_clearance_m: self.zone_clearance(x),
             control_effort: o.effort,
             violations,
             evaluation: self.evaluation(x, o),
@@ -458,54 +461,6 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         };
         Evaluation::new(objective, violation)
     }
-
-    /// The alignment errors at `t = T`, each beyond its tolerance and
-    /// relative to it, summed.
-    pub(super) fn alignment_error(
-        &self,
-        states: &[SVector<f64, S>],
-        controls: &[SVector<f64, C>],
-    ) -> f64 {
-        let sc = &self.scenario;
-        let a = &sc.alignment;
-        if a.is_off() {
-            return 0.0;
-        }
-        let angles = |i: usize| {
-            let v = sc.vehicles[i].velocity(&states[i], &controls[i]);
-            let speed = v.norm();
-            let heading = v.y.atan2(v.x);
-            let gamma = if speed > 0.0 {
-                (-v.z / speed).clamp(-1.0, 1.0).asin()
-            } else {
-                0.0
-            };
-            (speed, heading, gamma)
-        };
-        let beyond = |err: f64, tol: f64| (err.abs() - tol).max(0.0) / tol;
-        let wrap = |a: f64| {
-            let t = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
-            t - std::f64::consts::PI
-        };
-        let (vc, hc, gc) = angles(sc.centre);
-        let mut total = 0.0;
-        if let Some(r) = a.relative {
-            for i in (0..states.len()).filter(|&i| i != sc.centre) {
-                let (v, h, g) = angles(i);
-                total += beyond(v - vc, r.speed)
-                    + beyond(wrap(h - hc), r.heading)
-                    + beyond(g - gc, r.flight_path);
-            }
-        }
-        if let Some(tol) = a.level {
-            total += beyond(gc, tol);
-        }
-        if let Some(tol) = a.along_axis {
-            let axis = sc.axis.y.atan2(sc.axis.x);
-            total += beyond(wrap(hc - axis), tol);
-        }
-        total
-    }
 }
 
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProblem<V, S, C> {
@@ -516,7 +471,8 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     /// Every value an evaluation depends on, a part each: each vehicle's
     /// start (and its model's constants, where the model gives them), the
     /// slots and their frame, the distances, the discretisation, the
-    /// objective, the penalties and the tolerances. Not the scenario's
+    /// objective, the penalties and the tolerances; the slot assignment,
+    /// types and no-fly zones where there are any. Not the scenario's
     /// name, nor the instruction set, which change no result.
     fn fingerprint(&self) -> Option<crate::Fingerprint> {
         let sc = &self.scenario;
@@ -553,6 +509,24 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
             .with_text("path measure", &format!("{:?}", self.path_measure))
             .with_f64s("terminal tolerance", &[self.terminal_tolerance])
             .with_f64s("control scale", &self.control_scale);
+        // Parts that only scenarios using them have, so that every other
+        // scenario keeps the identity it had before they existed.
+        let f = if sc.slot_assignment == SlotAssignment::Listed && sc.vehicle_types.is_empty() {
+            f
+        } else {
+            f.with_text(
+                "slot assignment and types",
+                &format!(
+                    "{:?} {:?} {:?}",
+                    sc.slot_assignment, sc.vehicle_types, sc.slot_types
+                ),
+            )
+        };
+        let f = if sc.zones.is_empty() {
+            f
+        } else {
+            f.with_text("no-fly zones", &format!("{:?}", sc.zones))
+        };
         Some(f)
     }
 

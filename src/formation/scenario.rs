@@ -9,6 +9,7 @@ use crate::error::{Result, check_positive};
 use super::assignment::{SlotAssignment, TypeGroup};
 use super::scenario_builder::ScenarioBuilder;
 use super::vehicle::{PointMassAircraft, Vehicle};
+use super::zones::NoFlyZone;
 
 /// The farthest from the origin, in metres, a start, a slot or a distance
 /// of a scenario may be: 10^9 m, a million kilometres. Beyond it a flight
@@ -174,6 +175,7 @@ pub struct Scenario<V, const S: usize, const C: usize> {
     /// Under [`SlotAssignment::ByType`], the vehicles and slots of each
     /// type, the centre's left out; none otherwise.
     pub(crate) groups: Vec<TypeGroup>,
+    pub(crate) zones: Vec<NoFlyZone>,
     pub(crate) safety_distance: f64,
     pub(crate) communication_distance: f64,
     pub(crate) intervals: usize,
@@ -317,6 +319,11 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
     /// ```
     pub fn into_builder(self) -> ScenarioBuilder<V, S, C> {
         ScenarioBuilder::from(self)
+    }
+
+    /// The no-fly zones, in order (none by default).
+    pub fn no_fly_zones(&self) -> &[NoFlyZone] {
+        &self.zones
     }
 
     /// Safety distance D_safe, m.

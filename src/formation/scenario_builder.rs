@@ -11,6 +11,7 @@ use super::scenario::{
     SlotFrame,
 };
 use super::vehicle::Vehicle;
+use super::zones::NoFlyZone;
 
 /// Builds a [`Scenario`], checking every value.
 ///
@@ -58,6 +59,11 @@ pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
     slot_types: Vec<String>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    no_fly_zones: Vec<NoFlyZone>,
     centre: usize,
     safety_distance: f64,
     communication_distance: f64,
@@ -83,6 +89,7 @@ impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
             slot_assignment: SlotAssignment::Listed,
             vehicle_types: Vec::new(),
             slot_types: Vec::new(),
+            no_fly_zones: Vec::new(),
             centre: 0,
             safety_distance: DEFAULT_SAFETY_DISTANCE,
             communication_distance: DEFAULT_COMMUNICATION_DISTANCE,
@@ -167,6 +174,29 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
     #[must_use]
     pub fn slot_types<T: Into<String>>(mut self, types: impl IntoIterator<Item = T>) -> Self {
         self.slot_types = types.into_iter().map(Into::into).collect();
+        self
+    }
+
+    /// Adds a no-fly zone, which no vehicle may enter at any sub-step
+    /// node (see [`NoFlyZone`]).
+    ///
+    /// ```
+    /// use hpsoga::formation::{NoFlyZone, Scenario};
+    /// use nalgebra::Vector3;
+    ///
+    /// let tower = NoFlyZone::cylinder([30e3, 30e3], 5e3, (-1e3, 20e3))?;
+    /// let s = Scenario::duan2013().into_builder().no_fly_zone(tower).build()?;
+    /// assert_eq!(s.no_fly_zones(), [tower]);
+    ///
+    /// // UAV 4 starts at (20, 30, 8) km.
+    /// let over = NoFlyZone::sphere(Vector3::new(20e3, 31e3, 8e3), 2e3)?;
+    /// let err = Scenario::duan2013().into_builder().no_fly_zone(over).build().unwrap_err();
+    /// assert!(err.to_string().contains("vehicle 4 starts inside no-fly zone 1"));
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    #[must_use]
+    pub fn no_fly_zone(mut self, zone: NoFlyZone) -> Self {
+        self.no_fly_zones.push(zone);
         self
     }
 
@@ -545,6 +575,34 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
                 }
             }
         }
+        for (z, zone) in self.no_fly_zones.iter().enumerate() {
+            zone.validate().map_err(|e| match e {
+                Error::InvalidSetting {
+                    name,
+                    value,
+                    expected,
+                } => Error::InvalidSetting {
+                    name,
+                    value: format!("zone {}: {value}", z + 1),
+                    expected,
+                },
+                e => e,
+            })?;
+            for (i, (model, x)) in self.vehicles.iter().zip(&self.initial).enumerate() {
+                let depth = zone.depth(&model.position(x));
+                if depth >= 0.0 {
+                    return Err(Error::setting(
+                        "no-fly zone",
+                        format!(
+                            "vehicle {} starts inside no-fly zone {} ({depth:.1} m from its surface)",
+                            i + 1,
+                            z + 1
+                        ),
+                        "every start outside every zone",
+                    ));
+                }
+            }
+        }
         let axis = match self.axis {
             Some(a) => a,
             None => {
@@ -583,6 +641,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             vehicle_types: self.vehicle_types,
             slot_types: self.slot_types,
             groups,
+            zones: self.no_fly_zones,
             safety_distance: self.safety_distance,
             communication_distance: self.communication_distance,
             intervals: self.intervals,
@@ -608,6 +667,7 @@ impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioBuil
             slot_assignment: s.slot_assignment,
             vehicle_types: s.vehicle_types,
             slot_types: s.slot_types,
+            no_fly_zones: s.zones,
             centre: s.centre,
             safety_distance: s.safety_distance,
             communication_distance: s.communication_distance,

@@ -319,6 +319,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
 
         let mut nodes = NodeCheck {
             vehicles: &sc.vehicles,
+            zones: &sc.zones,
             integral,
             d_safe,
             d_comm,

@@ -20,6 +20,7 @@ mod islands;
 mod json_roundtrip;
 mod lanes;
 mod local;
+mod no_fly_zones;
 mod operators;
 mod problem_identity;
 mod run;
