@@ -46,6 +46,8 @@ mod batch;
 mod cptd;
 mod derivatives;
 mod dispatch;
+#[cfg(feature = "serde")]
+mod file_values;
 mod measures;
 mod neighbours;
 mod objective;
@@ -57,6 +59,8 @@ mod scenario_file;
 mod simulate;
 mod trajectory;
 mod vehicle;
+#[cfg(feature = "serde")]
+mod zone_file;
 mod zones;
 
 pub use assessment::{
