@@ -180,9 +180,10 @@ fn resimulate(
         }
     }
     let end = &positions[positions.len() - 1];
-    let centre: Vector3<f64> = end[sc.centre()];
+    // Each slot relative to its own formation's centre.
+    let centre = |i: usize| -> Vector3<f64> { end[sc.centres()[sc.formations()[i]]] };
     let squared: f64 = (0..n)
-        .map(|i| ((end[i] - centre) - sc.slots()[slots[i]]).norm_squared())
+        .map(|i| ((end[i] - centre(i)) - sc.slots()[slots[i]]).norm_squared())
         .sum();
     let rms = (squared / n as f64).sqrt();
     let is_solution = rms <= sc.solution_tolerance()

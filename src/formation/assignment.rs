@@ -70,7 +70,7 @@ pub(crate) struct TypeGroup {
 
 /// The slot of each vehicle that makes the sum of squared slot errors
 /// smallest, within each group; `slot_of[v]` is vehicle `v`'s slot, and
-/// `slot_of[centre] = centre`. `cost(v, s)` is the squared error of
+/// each centre keeps its own slot. `cost(v, s)` is the squared error of
 /// vehicle `v` in slot `s`. Returns the sum of the chosen costs, added in
 /// the order of the vehicles so that it does not depend on how the
 /// assignment was found.
@@ -78,11 +78,13 @@ pub(crate) struct TypeGroup {
 /// Allocates nothing: an evaluation keeps every buffer on the stack.
 pub(crate) fn best_assignment(
     groups: &[TypeGroup],
-    centre: usize,
+    centres: &[usize],
     cost: impl Fn(usize, usize) -> f64,
     slot_of: &mut [usize],
 ) -> f64 {
-    slot_of[centre] = centre;
+    for &c in centres {
+        slot_of[c] = c;
+    }
     for g in groups {
         let mut columns = [0usize; MAX_VEHICLES];
         let k = g.vehicles.len();
@@ -99,7 +101,7 @@ pub(crate) fn best_assignment(
         }
     }
     (0..slot_of.len())
-        .filter(|&v| v != centre)
+        .filter(|v| !centres.contains(v))
         .map(|v| cost(v, slot_of[v]))
         .sum()
 }
@@ -182,25 +184,32 @@ pub(crate) fn hungarian(
 
 impl<V, const S: usize, const C: usize> Scenario<V, S, C> {
     /// The terminal error g1 of eq. (19) under the best assignment of
-    /// vehicles to slots of their types (`slot_of`, vehicle by vehicle),
-    /// with vehicle `i` at `position(i)` and the slots turned by
-    /// `rotation` (see [`heading_rotation`]).
+    /// vehicles to slots of their formations and types (`slot_of`,
+    /// vehicle by vehicle), with vehicle `i` at `position(i)` and the slots
+    /// of formation `k` turned by `rotation(k)` (see [`heading_rotation`]);
+    /// under [`SlotAssignment::Listed`], each vehicle in its listed slot.
     pub(super) fn assigned_error(
         &self,
         position: impl Fn(usize) -> Vector3<f64>,
-        rotation: (f64, f64),
+        rotation: impl Fn(usize) -> (f64, f64),
         slot_of: &mut [usize],
     ) -> f64 {
         let n = self.slots.len();
-        let centre = position(self.centre);
+        let plan = &self.plan;
+        let mut turns = [(1.0, 0.0); MAX_VEHICLES];
+        for (k, turn) in turns.iter_mut().enumerate().take(plan.centres.len()) {
+            *turn = rotation(k);
+        }
         let mut relative = [Vector3::zeros(); MAX_VEHICLES];
         let mut targets = [Vector3::zeros(); MAX_VEHICLES];
         for i in 0..n {
-            relative[i] = position(i) - centre;
-            targets[i] = rotated(&self.slots[i], rotation);
+            relative[i] = position(i) - position(plan.centre_of[i]);
+            targets[i] = rotated(&self.slots[i], turns[plan.formation_of[i]]);
+            // The listed slot, for vehicles no group reassigns.
+            slot_of[i] = i;
         }
         let cost = |v: usize, s: usize| (relative[v] - targets[s]).norm_squared();
-        best_assignment(&self.groups, self.centre, cost, &mut slot_of[..n])
+        best_assignment(&plan.groups, &plan.centres, cost, &mut slot_of[..n])
     }
 }
 
@@ -366,7 +375,7 @@ mod tests {
             _ => 10.0,
         };
         let mut slot_of = [9; 5];
-        let total = best_assignment(&groups, 0, cost, &mut slot_of);
+        let total = best_assignment(&groups, &[0], cost, &mut slot_of);
         assert_eq!(slot_of, [0, 2, 1, 4, 3]);
         assert_eq!(total, 4.0);
     }

@@ -61,11 +61,10 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             0.0
         };
         let sc = &self.scenario;
-        let c = sc.centre;
         let position = |i: usize| w.positions[i].map(|v| v.lane(lane));
-        // The heading at T, for the lanes that flew to the end (a lane that
-        // stopped is measured in the world's frame, see `run`).
-        let heading = || {
+        // The heading of centre `c` at T, for the lanes that flew to the end
+        // (a lane that stopped is measured in the world's frame, see `run`).
+        let heading = |c: usize| {
             let velocity = sc.vehicles[c].velocity(
                 &w.states[c].map(|v| v.lane(lane)),
                 &w.controls[c].map(|v| v.lane(lane)),
@@ -73,14 +72,23 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             (velocity, heading_rotation(velocity))
         };
         let turned = sc.slot_frame == SlotFrame::Heading && aborted_at.is_none();
+        let several = sc.plan.centres.len() > 1;
         let g1 = match (sc.slot_assignment, turned) {
-            (SlotAssignment::ByType, _) => {
-                let rotation = if turned { heading().1 } else { (1.0, 0.0) };
+            (SlotAssignment::Listed, true) if !several => {
+                heading_frame_error(&sc.slots, sc.centre, heading(sc.centre).0, position)
+            }
+            (SlotAssignment::Listed, false) => m.g1.lane(lane),
+            _ => {
+                let rotation = |k: usize| {
+                    if turned {
+                        heading(sc.plan.centres[k]).1
+                    } else {
+                        (1.0, 0.0)
+                    }
+                };
                 let mut own = [0; MAX_VEHICLES];
                 sc.assigned_error(position, rotation, slot_of.unwrap_or(&mut own))
             }
-            (_, true) => heading_frame_error(&sc.slots, c, heading().0, position),
-            _ => m.g1.lane(lane),
         };
         Outcome {
             terminal_time: m.terminal_time.lane(lane),

@@ -328,28 +328,28 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             // g1 = sum_i |p_i - p_c - s_i|^2 at the last node, s_i the slot
             // vehicle i takes.
             let last = k * substeps;
-            let c = sc.centre;
-            let pc = flights[c].positions[last].map(|v| v.value);
+            let plan = &sc.plan;
             // Under a slot assignment by type, the best one for these
             // positions: it is constant near them (where it is unique), so
             // the derivative of the smallest error is that assignment's.
             let end = |i: usize| flights[i].positions[last].map(|v| v.value);
             let mut slot_of: Vec<usize> = (0..n).collect();
             if sc.slot_assignment == SlotAssignment::ByType {
-                sc.assigned_error(end, (1.0, 0.0), &mut slot_of);
+                sc.assigned_error(end, |_| (1.0, 0.0), &mut slot_of);
             }
-            let residual: Vec<Vector3<f64>> =
-                (0..n).map(|i| end(i) - pc - sc.slots[slot_of[i]]).collect();
+            let residual: Vec<Vector3<f64>> = (0..n)
+                .map(|i| end(i) - end(plan.centre_of[i]) - sc.slots[slot_of[i]])
+                .collect();
             let g1: f64 = residual.iter().map(|r| r.norm_squared()).sum();
             if g1 > 0.0 {
                 let dg = 1.0 / (2.0 * (g1 / n as f64).sqrt() * n as f64 * sc.solution_tolerance);
                 let row = layout.terminal();
                 for i in 0..n {
-                    // Vehicle i moves its own residual; the centre moves
-                    // every residual the other way.
-                    let weight: Vector3<f64> = if i == c {
+                    // Vehicle i moves its own residual; a centre moves every
+                    // residual of its formation the other way.
+                    let weight: Vector3<f64> = if plan.centre_of[i] == i {
                         -(0..n)
-                            .filter(|&j| j != c)
+                            .filter(|&j| j != i && plan.centre_of[j] == i)
                             .map(|j| residual[j])
                             .sum::<Vector3<f64>>()
                     } else {

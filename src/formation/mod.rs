@@ -46,6 +46,7 @@ mod batch;
 mod cptd;
 mod derivatives;
 mod dispatch;
+mod formations;
 #[cfg(feature = "serde")]
 mod file_values;
 mod measures;

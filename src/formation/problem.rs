@@ -472,7 +472,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
     /// start (and its model's constants, where the model gives them), the
     /// slots and their frame, the distances, the discretisation, the
     /// objective, the penalties and the tolerances; the slot assignment,
-    /// types and no-fly zones where there are any. Not the scenario's
+    /// types, formations and no-fly zones where there are any. Not the scenario's
     /// name, nor the instruction set, which change no result.
     fn fingerprint(&self) -> Option<crate::Fingerprint> {
         let sc = &self.scenario;
@@ -521,6 +521,14 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Problem for FormationProb
                     sc.slot_assignment, sc.vehicle_types, sc.slot_types
                 ),
             )
+        };
+        let f = if sc.plan.centres.len() == 1 {
+            f
+        } else {
+            let formations: Vec<u64> = sc.plan.formation_of.iter().map(|&k| k as u64).collect();
+            let centres: Vec<u64> = sc.plan.centres.iter().map(|&c| c as u64).collect();
+            f.with_u64s("formations", &formations)
+                .with_u64s("centres", &centres)
         };
         let f = if sc.zones.is_empty() {
             f

@@ -6,7 +6,8 @@ use nalgebra::{SVector, Vector3};
 
 use crate::error::{Result, check_positive};
 
-use super::assignment::{SlotAssignment, TypeGroup};
+use super::assignment::SlotAssignment;
+use super::formations::Plan;
 use super::scenario_builder::ScenarioBuilder;
 use super::vehicle::{PointMassAircraft, Vehicle};
 use super::zones::NoFlyZone;
@@ -172,9 +173,8 @@ pub struct Scenario<V, const S: usize, const C: usize> {
     /// Each vehicle's type and each slot's, or none (one type for all).
     pub(crate) vehicle_types: Vec<String>,
     pub(crate) slot_types: Vec<String>,
-    /// Under [`SlotAssignment::ByType`], the vehicles and slots of each
-    /// type, the centre's left out; none otherwise.
-    pub(crate) groups: Vec<TypeGroup>,
+    /// Formations, centres and the groups of the slot assignment.
+    pub(crate) plan: Plan,
     pub(crate) zones: Vec<NoFlyZone>,
     pub(crate) safety_distance: f64,
     pub(crate) communication_distance: f64,
@@ -257,9 +257,26 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> Scenario<V, S, C> {
     }
 
     /// Index of the centre vehicle m, from 0 (messages and files number
-    /// vehicles from 1, as the paper does).
+    /// vehicles from 1, as the paper does): the first formation's, where
+    /// there are several ([`centres`](Self::centres)).
     pub fn centre(&self) -> usize {
         self.centre
+    }
+
+    /// Each formation's centre, from 0: one entry for one formation.
+    ///
+    /// ```
+    /// use hpsoga::formation::Scenario;
+    /// assert_eq!(Scenario::duan2013().centres(), [2]);
+    /// ```
+    pub fn centres(&self) -> &[usize] {
+        &self.plan.centres
+    }
+
+    /// The formation each vehicle ends in, from 0 (all 0 for one
+    /// formation).
+    pub fn formations(&self) -> &[usize] {
+        &self.plan.formation_of
     }
 
     /// Each vehicle's slot relative to the centre, m.

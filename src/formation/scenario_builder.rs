@@ -5,7 +5,8 @@ use nalgebra::{SVector, Vector3};
 
 use crate::error::{Error, Result, check_positive};
 
-use super::assignment::{SlotAssignment, TypeGroup};
+use super::assignment::SlotAssignment;
+use super::formations::Given;
 use super::scenario::{
     Alignment, MAX_DISTANCE, MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES, Scenario,
     SlotFrame,
@@ -64,6 +65,16 @@ pub struct ScenarioBuilder<V, const S: usize, const C: usize> {
         serde(default, skip_serializing_if = "Vec::is_empty")
     )]
     no_fly_zones: Vec<NoFlyZone>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    formations: Vec<usize>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    centres: Vec<usize>,
     centre: usize,
     safety_distance: f64,
     communication_distance: f64,
@@ -90,6 +101,8 @@ impl<V, const S: usize, const C: usize> Default for ScenarioBuilder<V, S, C> {
             vehicle_types: Vec::new(),
             slot_types: Vec::new(),
             no_fly_zones: Vec::new(),
+            formations: Vec::new(),
+            centres: Vec::new(),
             centre: 0,
             safety_distance: DEFAULT_SAFETY_DISTANCE,
             communication_distance: DEFAULT_COMMUNICATION_DISTANCE,
@@ -228,10 +241,50 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self
     }
 
-    /// Index of the centre vehicle, from 0 (default 0, the first added).
+    /// Index of the centre vehicle, from 0 (default 0, the first added):
+    /// the one formation's centre, which every slot is relative to.
     #[must_use]
     pub fn centre(mut self, index: usize) -> Self {
         self.centre = index;
+        self.centres.clear();
+        self
+    }
+
+    /// Several formations: the one each vehicle ends in (numbered from 0,
+    /// without gaps; default all in one), its slot relative to that
+    /// formation's centre ([`centres`](Self::centres)). Safety and
+    /// communication distances hold between every pair, whatever their
+    /// formations.
+    ///
+    /// ```
+    /// use hpsoga::formation::Scenario;
+    /// // The reference fleet as two formations: UAVs 1 to 3 around UAV 3,
+    /// // UAVs 4 and 5 around UAV 4.
+    /// let s = Scenario::duan2013().into_builder()
+    ///     .formations([0, 0, 0, 1, 1])
+    ///     .centres([2, 3])
+    ///     .slots([[-20e3, 20e3, 0.0], [-10e3, 10e3, 0.0], [0.0; 3], [0.0; 3], [-10e3, -10e3, 0.0]]
+    ///         .map(nalgebra::Vector3::from))
+    ///     .build()?;
+    /// assert_eq!(s.centres(), [2, 3]);
+    /// assert_eq!(s.formations(), [0, 0, 0, 1, 1]);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    #[must_use]
+    pub fn formations(mut self, formation_of: impl IntoIterator<Item = usize>) -> Self {
+        self.formations = formation_of.into_iter().collect();
+        self
+    }
+
+    /// Each formation's centre, from 0, in the order of the formations
+    /// (see [`formations`](Self::formations)); the first is also
+    /// [`Scenario::centre`].
+    #[must_use]
+    pub fn centres(mut self, centres: impl IntoIterator<Item = usize>) -> Self {
+        self.centres = centres.into_iter().collect();
+        if let Some(&c) = self.centres.first() {
+            self.centre = c;
+        }
         self
     }
 
@@ -299,115 +352,6 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         self
     }
 
-    /// The vehicles and slots of each type, the centre's left out, under
-    /// [`SlotAssignment::ByType`] (none under `Listed`), after checking
-    /// the types: one per vehicle and per slot or none at all, no empty
-    /// name, no slot of a type no vehicle has, as many slots of each type
-    /// as vehicles, and the centre's slot of its own type (it keeps it);
-    /// under `Listed`, each vehicle's listed slot of its own type.
-    fn type_groups(&self) -> Result<Vec<TypeGroup>> {
-        let n = self.vehicles.len();
-        let (vt, st) = (&self.vehicle_types, &self.slot_types);
-        let typed = !vt.is_empty() || !st.is_empty();
-        if typed {
-            for (what, list) in [("vehicle_types", vt), ("slot_types", st)] {
-                if list.len() != n {
-                    let other = if list.is_empty() {
-                        " (a scenario that types its vehicles types every slot, and the other way round)"
-                    } else {
-                        ""
-                    };
-                    return Err(Error::setting(
-                        what,
-                        format!("{} names for {n} vehicles{other}", list.len()),
-                        "one type name per vehicle and per slot",
-                    ));
-                }
-            }
-            for (what, list) in [("vehicle", vt), ("slot", st)] {
-                if let Some(i) = list.iter().position(|t| t.trim().is_empty()) {
-                    return Err(Error::setting(
-                        "type",
-                        format!("{what} {}'s type {:?}", i + 1, list[i]),
-                        "a non-empty name",
-                    ));
-                }
-            }
-            if let Some(j) = st.iter().position(|t| !vt.contains(t)) {
-                return Err(Error::setting(
-                    "type",
-                    format!("slot {}'s type {:?}, which no vehicle has", j + 1, st[j]),
-                    "the type of one of the vehicles",
-                ));
-            }
-            let mut names: Vec<&String> = vt.iter().collect();
-            names.sort();
-            names.dedup();
-            for name in names {
-                let vehicles = vt.iter().filter(|t| *t == name).count();
-                let slots = st.iter().filter(|t| *t == name).count();
-                if vehicles != slots {
-                    return Err(Error::setting(
-                        "type",
-                        format!("{name:?}: {vehicles} vehicles but {slots} slots"),
-                        "as many slots of each type as vehicles",
-                    ));
-                }
-            }
-        }
-        fn type_of(list: &[String], i: usize) -> &str {
-            list.get(i).map_or("", String::as_str)
-        }
-        match self.slot_assignment {
-            SlotAssignment::Listed => {
-                if let Some(i) = (0..n).find(|&i| type_of(vt, i) != type_of(st, i)) {
-                    return Err(Error::setting(
-                        "type",
-                        format!(
-                            "vehicle {} of type {:?} listed with a slot of type {:?}",
-                            i + 1,
-                            vt[i],
-                            st[i]
-                        ),
-                        "each vehicle's listed slot of its own type (or SlotAssignment::ByType)",
-                    ));
-                }
-                Ok(Vec::new())
-            }
-            SlotAssignment::ByType => {
-                let c = self.centre;
-                if type_of(vt, c) != type_of(st, c) {
-                    return Err(Error::setting(
-                        "type",
-                        format!(
-                            "the centre, vehicle {}, of type {:?} with a slot of type {:?}",
-                            c + 1,
-                            vt[c],
-                            st[c]
-                        ),
-                        "the centre's own slot of its type: it keeps it, as the formation's origin",
-                    ));
-                }
-                let mut groups: Vec<(&str, TypeGroup)> = Vec::new();
-                for i in (0..n).filter(|&i| i != c) {
-                    let t = type_of(vt, i);
-                    if !groups.iter().any(|(name, _)| *name == t) {
-                        let vehicles = (0..n).filter(|&v| v != c && type_of(vt, v) == t);
-                        let slots = (0..n).filter(|&s| s != c && type_of(st, s) == t);
-                        groups.push((
-                            t,
-                            TypeGroup {
-                                vehicles: vehicles.collect(),
-                                slots: slots.collect(),
-                            },
-                        ));
-                    }
-                }
-                Ok(groups.into_iter().map(|(_, g)| g).collect())
-            }
-        }
-    }
-
     /// Checks everything and builds the scenario.
     ///
     /// # Errors
@@ -445,21 +389,35 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
         if n > MAX_VEHICLES {
             return Err(Error::setting("vehicles", n, "at most MAX_VEHICLES (64)"));
         }
-        if self.centre >= n {
+        let one = [self.centre];
+        let centres: &[usize] = if self.centres.is_empty() {
+            &one
+        } else if self.centres[0] != self.centre {
+            // Only a deserialised builder can get these out of step.
             return Err(Error::setting(
                 "centre",
-                self.centre,
-                "the index of one of the vehicles, from 0",
+                format!("{} with centres {:?}", self.centre, self.centres),
+                "the first formation's centre",
             ));
+        } else {
+            &self.centres
+        };
+        let plan = Given {
+            slots: &self.slots,
+            formations: &self.formations,
+            centres,
+            vehicle_types: &self.vehicle_types,
+            slot_types: &self.slot_types,
+            assignment: self.slot_assignment,
         }
-        if self.slots[self.centre] != Vector3::zeros() {
+        .plan()?;
+        if plan.centres.len() > 1 && !self.alignment.is_off() {
             return Err(Error::setting(
-                "centre slot",
-                format!("{:?}", self.slots[self.centre].as_slice()),
-                "zero: slots are relative to the centre",
+                "alignment",
+                "set, with several formations",
+                "no terminal alignment with several formations (it is measured against one centre)",
             ));
         }
-        let groups = self.type_groups()?;
         check_positive("safety_distance", self.safety_distance)?;
         check_positive("communication_distance", self.communication_distance)?;
         if self.communication_distance > MAX_DISTANCE {
@@ -549,7 +507,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             }
         }
         for i in 0..n {
-            for j in i + 1..n {
+            // Slots of different formations are relative to different
+            // centres: only a formation's own are checked against each other.
+            for j in (i + 1..n).filter(|&j| plan.formation_of[j] == plan.formation_of[i]) {
                 let d = (self.slots[i] - self.slots[j]).norm();
                 let (too_close, too_far) =
                     (d < self.safety_distance, d > self.communication_distance);
@@ -640,7 +600,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> ScenarioBuilder<V, S, C> 
             slot_assignment: self.slot_assignment,
             vehicle_types: self.vehicle_types,
             slot_types: self.slot_types,
-            groups,
+            plan,
             zones: self.no_fly_zones,
             safety_distance: self.safety_distance,
             communication_distance: self.communication_distance,
@@ -668,6 +628,16 @@ impl<V, const S: usize, const C: usize> From<Scenario<V, S, C>> for ScenarioBuil
             vehicle_types: s.vehicle_types,
             slot_types: s.slot_types,
             no_fly_zones: s.zones,
+            formations: if s.plan.centres.len() > 1 {
+                s.plan.formation_of.clone()
+            } else {
+                Vec::new()
+            },
+            centres: if s.plan.centres.len() > 1 {
+                s.plan.centres.clone()
+            } else {
+                Vec::new()
+            },
             centre: s.centre,
             safety_distance: s.safety_distance,
             communication_distance: s.communication_distance,

@@ -21,6 +21,9 @@ struct File {
     /// 1-based, as the paper numbers its UAVs.
     #[serde(skip_serializing_if = "Option::is_none")]
     centre: Option<usize>,
+    /// Each formation's centre, 1-based, for several formations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    centres: Option<Vec<usize>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     safety_distance_km: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -116,6 +119,9 @@ struct Uav {
     slot_m: Option<[f64; 3]>,
     #[serde(rename = "type", skip_serializing_if = "Option::is_none")]
     kind: Option<String>,
+    /// 1-based, for several formations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    formation: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     slot_type: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -216,6 +222,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
             .as_ref()
             .map_or(reference.vehicle_count(), Vec::len);
         let centre = match file.centre {
+            // Several formations: `centres` sets them all.
+            None if file.centres.is_some() => 0,
             Some(c) if (1..=count).contains(&c) => c - 1,
             None if reference.centre() < count => reference.centre(),
             // Too few UAVs for any centre: the builder says so.
@@ -232,6 +240,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
                 )));
             }
         };
+        let listed_formations: Vec<Option<usize>> =
+            file.uav.iter().flatten().map(|u| u.formation).collect();
         match file.uav {
             Some(uavs) => {
                 // Types: every UAV and slot typed, or none.
@@ -279,6 +289,40 @@ impl Scenario<PointMassAircraft, 6, 3> {
             }
         }
         b = b.centre(centre);
+        if let Some(centres) = &file.centres {
+            if file.centre.is_some() {
+                return Err(refuse(
+                    "give centre (one formation) or centres (several), not both",
+                ));
+            }
+            let from_1 = |what: &str, v: usize| {
+                v.checked_sub(1).ok_or_else(|| {
+                    refuse(format!("{what} = 0: UAVs and formations are numbered from 1"))
+                })
+            };
+            let centres = centres
+                .iter()
+                .map(|&c| from_1("centres", c))
+                .collect::<Result<Vec<_>>>()?;
+            b = b.centres(centres);
+            let formations = listed_formations
+                .iter()
+                .enumerate()
+                .map(|(i, f)| match *f {
+                    Some(f) => from_1(&format!("uav {}: formation", i + 1), f),
+                    None => Err(refuse(format!(
+                        "uav {}: formation is missing, and the file has centres (each UAV of several formations names its own)",
+                        i + 1
+                    ))),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            b = b.formations(formations);
+        } else if let Some(i) = listed_formations.iter().position(Option::is_some) {
+            return Err(refuse(format!(
+                "uav {}: formation is given, but the file has no centres (one per formation)",
+                i + 1
+            )));
+        }
         if let Some(d) = length(
             "safety_distance",
             file.safety_distance_km,
@@ -396,6 +440,7 @@ impl Scenario<PointMassAircraft, 6, 3> {
         let (safety_distance_km, safety_distance_m) = km_or_m(self.safety_distance);
         let (communication_distance_km, communication_distance_m) =
             km_or_m(self.communication_distance);
+        let several = self.plan.centres.len() > 1;
         let uav = self
             .initial
             .iter()
@@ -410,6 +455,7 @@ impl Scenario<PointMassAircraft, 6, 3> {
                     slot_km,
                     slot_m,
                     kind: self.vehicle_types.get(i).cloned(),
+                    formation: several.then(|| self.plan.formation_of[i] + 1),
                     slot_type: self.slot_types.get(i).cloned(),
                     speed_mps: Some(x[0]),
                     flight_path_rad: Some(x[1]),
@@ -420,7 +466,8 @@ impl Scenario<PointMassAircraft, 6, 3> {
         let al = &self.alignment;
         let file = File {
             name: Some(self.name.clone()),
-            centre: Some(self.centre + 1),
+            centre: (!several).then_some(self.centre + 1),
+            centres: several.then(|| self.plan.centres.iter().map(|c| c + 1).collect()),
             safety_distance_km,
             safety_distance_m,
             communication_distance_km,

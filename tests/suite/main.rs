@@ -13,6 +13,7 @@ mod extreme_bounds;
 mod files;
 mod formation;
 mod formation_derivatives;
+mod formations;
 mod fuzz_regressions;
 mod integrate;
 mod ipopt;
