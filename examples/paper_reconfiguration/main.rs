@@ -18,9 +18,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use hpsoga::files::ResultSet;
-use hpsoga::formation::{AircraftFormation, Scenario};
+use hpsoga::formation::{AircraftFormation, MinimumEffort, MinimumEnergy, Scenario, TimeAndEffort};
 use hpsoga::study::{Algorithm, Preset, SeedStudy, Solution};
-use hpsoga::{Checkpointing, Control, Error, Progress, Report};
+use hpsoga::{Checkpointing, Control, Error, Problem, Progress, Report};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
@@ -86,6 +86,15 @@ struct Args {
     /// Continue each algorithm from its checkpoint (give the same other flags).
     #[arg(long)]
     resume: bool,
+    /// What is minimised: `time` (eq. 17, the paper's), `effort` (the
+    /// control effort), `energy` (the fleet's propulsive energy) or
+    /// `time-effort` (T + w effort, w from --effort-weight).
+    #[arg(long, default_value = "time", value_parser = ["time", "effort", "energy", "time-effort"])]
+    objective: String,
+    /// The weight w of the effort in `--objective time-effort`, s per unit
+    /// of effort.
+    #[arg(long, default_value_t = 1.0)]
+    effort_weight: f64,
     /// Algorithms, comma-separated: HPSOGA, PSO, GA, DE.
     #[arg(long, value_delimiter = ',', default_value = "HPSOGA,PSO,GA")]
     algorithms: Vec<String>,
@@ -237,6 +246,12 @@ fn setup(args: &Args) -> Result<Setup, Error> {
         let _ = Checkpointing::every(k, "checkpoint.bin")?;
     }
     let problem = preset.problem(scenario)?;
+    let problem = match args.objective.as_str() {
+        "effort" => problem.with_objective(MinimumEffort)?,
+        "energy" => problem.with_objective(MinimumEnergy)?,
+        "time-effort" => problem.with_objective(TimeAndEffort::new(1.0, args.effort_weight)?)?,
+        _ => problem,
+    };
     Ok(Setup {
         preset,
         problem,
@@ -283,6 +298,27 @@ fn single(args: &Args, s: &Setup, set: &mut ResultSet) -> Result<(), Error> {
         "{}",
         Solution::table(&runs.iter().map(|r| r.0.clone()).collect::<Vec<_>>())
     );
+    {
+        // What each solution costs by every measure, whichever was minimised.
+        let energy = s
+            .preset
+            .problem(s.problem.scenario().clone())?
+            .with_objective(MinimumEnergy)?;
+        for (sol, _) in &runs {
+            let joules = energy
+                .evaluate(&sol.decision)
+                .map_or(f64::NAN, |e| e.objective);
+            println!(
+                "{}: {} objective {:.6e}; T = {:.2} s, control effort {:.3} s, energy {:.1} MJ",
+                sol.algorithm,
+                s.problem.objective().name(),
+                sol.assessment.evaluation.objective,
+                sol.assessment.terminal_time_s,
+                sol.assessment.control_effort,
+                joules * 1e-6
+            );
+        }
+    }
     let curves: Vec<(String, Vec<f64>)> = runs
         .iter()
         .map(|(sol, r)| (sol.algorithm.clone(), r.best_values().collect()))

@@ -46,9 +46,9 @@ mod batch;
 mod cptd;
 mod derivatives;
 mod dispatch;
-mod formations;
 #[cfg(feature = "serde")]
 mod file_values;
+mod formations;
 mod measures;
 mod neighbours;
 mod objective;

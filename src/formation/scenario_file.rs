@@ -297,7 +297,9 @@ impl Scenario<PointMassAircraft, 6, 3> {
             }
             let from_1 = |what: &str, v: usize| {
                 v.checked_sub(1).ok_or_else(|| {
-                    refuse(format!("{what} = 0: UAVs and formations are numbered from 1"))
+                    refuse(format!(
+                        "{what} = 0: UAVs and formations are numbered from 1"
+                    ))
                 })
             };
             let centres = centres

@@ -449,7 +449,12 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         // that flew to the end (a lane that stopped keeps this world-frame
         // error: its state where it stopped is gone, and its violation is
         // dominated by the stop anyway).
-        for ((p, slot), &c) in nodes.positions.iter().zip(&sc.slots).zip(&sc.plan.centre_of) {
+        for ((p, slot), &c) in nodes
+            .positions
+            .iter()
+            .zip(&sc.slots)
+            .zip(&sc.plan.centre_of)
+        {
             let centre = nodes.positions[c];
             let (dx, dy, dz) = (
                 (p.x - centre.x) - slot.x,

@@ -310,12 +310,16 @@ impl Solution {
                 local.evaluations,
                 local.starts.len()
             );
+            // The objective is T unless the solution's objective is not
+            // its terminal time (an effort or energy objective).
+            let a = &s.assessment;
+            let time = a.evaluation.objective == a.terminal_time_s;
             for (i, st) in local.starts.iter().enumerate() {
                 out += &format!(
                     "  start {}: {} -> {} ({} evaluations, {} steps, {} constraints, {})\n",
                     i + 1,
-                    describe(&st.from),
-                    describe(&st.to),
+                    describe(&st.from, time),
+                    describe(&st.to, time),
                     st.evaluations,
                     st.steps,
                     st.solver_constraints,
@@ -327,13 +331,18 @@ impl Solution {
     }
 }
 
-/// An evaluation of a formation decision in a few words: T, and the
-/// violation when there is one.
-fn describe(e: &crate::problem::Evaluation) -> String {
-    if e.is_feasible() {
+/// An evaluation of a formation decision in a few words: its objective
+/// (as T, if `time`), and the violation when there is one.
+fn describe(e: &crate::problem::Evaluation, time: bool) -> String {
+    let f = if time {
         format!("T = {:.2} s", e.objective)
     } else {
-        format!("T = {:.2} s, violation {:.3e}", e.objective, e.violation)
+        format!("objective {:.4e}", e.objective)
+    };
+    if e.is_feasible() {
+        f
+    } else {
+        format!("{f}, violation {:.3e}", e.violation)
     }
 }
 

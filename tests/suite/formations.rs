@@ -54,12 +54,16 @@ fn each_slot_is_measured_from_its_own_formations_centre() {
     for x in rows.chunks(problem.dimension()) {
         let rms = (g1(&problem, x, &[2, 2, 2, 3, 3], &[0, 1, 2, 3, 4]) / 5.0).sqrt();
         let a = problem.assess(x).unwrap();
-        assert!((a.rms_slot_error_m - rms).abs() <= 1e-9 * rms, "{} against {rms}", a.rms_slot_error_m);
+        assert!(
+            (a.rms_slot_error_m - rms).abs() <= 1e-9 * rms,
+            "{} against {rms}",
+            a.rms_slot_error_m
+        );
     }
     // In the heading frame each formation's slots turn with its own
     // centre's heading at T (chi, the state's third component).
-    let heading = FormationProblem::new(two().slot_frame(SlotFrame::Heading).build().unwrap())
-        .unwrap();
+    let heading =
+        FormationProblem::new(two().slot_frame(SlotFrame::Heading).build().unwrap()).unwrap();
     for x in rows.chunks(heading.dimension()) {
         let t = heading.simulate(x).unwrap();
         let end = |i: usize| *t.state(t.len() - 1, i).unwrap();
@@ -76,7 +80,11 @@ fn each_slot_is_measured_from_its_own_formations_centre() {
             .sum();
         let rms = (g1 / 5.0).sqrt();
         let a = heading.assess(x).unwrap();
-        assert!((a.rms_slot_error_m - rms).abs() <= 1e-7 * rms, "{} against {rms}", a.rms_slot_error_m);
+        assert!(
+            (a.rms_slot_error_m - rms).abs() <= 1e-7 * rms,
+            "{} against {rms}",
+            a.rms_slot_error_m
+        );
     }
 }
 
@@ -95,7 +103,10 @@ fn slots_are_assigned_within_each_formation() {
         let slots = problem.assigned_slots(x).unwrap();
         // UAVs 1 and 2 may exchange slots 1 and 2; the centres and UAV 5
         // keep theirs (formation 2 has one slot besides its centre).
-        assert!([vec![0, 1, 2, 3, 4], vec![1, 0, 2, 3, 4]].contains(&slots), "{slots:?}");
+        assert!(
+            [vec![0, 1, 2, 3, 4], vec![1, 0, 2, 3, 4]].contains(&slots),
+            "{slots:?}"
+        );
         swapped += usize::from(slots[0] == 1);
         let best = [[0, 1, 2, 3, 4], [1, 0, 2, 3, 4]]
             .map(|s| g1(&problem, x, &[2, 2, 2, 3, 3], &s))
@@ -139,7 +150,10 @@ fn bad_formations_are_refused_by_name() {
     let e = err(two().centres([2]));
     assert!(e.contains("1 centres for 2 formations"), "{e}");
     let e = err(two().centres([2, 1]));
-    assert!(e.contains("vehicle 2 as the centre of formation 2, but it is in formation 1"), "{e}");
+    assert!(
+        e.contains("vehicle 2 as the centre of formation 2, but it is in formation 1"),
+        "{e}"
+    );
     let e = err(two().formations([0, 0, 0, 1]));
     assert!(e.contains("4 entries for 5 vehicles"), "{e}");
     let e = err(two().centres([2, 4]));
@@ -152,7 +166,10 @@ fn bad_formations_are_refused_by_name() {
         .slot_assignment(SlotAssignment::ByType)
         .vehicle_types(["a", "b", "x", "y", "a"])
         .slot_types(["a", "a", "x", "y", "b"]));
-    assert!(e.contains("\"a\" in formation 1: 1 vehicles but 2 slots"), "{e}");
+    assert!(
+        e.contains("\"a\" in formation 1: 1 vehicles but 2 slots"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -164,7 +181,10 @@ fn formations_have_a_file_form_that_reads_back() {
     assert_eq!(Scenario::from_toml_str(&text).unwrap(), sc);
     let both = text.replace("centres = [3, 4]", "centre = 3\ncentres = [3, 4]");
     let e = Scenario::from_toml_str(&both).unwrap_err().to_string();
-    assert!(e.contains("centre (one formation) or centres (several), not both"), "{e}");
+    assert!(
+        e.contains("centre (one formation) or centres (several), not both"),
+        "{e}"
+    );
     let missing = text.replacen("formation = 1\n", "", 1);
     let e = Scenario::from_toml_str(&missing).unwrap_err().to_string();
     assert!(e.contains("uav 1: formation is missing"), "{e}");
