@@ -59,6 +59,31 @@ fn forty() -> AircraftFormation {
     FormationProblem::new(scenario).unwrap()
 }
 
+/// Evaluations of `Scenario::line_to_wedge(n)` for growing fleets, one at
+/// a time and in batches on the detected instruction set: the cost per
+/// aircraft as the pair checks grow as N^2. Throughput is in evaluations.
+fn bench_fleets(c: &mut Criterion) {
+    let mut group = c.benchmark_group("formation_fleet");
+    group.throughput(Throughput::Elements(POPULATION as u64));
+    for n in [5, 10, 20, 40] {
+        let problem = FormationProblem::new(Scenario::line_to_wedge(n).unwrap()).unwrap();
+        let points = flights::full_flights(&problem, POPULATION, 1);
+        let dim = problem.dimension();
+        group.bench_function(BenchmarkId::new("single", n), |b| {
+            b.iter(|| {
+                for x in points.chunks(dim) {
+                    black_box(problem.evaluate(black_box(x)).ok());
+                }
+            })
+        });
+        let mut out = vec![Ok(Evaluation::WORST); POPULATION];
+        group.bench_function(BenchmarkId::new("batch", n), |b| {
+            b.iter(|| problem.evaluate_batch(black_box(&points), &mut out))
+        });
+    }
+    group.finish();
+}
+
 /// One forward-difference gradient of a full flight, as the local stage
 /// asks for it: the 151 neighbours with their constraint vectors, flown
 /// in full (`evaluate_batch_with_constraints`) and from where each departs
@@ -179,6 +204,7 @@ fn formation(c: &mut Criterion) {
         FormationProblem::new(Scenario::duan2013()).unwrap()
     });
     bench_problem(c, "formation_40_aircraft", forty);
+    bench_fleets(c);
     let problem = FormationProblem::new(Scenario::duan2013()).unwrap();
     let x = flights::full_flights(&problem, 1, 1);
     c.bench_function("formation_duan2013_assess", |b| {

@@ -12,10 +12,10 @@
 //! reader rounded by a few units in the last place onto a bound are read as
 //! the bound. Prints one JSON object on stdout: the crate's assessment (RK4
 //! at the scenario's sub-steps), and under `dopri5` the same measures from
-//! an independent re-simulation with the adaptive Dormand-Prince
-//! integrator at tolerances near machine precision, sampled ten times as
-//! finely, so that a solution can be confirmed without trusting the
-//! simulation that found it. Under a slot assignment by type, both measure
+//! an independent re-simulation (`FormationProblem::recheck`: the adaptive
+//! Dormand-Prince integrator at tolerances near machine precision, sampled
+//! ten times as finely), so that a solution can be confirmed without
+//! trusting the simulation that found it. Under a slot assignment by type, both measure
 //! the terminal error under the slots the decision takes (printed as
 //! `assigned_slots`, numbered from 1; a solution file's record of them must
 //! agree). A re-simulation that fails (a flight that
@@ -28,10 +28,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use hpsoga::files::{MAX_INPUT_BYTES, read_text};
-use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, SlotAssignment, Vehicle};
-use hpsoga::integrate::Dopri5;
+use hpsoga::formation::{FormationProblem, RecheckSettings, Scenario, SlotAssignment};
 use hpsoga::study::Solution;
-use nalgebra::{SVector, Vector3};
 use serde_json::{Value, json};
 
 fn refuse(msg: impl std::fmt::Display) -> ExitCode {
@@ -103,12 +101,13 @@ fn main() -> ExitCode {
     }
     // A valid decision is always assessed: a re-simulation that cannot
     // fly it is a failed independent check, not malformed input.
-    let check = resimulate(&problem, &x, &slots).unwrap_or_else(|e| {
-        json!({
+    let check = match problem.recheck(&x, &RecheckSettings::default()) {
+        Ok(c) => json!(c),
+        Err(e) => json!({
             "is_solution": false,
             "failed": format!("the Dopri5 re-simulation failed: {e}"),
-        })
-    });
+        }),
+    };
     let confirmed = a.is_solution && check["is_solution"] == json!(true);
     out["dopri5"] = check;
     println!("{out}");
@@ -117,92 +116,4 @@ fn main() -> ExitCode {
     } else {
         ExitCode::from(1)
     }
-}
-
-/// Samples per control interval in the re-simulation (RK4 has 20 nodes).
-const SAMPLES: usize = 200;
-
-/// Every vehicle flown again with Dopri5 (rtol 1e-11), sampled `SAMPLES`
-/// times per interval by its continuous extension: the terminal slot error,
-/// the pair distances, the envelope and the no-fly zones at every sample,
-/// and whether that makes
-/// a solution under the scenario's own limits. Vehicle `i` is measured
-/// against slot `slots[i]`.
-fn resimulate(
-    problem: &FormationProblem<PointMassAircraft, 6, 3>,
-    x: &[f64],
-    slots: &[usize],
-) -> Result<Value, hpsoga::Error> {
-    let sc = problem.scenario();
-    let layout = problem.layout();
-    let dt = x[layout.interval_length_index()];
-    let times: Vec<f64> = (1..=SAMPLES)
-        .map(|k| dt * k as f64 / SAMPLES as f64)
-        .collect();
-    let dp = Dopri5::with_tolerances(vec![1e-11], vec![1e-9, 1e-11, 1e-11, 1e-7, 1e-7, 1e-7])?;
-    // positions[sample][vehicle], the initial one first.
-    let n = sc.vehicle_count();
-    let mut positions = vec![Vec::with_capacity(n); layout.intervals() * SAMPLES + 1];
-    let (mut min_speed, mut max_speed, mut max_gamma) = (f64::INFINITY, 0.0f64, 0.0f64);
-    let mut envelope_ok = true;
-    for (i, aircraft) in sc.vehicles().iter().enumerate() {
-        let mut s: SVector<f64, 6> = sc.initial_states()[i];
-        positions[0].push(aircraft.position(&s));
-        for k in 0..layout.intervals() {
-            let j = layout.index(i, k, 0);
-            let u = aircraft.prepare(&SVector::<f64, 3>::new(x[j], x[j + 1], x[j + 2]));
-            let rhs = |t: f64, s: &SVector<f64, 6>| aircraft.derivative(t, s, &u);
-            let (samples, _) = dp.integrate_dense(&rhs, 0.0, &s, &times)?;
-            for (m, state) in samples.iter().enumerate() {
-                positions[1 + k * SAMPLES + m].push(aircraft.position(state));
-                min_speed = min_speed.min(state[0]);
-                max_speed = max_speed.max(state[0]);
-                max_gamma = max_gamma.max(state[1].abs());
-                envelope_ok &= aircraft.envelope_violation(state) == 0.0;
-            }
-            s = samples[SAMPLES - 1];
-        }
-    }
-    let (mut min_pair, mut max_pair) = (f64::INFINITY, 0.0f64);
-    let mut clearance = f64::INFINITY;
-    for p in &positions {
-        for at in p {
-            for zone in sc.no_fly_zones() {
-                clearance = clearance.min(-zone.depth(at));
-            }
-        }
-        for a in 0..n {
-            for b in a + 1..n {
-                let d = (p[a] - p[b]).norm();
-                min_pair = min_pair.min(d);
-                max_pair = max_pair.max(d);
-            }
-        }
-    }
-    let end = &positions[positions.len() - 1];
-    // Each slot relative to its own formation's centre.
-    let centre = |i: usize| -> Vector3<f64> { end[sc.centres()[sc.formations()[i]]] };
-    let squared: f64 = (0..n)
-        .map(|i| ((end[i] - centre(i)) - sc.slots()[slots[i]]).norm_squared())
-        .sum();
-    let rms = (squared / n as f64).sqrt();
-    let is_solution = rms <= sc.solution_tolerance()
-        && min_pair >= sc.safety_distance()
-        && max_pair <= sc.communication_distance()
-        && envelope_ok
-        && clearance >= 0.0;
-    let mut out = json!({
-        "samples_per_interval": SAMPLES,
-        "rms_slot_error_m": rms,
-        "min_pair_distance_m": min_pair,
-        "max_pair_distance_m": max_pair,
-        "min_speed_mps": min_speed,
-        "max_speed_mps": max_speed,
-        "max_abs_flight_path_rad": max_gamma,
-        "is_solution": is_solution,
-    });
-    if !sc.no_fly_zones().is_empty() {
-        out["min_zone_clearance_m"] = json!(clearance);
-    }
-    Ok(out)
 }

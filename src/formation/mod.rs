@@ -48,11 +48,13 @@ mod derivatives;
 mod dispatch;
 #[cfg(feature = "serde")]
 mod file_values;
+mod fleets;
 mod formations;
 mod measures;
 mod neighbours;
 mod objective;
 mod problem;
+mod recheck;
 mod scenario;
 mod scenario_builder;
 #[cfg(feature = "serde")]
@@ -74,6 +76,7 @@ pub use objective::{
     MinimumEffort, MinimumEnergy, MinimumTime, Nodes, Objective, ObjectiveInputs, TimeAndEffort,
 };
 pub use problem::{AircraftFormation, FormationProblem, MAX_BATCH_STATES};
+pub use recheck::{Recheck, RecheckSettings};
 pub use scenario::{
     Alignment, MAX_DISTANCE, MAX_INTERVALS, MAX_STEPS, MAX_SUBSTEPS, MAX_VEHICLES,
     RelativeAlignment, Scenario, SlotFrame,

@@ -249,8 +249,10 @@ fn assigned_slots<V: Vehicle<S, C>, const S: usize, const C: usize>(
 impl Solution {
     /// Solutions side by side as a Markdown table, one row each: whether it
     /// solves the scenario, T and T against the best T among the
-    /// solutions, the RMS slot error, the pair-distance, speed and
-    /// flight-path extremes, whether the best point is feasible, the
+    /// solutions, the RMS slot error, the pair-distance extremes (in km for
+    /// fleets 10 km across or more, in m otherwise), the speed extremes,
+    /// the flight-path extreme (for vehicles that climb or descend),
+    /// whether the best point is feasible, the
     /// evaluations and wall time; then the slots taken, where they were
     /// assigned by type, and a line per local start.
     pub fn table(solutions: &[Solution]) -> String {
@@ -259,8 +261,23 @@ impl Solution {
             .filter(|s| s.assessment.is_solution)
             .map(|s| s.assessment.terminal_time_s)
             .fold(f64::INFINITY, f64::min);
-        let mut out = String::from(
-            "| algorithm | solution | T (s) | T / best T | RMS slot error (m) | min pair (km) | max pair (km) | speed (m/s) | max abs gamma (rad) | best point | evaluations | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        // Columns that fit the vehicles: distances in km at aircraft scale
+        // (10 km or more), in m below; no flight-path column for vehicles
+        // that never leave the plane.
+        let far = solutions
+            .iter()
+            .any(|s| s.assessment.max_pair_distance_m >= 1e4);
+        let (unit, scale) = if far { ("km", 1e-3) } else { ("m", 1.0) };
+        let climbs = solutions
+            .iter()
+            .any(|s| s.assessment.max_abs_flight_path_rad != 0.0);
+        let (gamma_head, gamma_rule) = if climbs {
+            (" max abs gamma (rad) |", "---|")
+        } else {
+            ("", "")
+        };
+        let mut out = format!(
+            "| algorithm | solution | T (s) | T / best T | RMS slot error (m) | min pair ({unit}) | max pair ({unit}) | speed (m/s) |{gamma_head} best point | evaluations | wall (s) |\n|---|---|---|---|---|---|---|---|{gamma_rule}---|---|---|\n",
         );
         for s in solutions {
             let a = &s.assessment;
@@ -269,17 +286,21 @@ impl Solution {
             } else {
                 "-".to_string()
             };
+            let gamma = if climbs {
+                format!(" {:.3} |", a.max_abs_flight_path_rad)
+            } else {
+                String::new()
+            };
             out += &format!(
-                "| {} | {} | {:.2} | {ratio} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} | {:.3} | {} | {} | {:.1} |\n",
+                "| {} | {} | {:.2} | {ratio} | {:.1} | {:.3} | {:.3} | {:.0} to {:.0} |{gamma} {} | {} | {:.1} |\n",
                 s.algorithm,
                 if a.is_solution { "yes" } else { "no" },
                 a.terminal_time_s,
                 a.rms_slot_error_m,
-                a.min_pair_distance_m / 1e3,
-                a.max_pair_distance_m / 1e3,
+                a.min_pair_distance_m * scale,
+                a.max_pair_distance_m * scale,
                 a.min_speed_mps,
                 a.max_speed_mps,
-                a.max_abs_flight_path_rad,
                 if a.evaluation.is_feasible() {
                     "feasible"
                 } else {

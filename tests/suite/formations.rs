@@ -189,3 +189,24 @@ fn formations_have_a_file_form_that_reads_back() {
     let e = Scenario::from_toml_str(&missing).unwrap_err().to_string();
     assert!(e.contains("uav 1: formation is missing"), "{e}");
 }
+
+#[test]
+fn generated_fleets_start_and_end_within_the_distances() {
+    for n in [2, 3, 5, 10, 20, 40, 64] {
+        let s = Scenario::line_to_wedge(n).unwrap();
+        let (safe, comm) = (s.safety_distance(), s.communication_distance());
+        let start = |i: usize| {
+            let x = s.initial_states()[i];
+            Vector3::new(x[3], x[4], x[5])
+        };
+        for i in 0..n {
+            // Each keeps its side and its lateral place: no paths cross.
+            assert_eq!(s.slots()[i].y, start(i).y - start(s.centre()).y);
+            for j in i + 1..n {
+                let d = (start(i) - start(j)).norm();
+                assert!(d >= safe && d <= comm, "{n}: start {i}-{j} at {d} m");
+            }
+        }
+    }
+    assert!(Scenario::line_to_wedge(65).is_err());
+}

@@ -24,6 +24,7 @@ mod local;
 mod no_fly_zones;
 mod operators;
 mod problem_identity;
+mod recheck;
 mod run;
 mod scenario_file;
 mod slot_assignment;
