@@ -31,8 +31,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
     }
 
     /// [`outcome`](Self::outcome), and the slot each vehicle takes in
-    /// `slot_of`, if given (under [`SlotAssignment::Listed`], left as it
-    /// is).
+    /// `slot_of`, if given (under [`SlotAssignment::Listed`] its listed
+    /// one, or `slot_of` left as it is where the error needs no
+    /// assignment).
     pub(super) fn outcome_assigned<T: Real>(
         &self,
         m: &Measures<T>,
