@@ -40,8 +40,8 @@ fn a_flight_with_a_closed_form_is_measured_to_its_formula() {
     let t = 3.0 * dt;
     let end = |sign: f64, y0: f64| {
         let mut p = Vector3::new(0.0, y0, 0.0);
-        for k in 0..3 {
-            p += Vector3::from(u[k]) * sign * dt;
+        for uk in u {
+            p += Vector3::from(uk) * sign * dt;
         }
         p.x += GUST * t * t / 2.0;
         p
