@@ -326,3 +326,31 @@ fn a_scenario_round_trips_through_serde_and_is_checked_when_read() {
         "{err}"
     );
 }
+
+/// Every scenario the repository ships reads, and writes back as itself.
+#[test]
+fn every_shipped_scenario_reads_and_round_trips() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let s = Scenario::from_toml_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            let back = Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap();
+            assert_eq!(back, s, "{}", path.display());
+            names.push(s.name().to_string());
+        }
+    }
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "duan2013",
+            "line_abreast7",
+            "merge_two_vs",
+            "no_fly_zone",
+            "split_into_two",
+            "type2_scrambled"
+        ]
+    );
+}
