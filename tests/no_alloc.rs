@@ -7,7 +7,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use hpsoga::Problem;
-use hpsoga::formation::{Alignment, FormationProblem, PathMeasure, PointMassAircraft, Scenario};
+use hpsoga::formation::{
+    Alignment, FormationProblem, NoFlyZone, PathMeasure, PointMassAircraft, Scenario,
+    SlotAssignment, SlotFrame,
+};
+use nalgebra::Vector3;
 
 struct Counting;
 

@@ -60,8 +60,9 @@ impl std::str::FromStr for SlotAssignment {
     }
 }
 
-/// The vehicles of one type, other than the centre, and the slots of
-/// that type, other than the centre's: as many of each.
+/// The vehicles of one formation and type, other than the centres, and
+/// the slots of that formation and type, other than the centres': as many
+/// of each.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct TypeGroup {
     pub(crate) vehicles: Vec<usize>,
