@@ -55,6 +55,17 @@ impl Given<'_> {
         } else {
             self.formations.to_vec()
         };
+        if let Some(i) = formation_of.iter().position(|&k| k >= n) {
+            return Err(Error::setting(
+                "formations",
+                format!(
+                    "vehicle {} in formation {}",
+                    i + 1,
+                    formation_of[i].saturating_add(1)
+                ),
+                "formations numbered from 0 (from 1 in files), at most one per vehicle",
+            ));
+        }
         let count = formation_of.iter().max().map_or(1, |m| m + 1);
         if let Some(k) = (0..count).find(|k| !formation_of.contains(k)) {
             return Err(Error::setting(

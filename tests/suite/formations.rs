@@ -154,6 +154,8 @@ fn bad_formations_are_refused_by_name() {
         e.contains("vehicle 2 as the centre of formation 2, but it is in formation 1"),
         "{e}"
     );
+    let e = err(two().formations([0, 0, 0, 1, usize::MAX]));
+    assert!(e.contains("vehicle 5 in formation"), "{e}");
     let e = err(two().formations([0, 0, 0, 1]));
     assert!(e.contains("4 entries for 5 vehicles"), "{e}");
     let e = err(two().centres([2, 4]));
