@@ -63,8 +63,31 @@ fn one_evaluation_allocates_nothing() {
         b = b.vehicle(a, sc.initial_states()[i], sc.slots()[i]);
     }
     let aligned = FormationProblem::new(b.build().unwrap()).unwrap();
+    // Slots assigned by type in two formations, in the heading frame,
+    // with a no-fly zone: the assignment and the zones on the stack too.
+    let km = 1e3;
+    let crowded = Scenario::duan2013()
+        .into_builder()
+        .slot_assignment(SlotAssignment::ByType)
+        .slot_frame(SlotFrame::Heading)
+        .formations([0, 0, 0, 1, 1])
+        .centres([2, 3])
+        .slots(
+            [
+                [-20.0, 20.0, 0.0],
+                [-10.0, 10.0, 0.0],
+                [0.0; 3],
+                [0.0; 3],
+                [-10.0, -10.0, 0.0],
+            ]
+            .map(|s| Vector3::from(s) * km),
+        )
+        .no_fly_zone(NoFlyZone::cylinder([12e3, 35e3], 4e3, (0.0, 20e3)).unwrap())
+        .build()
+        .unwrap();
+    let crowded = FormationProblem::new(crowded).unwrap();
 
-    for problem in [&reference, &integral, &aligned] {
+    for problem in [&reference, &integral, &aligned, &crowded] {
         let bounds = problem.bounds();
         let mid: Vec<f64> = bounds
             .lower()
