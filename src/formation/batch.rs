@@ -9,7 +9,7 @@ use crate::problem::EvaluationResult;
 
 use super::assessment::Outcome;
 use super::assignment::{SlotAssignment, heading_rotation};
-use super::measures::{Measures, heading_frame_error, lower, raise, squared_distance};
+use super::measures::{Measures, lower, raise, squared_distance};
 use super::problem::FormationProblem;
 use super::scenario::{MAX_VEHICLES, SlotFrame};
 use super::simulate::{
@@ -63,33 +63,29 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         };
         let sc = &self.scenario;
         let position = |i: usize| w.positions[i].map(|v| v.lane(lane));
-        // The heading of centre `c` at T, for the lanes that flew to the end
-        // (a lane that stopped is measured in the world's frame, see `run`).
-        let heading = |c: usize| {
-            let velocity = sc.vehicles[c].velocity(
-                &w.states[c].map(|v| v.lane(lane)),
-                &w.controls[c].map(|v| v.lane(lane)),
-            );
-            (velocity, heading_rotation(velocity))
-        };
         let turned = sc.slot_frame == SlotFrame::Heading && aborted_at.is_none();
-        let several = sc.plan.centres.len() > 1;
-        let g1 = match (sc.slot_assignment, turned) {
-            (SlotAssignment::Listed, true) if !several => {
-                heading_frame_error(&sc.slots, sc.centre, heading(sc.centre).0, position)
-            }
-            (SlotAssignment::Listed, false) => m.g1.lane(lane),
-            _ => {
-                let rotation = |k: usize| {
-                    if turned {
-                        heading(sc.plan.centres[k]).1
-                    } else {
-                        (1.0, 0.0)
-                    }
-                };
-                let mut own = [0; MAX_VEHICLES];
-                sc.assigned_error(position, rotation, slot_of.unwrap_or(&mut own))
-            }
+        let g1 = if sc.slot_assignment == SlotAssignment::Listed
+            && !turned
+            && sc.plan.centres.len() == 1
+        {
+            // The world's frame, measured in the lanes by `run`.
+            m.g1.lane(lane)
+        } else {
+            // Each formation's slots turned with its centre's heading at T,
+            // for the lanes that flew to the end (a lane that stopped is
+            // measured in the world's frame, see `run`).
+            let rotation = |k: usize| {
+                if !turned {
+                    return (1.0, 0.0);
+                }
+                let c = sc.plan.centres[k];
+                heading_rotation(sc.vehicles[c].velocity(
+                    &w.states[c].map(|v| v.lane(lane)),
+                    &w.controls[c].map(|v| v.lane(lane)),
+                ))
+            };
+            let mut own = [0; MAX_VEHICLES];
+            sc.assigned_error(position, rotation, slot_of.unwrap_or(&mut own))
         };
         Outcome {
             terminal_time: m.terminal_time.lane(lane),

@@ -6,7 +6,6 @@ use nalgebra::{SVector, Vector3};
 
 use crate::lanes::{Mask, Real};
 
-use super::assignment::{heading_rotation, rotated};
 use super::problem::FormationProblem;
 use super::simulate::pair_index;
 use super::vehicle::Vehicle;
@@ -272,36 +271,21 @@ pub(super) fn note_speeds<T: Real, V: Vehicle<S, C>, const S: usize, const C: us
     let velocity =
         |l: usize| vehicle.velocity(&state.map(|v| v.lane(l)), &control.map(|v| v.lane(l)));
     let speeds = T::from_lanes(|l| velocity(l).norm());
-    let climbs = T::from_lanes(|l| {
-        let vel = velocity(l);
-        let speed = vel.norm();
-        if speed > 0.0 {
-            (-vel.z / speed).clamp(-1.0, 1.0).asin().abs()
-        } else {
-            0.0
-        }
-    });
+    let climbs = T::from_lanes(|l| flight_path_angle(&velocity(l)).abs());
     m.min_speed = T::select(alive, speeds.min(m.min_speed), m.min_speed);
     m.max_speed = T::select(alive, speeds.max(m.max_speed), m.max_speed);
     m.max_abs_gamma = T::select(alive, climbs.max(m.max_abs_gamma), m.max_abs_gamma);
 }
 
-/// The terminal error g1 of eq. (19) with each slot turned from the
-/// formation's frame (x along the centre's horizontal velocity) into the
-/// world's. A centre with no horizontal velocity keeps the world's axes.
-pub(super) fn heading_frame_error(
-    slots: &[Vector3<f64>],
-    centre: usize,
-    velocity: Vector3<f64>,
-    position: impl Fn(usize) -> Vector3<f64>,
-) -> f64 {
-    let rotation = heading_rotation(velocity);
-    let c = position(centre);
-    slots
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (position(i) - c - rotated(s, rotation)).norm_squared())
-        .sum()
+/// The flight-path angle of a velocity, rad: positive climbing, with z
+/// as the paper's axes have it (a climb lowers z); 0 at rest.
+pub(super) fn flight_path_angle(velocity: &Vector3<f64>) -> f64 {
+    let speed = velocity.norm();
+    if speed > 0.0 {
+        (-velocity.z / speed).clamp(-1.0, 1.0).asin()
+    } else {
+        0.0
+    }
 }
 
 impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C> {
@@ -319,14 +303,7 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
         let angles = |i: usize| {
             let v = sc.vehicles[i].velocity(&states[i], &controls[i]);
-            let speed = v.norm();
-            let heading = v.y.atan2(v.x);
-            let gamma = if speed > 0.0 {
-                (-v.z / speed).clamp(-1.0, 1.0).asin()
-            } else {
-                0.0
-            };
-            (speed, heading, gamma)
+            (v.norm(), v.y.atan2(v.x), flight_path_angle(&v))
         };
         let beyond = |err: f64, tol: f64| (err.abs() - tol).max(0.0) / tol;
         let wrap = |a: f64| {

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::integrate::Dopri5;
 
 use super::assignment::{heading_rotation, rotated};
+use super::measures::flight_path_angle;
 use super::problem::FormationProblem;
 use super::scenario::SlotFrame;
 use super::vehicle::Vehicle;
@@ -150,10 +151,8 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
             let speed = vel.norm();
             m.min_speed_mps = m.min_speed_mps.min(speed);
             m.max_speed_mps = m.max_speed_mps.max(speed);
-            if speed > 0.0 {
-                let gamma = (-vel.z / speed).clamp(-1.0, 1.0).asin().abs();
-                m.max_abs_flight_path_rad = m.max_abs_flight_path_rad.max(gamma);
-            }
+            let gamma = flight_path_angle(&vel).abs();
+            m.max_abs_flight_path_rad = m.max_abs_flight_path_rad.max(gamma);
             m.max_envelope_violation = m.max_envelope_violation.max(v.envelope_violation(st));
             for zone in &sc.zones {
                 clearance = clearance.min(-zone.depth(&p));
