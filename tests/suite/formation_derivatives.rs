@@ -2,13 +2,15 @@
 //! every entry of the gradient and of the Jacobian, inside its pattern and
 //! outside it, on random decisions inside the flight envelope.
 
+use hpsoga::Problem;
 use hpsoga::formation::{
     Alignment, FormationProblem, MinimumEffort, MinimumEnergy, PointMassAircraft, Scenario,
     TimeAndEffort,
 };
-use hpsoga::{Problem, check_derivatives};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
+
+use crate::common::assert_exact;
 
 /// A decision near level flight: each control near its trim (thrust
 /// equal to drag at 200 m/s, load factor 1, wings level) by a wobble per
@@ -42,31 +44,6 @@ fn wobble(seed: u64) -> Vec<f64> {
     (1..=150u64)
         .map(|i| ((i * (seed + 1)) as f64 * 0.618_033_988_749_895).fract() * 2.0 - 1.0)
         .collect()
-}
-
-/// Every entry within 1e-6 of central differences, at one of three steps.
-///
-/// A per-interval extreme is kinked where two nodes tie for it, and a
-/// central difference whose two points straddle a tie mixes the two
-/// sides; a smaller step straddles it no more. A wrong derivative is
-/// wrong at every step, so the test asks for agreement at one of them.
-fn assert_exact(problem: &dyn Problem, x: &[f64]) {
-    let checks: Vec<_> = [None, Some(2e-6), Some(1e-6)]
-        .into_iter()
-        .map(|step| check_derivatives(problem, x, step).unwrap())
-        .collect();
-    let best = |f: &dyn Fn(&hpsoga::DerivativeCheck) -> f64| {
-        checks.iter().map(f).fold(f64::INFINITY, f64::min)
-    };
-    let g = best(&|c| c.gradient.unwrap().error);
-    let j = best(&|c| c.jacobian.unwrap().error);
-    assert!(g < 1e-6, "gradient {:?}", checks[0].gradient);
-    assert!(j < 1e-6, "Jacobian {:?}", checks[0].jacobian);
-    // Outside the pattern, nothing moves: a constraint of interval k does
-    // not see the controls of later intervals, nor of other vehicles.
-    if let Some(o) = checks[0].outside_pattern {
-        assert_eq!(o.estimate, 0.0, "outside the pattern {o:?}");
-    }
 }
 
 proptest! {

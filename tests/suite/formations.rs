@@ -3,14 +3,14 @@
 //! positions), with slot assignment by type within each formation, exact
 //! derivatives, bad formations refused by name, and the file form.
 
+use hpsoga::Problem;
 use hpsoga::formation::{
     AircraftFormation, FormationProblem, PointMassAircraft, Scenario, ScenarioBuilder,
     SlotAssignment, SlotFrame,
 };
-use hpsoga::{Problem, check_derivatives};
 use nalgebra::Vector3;
 
-use crate::common::flights;
+use crate::common::{assert_exact, climbing_flights, flights};
 
 /// The reference fleet as two formations: UAVs 1 to 3 in a line around
 /// UAV 3, UAVs 4 and 5 around UAV 4.
@@ -122,23 +122,9 @@ fn slots_are_assigned_within_each_formation() {
 #[test]
 fn derivatives_are_exact_with_several_formations() {
     let problem = FormationProblem::new(two().build().unwrap()).unwrap();
-    let layout = problem.layout();
-    let mut rows = flights::full_flights(&problem, 2, 13);
-    for x in rows.chunks_mut(problem.dimension()) {
-        for v in 0..5 {
-            for k in 0..layout.intervals() {
-                x[layout.index(v, k, 1)] += 0.002 * (1 + v) as f64;
-            }
-        }
-    }
+    let rows = climbing_flights(&problem, 2, 13);
     for x in rows.chunks(problem.dimension()) {
-        let c = [None, Some(2e-6), Some(1e-6)]
-            .map(|step| check_derivatives(&problem, x, step).unwrap());
-        let j = c
-            .iter()
-            .map(|c| c.jacobian.unwrap().error)
-            .fold(f64::INFINITY, f64::min);
-        assert!(j < 1e-6, "Jacobian {:?}", c[0].jacobian);
+        assert_exact(&problem, x);
     }
 }
 

@@ -4,11 +4,11 @@
 //! refused by name, and the file form.
 
 use hpsoga::formation::{AircraftFormation, FormationProblem, NoFlyZone, Scenario};
-use hpsoga::{Evaluation, Problem, check_derivatives};
+use hpsoga::{Evaluation, Problem};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
-use crate::common::flights;
+use crate::common::{assert_exact, climbing_flights, flights};
 
 /// A tower across the reference fleet's paths (the reference solution
 /// flies 1.8 km into it), and a sphere out of their way.
@@ -163,24 +163,9 @@ fn batches_and_neighbours_give_each_decision_its_bits_alone() {
 #[test]
 fn zone_rows_have_exact_derivatives() {
     let problem = zoned();
-    let layout = problem.layout();
-    // Gently climbing flights, off the flight-path angle's kink at 0.
-    let mut rows = flights::full_flights(&problem, 3, 8);
-    for x in rows.chunks_mut(problem.dimension()) {
-        for v in 0..5 {
-            for k in 0..layout.intervals() {
-                x[layout.index(v, k, 1)] += 0.002 * (1 + v) as f64;
-            }
-        }
-    }
+    let rows = climbing_flights(&problem, 3, 8);
     for x in rows.chunks(problem.dimension()) {
-        let c = [None, Some(2e-6), Some(1e-6)]
-            .map(|step| check_derivatives(&problem, x, step).unwrap());
-        let j = c
-            .iter()
-            .map(|c| c.jacobian.unwrap().error)
-            .fold(f64::INFINITY, f64::min);
-        assert!(j < 1e-6, "Jacobian {:?}", c[0].jacobian);
+        assert_exact(&problem, x);
     }
 }
 

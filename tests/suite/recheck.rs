@@ -8,11 +8,9 @@ use nalgebra::{SVector, Vector3};
 
 use crate::common::{Drifter, GUST, flights};
 
-/// Two drifters, each carried by the wind `GUST t` along +x on top of its
-/// commanded velocity: at `T` a drifter has moved by `sum_k u_k dt + GUST
-/// T^2 / 2` along x, whatever integrator flies it exactly.
-#[test]
-fn a_flight_with_a_closed_form_is_measured_to_its_formula() {
+/// Two drifters 10 m apart over three intervals, the second's slot
+/// 3 m behind and 12 m to the side of the first.
+fn two_drifters() -> FormationProblem<Drifter, 3, 3> {
     let sc = Scenario::builder()
         .vehicle(Drifter, SVector::from([0.0, 0.0, 0.0]), Vector3::zeros())
         .vehicle(
@@ -25,7 +23,15 @@ fn a_flight_with_a_closed_form_is_measured_to_its_formula() {
         .intervals(3)
         .build()
         .unwrap();
-    let problem = FormationProblem::new(sc).unwrap();
+    FormationProblem::new(sc).unwrap()
+}
+
+/// Two drifters, each carried by the wind `GUST t` along +x on top of its
+/// commanded velocity: at `T` a drifter has moved by `sum_k u_k dt + GUST
+/// T^2 / 2` along x, whatever integrator flies it exactly.
+#[test]
+fn a_flight_with_a_closed_form_is_measured_to_its_formula() {
+    let problem = two_drifters();
     let layout = problem.layout();
     let mut x = vec![0.0; layout.len()];
     let u = [[1.0, 0.5, 0.0], [-2.0, 1.0, 0.3], [0.5, -0.5, 1.0]];
@@ -123,19 +129,7 @@ fn bad_settings_are_refused_by_name() {
 fn the_solution_table_fits_the_vehicles() {
     use hpsoga::study::Solution;
     use hpsoga::{Hpsoga, Optimizer, Termination};
-    let sc = Scenario::builder()
-        .vehicle(Drifter, SVector::from([0.0, 0.0, 0.0]), Vector3::zeros())
-        .vehicle(
-            Drifter,
-            SVector::from([0.0, 10.0, 0.0]),
-            Vector3::new(-3.0, 12.0, 0.0),
-        )
-        .safety_distance(1.0)
-        .communication_distance(100.0)
-        .intervals(3)
-        .build()
-        .unwrap();
-    let problem = FormationProblem::new(sc).unwrap();
+    let problem = two_drifters();
     let mut report = Hpsoga::new()
         .population(8)
         .minimize(&problem, &Termination::new().max_iterations(2), 1)

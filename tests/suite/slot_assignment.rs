@@ -10,10 +10,10 @@ use hpsoga::formation::{
     SlotAssignment,
 };
 use hpsoga::study::Solution;
-use hpsoga::{Evaluation, Hpsoga, Optimizer, Problem, Termination, check_derivatives};
+use hpsoga::{Evaluation, Hpsoga, Optimizer, Problem, Termination};
 use nalgebra::Vector3;
 
-use crate::common::flights;
+use crate::common::{assert_exact, climbing_flights, flights};
 
 type Aircraft = Scenario<PointMassAircraft, 6, 3>;
 
@@ -187,25 +187,9 @@ fn derivatives_are_exact_under_the_assignment() {
             .unwrap(),
     )
     .unwrap();
-    // Full flights climbing gently: |flight-path angle| is kinked at 0,
-    // where level flight keeps it.
-    let layout = problem.layout();
-    let mut rows = flights::full_flights(&problem, 3, 17);
-    for x in rows.chunks_mut(problem.dimension()) {
-        for v in 0..5 {
-            for k in 0..layout.intervals() {
-                x[layout.index(v, k, 1)] += 0.002 * (1 + v) as f64;
-            }
-        }
-    }
+    let rows = climbing_flights(&problem, 3, 17);
     for x in rows.chunks(problem.dimension()) {
-        let c = [None, Some(2e-6), Some(1e-6)]
-            .map(|step| check_derivatives(&problem, x, step).unwrap());
-        let j = c
-            .iter()
-            .map(|c| c.jacobian.unwrap().error)
-            .fold(f64::INFINITY, f64::min);
-        assert!(j < 1e-6, "Jacobian {:?}", c[0].jacobian);
+        assert_exact(&problem, x);
     }
     // Not the listed assignment at every point, or the test would not
     // test the assignment.

@@ -95,3 +95,48 @@ pub fn tuned_hpsoga_decision() -> Vec<f64> {
         .map(|v| v.as_f64().unwrap())
         .collect()
 }
+
+/// Every entry within 1e-6 of central differences, at one of three steps.
+///
+/// A per-interval extreme is kinked where two nodes tie for it, and a
+/// central difference whose two points straddle a tie mixes the two
+/// sides; a smaller step straddles it no more. A wrong derivative is
+/// wrong at every step, so the test asks for agreement at one of them.
+pub fn assert_exact(problem: &dyn hpsoga::Problem, x: &[f64]) {
+    let checks: Vec<_> = [None, Some(2e-6), Some(1e-6)]
+        .into_iter()
+        .map(|step| hpsoga::check_derivatives(problem, x, step).unwrap())
+        .collect();
+    let best = |f: &dyn Fn(&hpsoga::DerivativeCheck) -> f64| {
+        checks.iter().map(f).fold(f64::INFINITY, f64::min)
+    };
+    let g = best(&|c| c.gradient.unwrap().error);
+    let j = best(&|c| c.jacobian.unwrap().error);
+    assert!(g < 1e-6, "gradient {:?}", checks[0].gradient);
+    assert!(j < 1e-6, "Jacobian {:?}", checks[0].jacobian);
+    // Outside the pattern, nothing moves: a constraint of interval k does
+    // not see the controls of later intervals, nor of other vehicles.
+    if let Some(o) = checks[0].outside_pattern {
+        assert_eq!(o.estimate, 0.0, "outside the pattern {o:?}");
+    }
+}
+
+/// `count` full flights of `problem` (see [`flights`]) climbing gently:
+/// each load factor raised by 0.002 per vehicle number, off the kink of
+/// |flight-path angle| at 0 where level flight keeps it.
+pub fn climbing_flights(
+    problem: &hpsoga::formation::AircraftFormation,
+    count: usize,
+    seed: u64,
+) -> Vec<f64> {
+    let layout = problem.layout();
+    let mut rows = flights::full_flights(problem, count, seed);
+    for x in rows.chunks_mut(layout.len()) {
+        for v in 0..layout.vehicles() {
+            for k in 0..layout.intervals() {
+                x[layout.index(v, k, 1)] += 0.002 * (1 + v) as f64;
+            }
+        }
+    }
+    rows
+}
