@@ -19,6 +19,7 @@
 //! `OUT/islands.ckpt` every E migrations and continues from it when run
 //! again with the same flags.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -81,46 +82,59 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(
-            e @ (Error::InvalidSetting { .. }
-            | Error::Checkpoint { .. }
-            | Error::OtherProblem { .. }
-            | Error::RanksDisagree { .. }),
-        ) => {
-            eprintln!("islands: {e}");
-            ExitCode::from(2)
-        }
-        Err(e) => {
-            eprintln!("islands: {e}");
-            ExitCode::from(1)
-        }
+    if args.mpi {
+        return on_mpi(&args);
     }
+    exit_code(go(&args, &InProcess))
 }
 
-fn run(args: &Args) -> Result<(), Error> {
-    if args.mpi {
-        return on_mpi(args);
+/// Prints a run's error and gives the exit status: 2 for a refused setting,
+/// file or rank, 1 for anything else.
+fn exit_code(result: Result<(), Error>) -> ExitCode {
+    let Err(e) = result else {
+        return ExitCode::SUCCESS;
+    };
+    // One write for the whole line: ranks share the terminal, and a line
+    // written piece by piece interleaves with another rank's.
+    let line = format!("islands: {e}\n");
+    let _ = std::io::stderr().write_all(line.as_bytes());
+    match e {
+        Error::InvalidSetting { .. }
+        | Error::Checkpoint { .. }
+        | Error::OtherProblem { .. }
+        | Error::RanksDisagree { .. } => ExitCode::from(2),
+        _ => ExitCode::from(1),
     }
-    go(args, &InProcess)
 }
 
 #[cfg(feature = "mpi")]
-fn on_mpi(args: &Args) -> Result<(), Error> {
-    let universe = hpsoga::islands::mpi::initialize().ok_or_else(|| Error::Transport {
-        reason: "MPI is already initialised".to_string(),
-    })?;
-    go(args, &hpsoga::islands::MpiTransport::new(universe.world()))
+fn on_mpi(args: &Args) -> ExitCode {
+    use hpsoga::islands::mpi::collective::CommunicatorCollectives;
+    let Some(universe) = hpsoga::islands::mpi::initialize() else {
+        return exit_code(Err(Error::Transport {
+            reason: "MPI is already initialised".to_string(),
+        }));
+    };
+    let result = go(args, &hpsoga::islands::MpiTransport::new(universe.world()));
+    // Every rank reaches the same refusal (the ranks agreed on it), so every
+    // rank prints it and then waits for the others: a rank that left first
+    // would have mpirun end the job before the others had said why. After
+    // any other error a rank may be gone, and waiting could hang.
+    let agreed = matches!(result, Err(Error::RanksDisagree { .. }));
+    let code = exit_code(result);
+    if agreed {
+        universe.world().barrier();
+    }
+    code
 }
 
 #[cfg(not(feature = "mpi"))]
-fn on_mpi(_: &Args) -> Result<(), Error> {
-    Err(Error::InvalidSetting {
+fn on_mpi(_: &Args) -> ExitCode {
+    exit_code(Err(Error::InvalidSetting {
         name: "--mpi",
         value: "a build without the mpi feature".to_string(),
         expected: "cargo build --release --example islands --features mpi",
-    })
+    }))
 }
 
 fn topology(text: &str) -> Result<MigrationTopology, Error> {
