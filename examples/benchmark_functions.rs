@@ -26,7 +26,8 @@ use hpsoga::testfns::{
     Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, ShiftedRotated, Sphere,
 };
 use hpsoga::{
-    De, Ga, Hpsoga, LocalSearch, NoObserver, Optimizer, Parallelism, Pso, RunOptions, Termination,
+    De, Ga, Hpsoga, LocalSearch, Lshade, NoObserver, Optimizer, Parallelism, Pso, RunOptions,
+    Termination,
 };
 
 struct Args {
@@ -139,6 +140,8 @@ fn run(args: &Args) -> Result<(), hpsoga::Error> {
         Box::new(Ga::new().population(40)),
         Box::new(Hpsoga::new().population(40)),
         Box::new(De::new()),
+        Box::new(Lshade::new(d)),
+        Box::new(Lshade::jso(d)),
     ];
     let termination = Termination::new().max_evaluations(args.evals);
 

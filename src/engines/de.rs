@@ -268,7 +268,7 @@ impl Engine for De {
 /// since the width is finite ([`Bounds::new`](crate::Bounds::new) refuses
 /// another).
 #[inline]
-fn midpoint(bound: f64, point: f64) -> f64 {
+pub(super) fn midpoint(bound: f64, point: f64) -> f64 {
     let m = 0.5 * (bound + point);
     if m.is_finite() {
         m

@@ -1,5 +1,5 @@
 //! The engines: [`Pso`], [`Ga`], the paper's hybrid [`Hpsoga`], and
-//! differential evolution [`De`].
+//! differential evolution: [`De`] (jDE) and [`Lshade`] (L-SHADE, jSO).
 //!
 //! Each is a plain settings value that implements [`Engine`](crate::Engine);
 //! a [`Run`](crate::Run) drives it. The swarm move and the genetic step are
@@ -13,6 +13,7 @@ mod ga;
 mod genetic;
 mod hpsoga;
 mod pso;
+mod shade;
 mod swarm;
 
 pub use any::{AnyEngine, AnyState};
@@ -21,6 +22,7 @@ pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;
 pub use hpsoga::{BreedFrom, Hpsoga, HpsogaState, HybridSchedule, VelocityAfterGa};
 pub use pso::{Pso, PsoState};
+pub use shade::{Lshade, LshadeState, ShadeVariant};
 pub use swarm::{Inertia, SwarmMove, Topology};
 
 use crate::error::{Error, Result};

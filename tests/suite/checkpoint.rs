@@ -4,8 +4,8 @@
 
 use hpsoga::testfns::Rastrigin;
 use hpsoga::{
-    Bounds, Checkpointing, De, Engine, Error, EvaluationResult, Ga, Hpsoga, NoObserver, Problem,
-    Pso, Ranking, Report, Run, RunOptions, Termination,
+    Bounds, Checkpointing, De, Engine, Error, EvaluationResult, Ga, Hpsoga, Lshade, NoObserver,
+    Problem, Pso, Ranking, Report, Run, RunOptions, Termination,
 };
 use proptest::prelude::*;
 use serde::Serialize;
@@ -76,6 +76,8 @@ proptest! {
         prop_assert!(interrupted(hybrid.clone(), told, mid).same_outcome(&uninterrupted(hybrid)));
         let de = De::new().population(8);
         prop_assert!(interrupted(de.clone(), told, mid).same_outcome(&uninterrupted(de)));
+        let shade = Lshade::jso(3).population(12);
+        prop_assert!(interrupted(shade.clone(), told, mid).same_outcome(&uninterrupted(shade)));
     }
 }
 

@@ -6,8 +6,8 @@ use hpsoga::operators::Selection;
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
     Bounds, Control, De, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga, GeneticStep,
-    Hpsoga, Inertia, NoObserver, Observer, Optimizer, Parallelism, Population, Problem, Progress,
-    Pso, Ranking, Report, RunOptions, StopReason, SwarmMove, Termination,
+    Hpsoga, Inertia, Lshade, NoObserver, Observer, Optimizer, Parallelism, Population, Problem,
+    Progress, Pso, Ranking, Report, RunOptions, StopReason, SwarmMove, Termination,
 };
 
 /// An engine with the run options a test runs it under.
@@ -72,6 +72,8 @@ fn engines(ranking: Ranking) -> Vec<Case> {
             Parallelism::Auto,
         ),
         case(Box::new(De::new().population(30)), threads),
+        case(Box::new(Lshade::new(4).population(40)), threads),
+        case(Box::new(Lshade::jso(4)), threads),
     ]
 }
 
@@ -281,6 +283,8 @@ fn constrained_optimum_on_the_constraint_under_feasibility_rules() {
         Box::new(Ga::new()),
         Box::new(Hpsoga::new()),
         Box::new(De::new().population(40)),
+        Box::new(Lshade::new(5)),
+        Box::new(Lshade::jso(5)),
     ];
     for engine in engines {
         let r = engine

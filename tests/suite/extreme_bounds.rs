@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hpsoga::{
     AnyEngine, BasinHopping, Bounds, De, Evaluation, EvaluationResult, Ga, Hpsoga, LocalSearch,
-    NoObserver, Problem, Pso, Run, RunOptions, Termination,
+    Lshade, NoObserver, Problem, Pso, Run, RunOptions, Termination,
 };
 
 /// A smooth bowl centred at 70 % of the box, in units of its width, and a
@@ -57,6 +57,7 @@ fn engines() -> Vec<AnyEngine> {
         AnyEngine::from(Ga::new().population(12)),
         AnyEngine::from(Hpsoga::new().population(12)),
         AnyEngine::from(De::new().population(12)),
+        AnyEngine::from(Lshade::new(2).population(12)),
     ]
 }
 

@@ -27,5 +27,6 @@ mod problem_identity;
 mod recheck;
 mod run;
 mod scenario_file;
+mod shade;
 mod slot_assignment;
 mod user_engine;

@@ -4,8 +4,8 @@
 use hpsoga::testfns::Rastrigin;
 use hpsoga::{
     Bounds, Control, De, Engine, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga,
-    Hpsoga, NoObserver, Optimizer, Population, Problem, Progress, Pso, Ranking, Run, RunOptions,
-    StopReason, Termination,
+    Hpsoga, Lshade, NoObserver, Optimizer, Population, Problem, Progress, Pso, Ranking, Run,
+    RunOptions, StopReason, Termination,
 };
 
 /// A problem with a constraint, failures and NaNs, so that every branch of
@@ -73,6 +73,8 @@ fn ask_tell_by_hand_equals_minimize_for_every_engine() {
         check!(Ga::new());
         check!(Hpsoga::new());
         check!(De::new().population(20));
+        check!(Lshade::new(4).population(30));
+        check!(Lshade::jso(4));
     }
 }
 
