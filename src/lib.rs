@@ -141,7 +141,7 @@ pub use problem::{
     Bounds, ConstraintCounts, Evaluation, EvaluationFailure, EvaluationResult, MAX_CONSTRAINTS,
     Problem,
 };
-pub use ranking::Ranking;
+pub use ranking::{EpsilonSchedule, Ranking};
 #[cfg(feature = "serde")]
 pub use run::checkpoint::{self, Checkpointing};
 pub use run::{

@@ -4,6 +4,9 @@ use std::cmp::Ordering;
 
 use crate::problem::{Evaluation, EvaluationResult};
 
+mod epsilon;
+pub use epsilon::EpsilonSchedule;
+
 /// The rule that decides which of two [`Evaluation`]s is better.
 ///
 /// Every engine honours it everywhere it compares: personal and global
@@ -11,7 +14,7 @@ use crate::problem::{Evaluation, EvaluationResult};
 ///
 /// Invalid evaluations (a NaN or infinite objective, a NaN, infinite or
 /// negative violation) rank below every valid one and tie with each other,
-/// under both rules.
+/// under every rule.
 ///
 /// ```
 /// use hpsoga::{Evaluation, Ranking};
@@ -24,7 +27,7 @@ use crate::problem::{Evaluation, EvaluationResult};
 /// // ... Deb's rules prefer any feasible point.
 /// assert_eq!(Ranking::Feasibility.compare(&feasible, &infeasible), Ordering::Less);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Ranking {
@@ -38,11 +41,17 @@ pub enum Ranking {
     /// it never trades a constraint for objective.
     #[default]
     Feasibility,
+    /// The epsilon-constrained comparison (Takahama and Sakai 2006):
+    /// violations up to a level count as feasible, and the level falls
+    /// to 0 over the run as its [`EpsilonSchedule`] says. What the run
+    /// reports is judged at level 0.
+    Epsilon(EpsilonSchedule),
 }
 
 impl std::str::FromStr for Ranking {
     type Err = crate::Error;
-    /// `penalty` or `feasibility`.
+    /// `penalty`, `feasibility` or `epsilon` (with the default
+    /// [`EpsilonSchedule`]).
     ///
     /// ```
     /// use hpsoga::Ranking;
@@ -54,10 +63,11 @@ impl std::str::FromStr for Ranking {
         match s {
             "penalty" => Ok(Ranking::Penalty),
             "feasibility" => Ok(Ranking::Feasibility),
+            "epsilon" => Ok(Ranking::Epsilon(EpsilonSchedule::new())),
             _ => Err(crate::Error::setting(
                 "ranking",
                 s,
-                "penalty or feasibility",
+                "penalty, feasibility or epsilon",
             )),
         }
     }
@@ -80,6 +90,41 @@ impl Ranking {
                 (false, true) => Ordering::Greater,
                 (false, false) => a.violation.total_cmp(&b.violation),
             },
+            Ranking::Epsilon(schedule) => schedule.compare(a, b),
+        }
+    }
+
+    /// Checks the ranking's settings (an [`EpsilonSchedule`]'s).
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// first bad one.
+    pub fn validate(&self) -> crate::Result<()> {
+        match self {
+            Ranking::Epsilon(schedule) => schedule.validate(),
+            _ => Ok(()),
+        }
+    }
+
+    /// This ranking as an engine sees it at `progress`, from the level the
+    /// initial population set (`start`): an epsilon ranking's level moves
+    /// with the run; the other rankings stay as they are.
+    pub(crate) fn at_progress(self, start: f64, progress: Option<f64>) -> Ranking {
+        match self {
+            Ranking::Epsilon(schedule) => {
+                let level = schedule.level_at(start, progress.unwrap_or(0.0));
+                Ranking::Epsilon(schedule.at_level(level))
+            }
+            other => other,
+        }
+    }
+
+    /// Whether `e` counts as feasible under this ranking: a violation of
+    /// 0, or within an epsilon ranking's level.
+    fn admits(&self, e: &Evaluation) -> bool {
+        match self {
+            Ranking::Epsilon(schedule) => schedule.excess(e) == 0.0,
+            _ => e.is_feasible(),
         }
     }
 
@@ -96,8 +141,9 @@ impl Ranking {
     /// [`Feasibility`](Ranking::Feasibility) it is Deb's (2000) fitness: the
     /// objective for a feasible point, and for an infeasible one the worst
     /// feasible objective of the population plus its violation, shifted so
-    /// that every infeasible point ranks below every feasible one. Invalid
-    /// evaluations map to `+inf`.
+    /// that every infeasible point ranks below every feasible one. Under
+    /// [`Epsilon`](Ranking::Epsilon) the same, with every violation within
+    /// the level counted as feasible. Invalid evaluations map to `+inf`.
     ///
     /// ```
     /// use hpsoga::{Evaluation, Ranking};
@@ -117,10 +163,10 @@ impl Ranking {
                     };
                 }
             }
-            Ranking::Feasibility => {
+            Ranking::Feasibility | Ranking::Epsilon(_) => {
                 let worst_feasible = evaluations
                     .iter()
-                    .filter(|e| e.is_valid() && e.is_feasible())
+                    .filter(|e| e.is_valid() && self.admits(e))
                     .map(|e| e.objective)
                     .fold(f64::NEG_INFINITY, f64::max);
                 // With no feasible point, infeasible ones rank by violation alone.
@@ -132,7 +178,7 @@ impl Ranking {
                 for (e, s) in evaluations.iter().zip(out.iter_mut()) {
                     *s = if !e.is_valid() {
                         f64::INFINITY
-                    } else if e.is_feasible() {
+                    } else if self.admits(e) {
                         e.objective
                     } else {
                         // The smallest violation still lands strictly above

@@ -25,8 +25,10 @@ use std::f64::consts::PI;
 
 use crate::error::{Error, Result};
 
+mod cec2006;
 mod shifted_rotated;
 use crate::problem::{Bounds, Evaluation, EvaluationResult, Problem};
+pub use cec2006::Cec2006;
 pub use shifted_rotated::ShiftedRotated;
 
 /// A test function with a known optimum.

@@ -11,7 +11,7 @@ use crate::engine::{Context, Engine};
 use crate::error::{Error, Result, check_probability};
 use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
-use crate::ranking::Ranking;
+use crate::ranking::{Ranking, ranked_rows};
 use crate::termination::Termination;
 
 /// Which published rules an [`Lshade`] follows beyond their common core.
@@ -299,7 +299,7 @@ impl Engine for Lshade {
         let t = ctx.progress.unwrap_or(0.0);
         let p = self.p_best.0 + (self.p_best.1 - self.p_best.0) * t;
         let best_count = ((p * m as f64).round() as usize).clamp(2, m);
-        let order = ranked(&s.evals, ctx.ranking);
+        let order = ranked_rows(ctx.ranking, &s.evals);
         let (lower, upper) = (ctx.bounds.lower(), ctx.bounds.upper());
         let archived = s.archive.len() / dim;
         let jso = self.variant == ShadeVariant::Jso;
@@ -508,17 +508,10 @@ impl Lshade {
     }
 }
 
-/// Indices of the population, best first; ties keep the index order.
-fn ranked(evals: &[Evaluation], ranking: Ranking) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..evals.len()).collect();
-    order.sort_by(|&a, &b| ranking.compare(&evals[a], &evals[b]).then(a.cmp(&b)));
-    order
-}
-
 /// Keeps the best `keep` members, in their present order.
 fn shrink(s: &mut LshadeState, keep: usize, ranking: Ranking) {
     let dim = s.dim;
-    let mut kept = ranked(&s.evals, ranking);
+    let mut kept = ranked_rows(ranking, &s.evals);
     kept.truncate(keep);
     kept.sort_unstable();
     for (to, &from) in kept.iter().enumerate() {

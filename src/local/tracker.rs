@@ -584,11 +584,13 @@ pub(crate) fn significant(
     let drop = |a: f64, b: f64| b - a > tolerance * b.abs().max(f64::MIN_POSITIVE);
     match ranking {
         Ranking::Penalty => drop(new.penalized(), old.penalized()),
-        Ranking::Feasibility => match (new.is_feasible(), old.is_feasible()) {
-            (true, false) => true,
-            (true, true) => drop(new.objective, old.objective),
-            _ => drop(new.violation, old.violation),
-        },
+        Ranking::Feasibility | Ranking::Epsilon(_) => {
+            match (new.is_feasible(), old.is_feasible()) {
+                (true, false) => true,
+                (true, true) => drop(new.objective, old.objective),
+                _ => drop(new.violation, old.violation),
+            }
+        }
     }
 }
 

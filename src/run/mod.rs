@@ -115,6 +115,8 @@ pub struct Run<E: Engine> {
     local: Option<LocalReport>,
     /// The problem the run first evaluated with: it goes on with no other.
     problem: Option<ProblemIdentity>,
+    /// An epsilon ranking's first level, set by the initial population.
+    epsilon_start: f64,
     #[cfg_attr(feature = "serde", serde(skip))]
     evals: Vec<Evaluation>,
 }
@@ -181,6 +183,17 @@ impl<E: Engine> Run<E> {
             ));
         }
         engine.validate(&termination)?;
+        options.ranking.validate()?;
+        if matches!(options.ranking, Ranking::Epsilon(_))
+            && termination.get_max_iterations().is_none()
+            && termination.get_max_evaluations().is_none()
+        {
+            return Err(Error::setting(
+                "ranking",
+                "epsilon without an iteration or evaluation limit",
+                "a termination with max_iterations or max_evaluations for the level to fall over",
+            ));
+        }
         if let Some(stage) = options.get_stage() {
             stage.validate()?;
             let share = stage.budget_share();
@@ -248,6 +261,7 @@ impl<E: Engine> Run<E> {
             elapsed: Duration::ZERO,
             local: None,
             problem: None,
+            epsilon_start: 0.0,
             evals: Vec::new(),
         })
     }
@@ -315,7 +329,7 @@ impl<E: Engine> Run<E> {
             if let Phase::Running(state) = &mut self.phase {
                 let mut context = context(
                     &self.bounds,
-                    &self.options,
+                    (&self.options, self.epsilon_start),
                     &mut self.rng,
                     (&self.best_point, self.best),
                     (self.iterations, self.evaluations),
@@ -393,9 +407,13 @@ impl<E: Engine> Run<E> {
             }
         }
 
+        if let (Phase::Initial(_), Ranking::Epsilon(schedule)) = (&self.phase, self.options.ranking)
+        {
+            self.epsilon_start = schedule.start_level(&self.evals);
+        }
         let mut context = context(
             &self.bounds,
-            &self.options,
+            (&self.options, self.epsilon_start),
             &mut self.rng,
             (&self.best_point, self.best),
             (self.iterations, self.evaluations),
@@ -445,7 +463,7 @@ impl<E: Engine> Run<E> {
             let reached = self.best.is_valid()
                 && match self.options.ranking {
                     Ranking::Penalty => self.best.penalized() <= target,
-                    Ranking::Feasibility => {
+                    Ranking::Feasibility | Ranking::Epsilon(_) => {
                         self.best.is_feasible() && self.best.objective <= target
                     }
                 };
@@ -575,22 +593,24 @@ impl<E: Engine> Run<E> {
 }
 
 /// What an engine sees, from the run's parts (borrowed field by field, so
-/// that the engine's state can be borrowed beside it).
+/// that the engine's state can be borrowed beside it). An epsilon ranking
+/// is handed over at the level of the run's progress.
 fn context<'a>(
     bounds: &'a Bounds,
-    options: &RunOptions,
+    (options, epsilon_start): (&RunOptions, f64),
     rng: &'a mut SearchRng,
     (best_point, best): (&'a [f64], Evaluation),
     (iterations, evaluations): (usize, u64),
 ) -> Context<'a> {
+    let progress = options::progress_of(options, iterations, evaluations);
     Context {
         bounds,
-        ranking: options.ranking,
+        ranking: options.ranking.at_progress(epsilon_start, progress),
         rng,
         best_point,
         best,
         iteration: iterations,
-        progress: options::progress_of(options, iterations, evaluations),
+        progress,
     }
 }
 

@@ -5,10 +5,12 @@
 mod common;
 
 mod batch;
+mod cec2006;
 mod checkpoint;
 mod constraints;
 mod derivatives;
 mod engines;
+mod epsilon;
 mod extreme_bounds;
 mod files;
 mod formation;
