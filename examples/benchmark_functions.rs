@@ -1,88 +1,321 @@
-//! Every engine on every test function: a markdown table of the best value
-//! over several seeds.
+//! Every engine on every test function: a Markdown table of the final
+//! error (best value less the known minimum) over several seeds.
 //!
 //! ```sh
-//! cargo run --release --example benchmark_functions -- [--dim 30] [--evals 200000] [--seeds 10] [--local 0.1] [--shifted-rotated]
+//! cargo run --release --example benchmark_functions                    # the six plain functions, 30-D
+//! cargo run --release --example benchmark_functions -- --suite rotated --instances rotated-30.json
+//! cargo run --release --example benchmark_functions -- --suite shift-check
+//! cargo run --release --example benchmark_functions -- --dim 10 --evals 100000 --local 0.1
 //! ```
 //!
-//! With `--shifted-rotated` each function is moved off the origin and off
-//! the axes (`testfns::ShiftedRotated`, drawn from the run's seed: every
-//! seed meets another instance), as the CEC suites do; Schwefel 2.26,
-//! whose minimum holds only inside its box, is left out.
+//! Suites:
+//! - `plain`: sphere, Rosenbrock, Rastrigin, Ackley, Griewank and Schwefel
+//!   2.26 as defined, optima at the origin or on the diagonal.
+//! - `rotated`: the ill-conditioned ellipsoid, Rosenbrock, Rastrigin, the
+//!   modified Schwefel, Ackley, Griewank and Weierstrass, each shifted and
+//!   rotated (`testfns::ShiftedRotated`) by one instance per function drawn
+//!   from `--instance-seed`, the same for every run seed, as the CEC suites
+//!   fix theirs. `--instances FILE` writes each instance (shift, rotation,
+//!   the inner function's minimiser) as JSON, which
+//!   `benches/reference/peers.py` reads to run other libraries on exactly
+//!   these functions.
+//! - `shift-check`: each function plain and shifted only (no rotation),
+//!   with the ratio of the shifted median to the plain one (both floored at
+//!   1e-8): a ratio far above 1 is an engine pulled to the box's centre.
 //!
-//! With `--local SHARE` every engine runs twice, as it is and followed by
-//! SLSQP on the last `SHARE` of the same budget (the memetic stage,
-//! `LocalSearch`), in rows named `engine + SLSQP`.
-//!
-//! Population 40 for PSO, GA and HPSOGA (5,000 iterations of the default
-//! budget), jDE's own 100 for DE (2,000 generations).
+//! A run succeeds when its error is at most 1e-8. With `--local SHARE`
+//! every engine also runs followed by SLSQP on the last `SHARE` of the
+//! budget, in rows named `engine + SLSQP`. Population 40 for PSO, GA and
+//! HPSOGA, jDE's 100 for DE, the papers' own for L-SHADE, jSO and CMA-ES.
 //! Evaluation stays on one thread (`Parallelism::Serial`): the objectives
-//! cost nanoseconds, and `evals/s` then measures the engine itself. Only the
-//! table goes to stdout.
+//! cost nanoseconds, and `evals/s` then measures the engine itself.
 
 use std::process::ExitCode;
 
+use clap::{Parser, ValueEnum};
 use hpsoga::testfns::{
-    Ackley, Benchmark, Griewank, Rastrigin, Rosenbrock, Schwefel, ShiftedRotated, Sphere,
+    Ackley, Benchmark, Ellipsoid, Griewank, ModifiedSchwefel, Rastrigin, Rosenbrock, Schwefel,
+    ShiftedRotated, Sphere, Weierstrass,
 };
 use hpsoga::{
-    De, Ga, Hpsoga, LocalSearch, Lshade, NoObserver, Optimizer, Parallelism, Pso, RunOptions,
-    Termination,
+    Cmaes, De, Error, Ga, Hpsoga, LocalSearch, Lshade, NoObserver, Optimizer, Parallelism, Problem,
+    Pso, RunOptions, Termination,
 };
 
-struct Args {
-    dim: usize,
-    evals: u64,
-    seeds: u64,
-    local: Option<f64>,
-    shifted_rotated: bool,
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Suite {
+    Plain,
+    Rotated,
+    ShiftCheck,
 }
 
-fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        dim: 30,
-        evals: 200_000,
-        seeds: 10,
-        local: None,
-        shifted_rotated: false,
+#[derive(Debug, Parser)]
+#[command(about = "Every engine on every test function")]
+struct Args {
+    /// Which functions.
+    #[arg(long, value_enum, default_value_t = Suite::Plain)]
+    suite: Suite,
+    /// Dimension.
+    #[arg(long, default_value_t = 30)]
+    dim: usize,
+    /// Evaluations per run.
+    #[arg(long, default_value_t = 200_000)]
+    evals: u64,
+    /// Seeds per function and engine: 0 to SEEDS - 1.
+    #[arg(long, default_value_t = 10)]
+    seeds: u64,
+    /// Also run each engine followed by SLSQP on this share of the budget.
+    #[arg(long)]
+    local: Option<f64>,
+    /// The seed every function's shift and rotation are drawn from.
+    #[arg(long, default_value_t = 1)]
+    instance_seed: u64,
+    /// Write the rotated suite's instances to this JSON file.
+    #[arg(long)]
+    instances: Option<std::path::PathBuf>,
+    /// Engines, comma-separated (default: all seven).
+    #[arg(long, value_delimiter = ',')]
+    engines: Option<Vec<String>>,
+}
+
+type Functions = Vec<Box<dyn Benchmark>>;
+
+fn plain(d: usize) -> Result<Functions, Error> {
+    Ok(vec![
+        Box::new(Sphere::new(d)?),
+        Box::new(Rosenbrock::new(d)?),
+        Box::new(Rastrigin::new(d)?),
+        Box::new(Ackley::new(d)?),
+        Box::new(Griewank::new(d)?),
+        Box::new(Schwefel::new(d)?),
+    ])
+}
+
+/// The rotated suite, or (with `rotate` false) the same functions shifted
+/// only.
+fn moved(d: usize, seed: u64, rotate: bool) -> Result<Vec<Box<dyn Moved>>, Error> {
+    fn one<F: Benchmark + Clone + 'static>(
+        f: F,
+        seed: u64,
+        rotate: bool,
+    ) -> Result<Box<dyn Moved>, Error> {
+        Ok(Box::new(if rotate {
+            ShiftedRotated::new(f, seed)?
+        } else {
+            ShiftedRotated::shifted(f, seed)?
+        }))
+    }
+    Ok(vec![
+        one(Ellipsoid::new(d)?, seed, rotate)?,
+        one(Rosenbrock::new(d)?, seed, rotate)?,
+        one(Rastrigin::new(d)?, seed, rotate)?,
+        one(ModifiedSchwefel::new(d)?, seed, rotate)?,
+        one(Ackley::new(d)?, seed, rotate)?,
+        one(Griewank::new(d)?, seed, rotate)?,
+        one(Weierstrass::new(d)?, seed, rotate)?,
+    ])
+}
+
+/// A shifted (and rotated) function, with what another library needs to
+/// build it again.
+trait Moved: Benchmark {
+    fn benchmark(&self) -> &dyn Benchmark;
+    fn instance(&self, seed: u64) -> serde_json::Value;
+}
+
+impl<F: Benchmark + Clone + 'static> Moved for ShiftedRotated<F> {
+    fn benchmark(&self) -> &dyn Benchmark {
+        self
+    }
+    fn instance(&self, seed: u64) -> serde_json::Value {
+        // Two points and their values, for a reader to check its own
+        // definition against: the golden-ratio sequence through the box.
+        let (lo, hi) = (self.bounds().lower(), self.bounds().upper());
+        let checks: Vec<_> = (1..=2)
+            .map(|k| {
+                let x: Vec<f64> = (0..lo.len())
+                    .map(|j| {
+                        let u = ((k * (j + 1)) as f64 * 0.618_033_988_749_895).fract();
+                        lo[j] + u * (hi[j] - lo[j])
+                    })
+                    .collect();
+                let value = self.evaluate(&x).map(|e| e.objective).unwrap_or(f64::NAN);
+                serde_json::json!({ "x": x, "value": value })
+            })
+            .collect();
+        serde_json::json!({
+            "checks": checks,
+            "function": self.name(),
+            "dimension": self.dimension(),
+            "seed": seed,
+            "lower": self.bounds().lower(),
+            "upper": self.bounds().upper(),
+            "shift": self.minimizer(),
+            "rotation_row_major": self.rotation(),
+            "inner_minimizer": self.inner().minimizer(),
+            "minimum": self.minimum(),
+        })
+    }
+}
+
+fn engines(d: usize, chosen: &Option<Vec<String>>) -> Result<Vec<Box<dyn Optimizer>>, Error> {
+    let all: Vec<Box<dyn Optimizer>> = vec![
+        Box::new(Pso::new().population(40)),
+        Box::new(Ga::new().population(40)),
+        Box::new(Hpsoga::new().population(40)),
+        Box::new(De::new()),
+        Box::new(Lshade::new(d)),
+        Box::new(Lshade::jso(d)),
+        Box::new(Cmaes::new(d)),
+    ];
+    let Some(names) = chosen else {
+        return Ok(all);
     };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .ok_or_else(|| format!("{name} needs a value"))
-                .and_then(|v| {
-                    v.parse::<u64>()
-                        .map_err(|e| format!("{name} {v}: {e}"))
-                        .and_then(|n| {
-                            if n == 0 {
-                                Err(format!("{name} must be at least 1"))
-                            } else {
-                                Ok(n)
-                            }
-                        })
-                })
-        };
-        match flag.as_str() {
-            "--dim" => args.dim = value("--dim")? as usize,
-            "--evals" => args.evals = value("--evals")?,
-            "--seeds" => args.seeds = value("--seeds")?,
-            "--local" => {
-                let v = it.next().ok_or("--local needs a share of the budget")?;
-                let share: f64 = v.parse().map_err(|e| format!("--local {v}: {e}"))?;
-                args.local = Some(share);
-            }
-            "--shifted-rotated" => args.shifted_rotated = true,
-            "-h" | "--help" => {
-                return Err(
-                    "usage: benchmark_functions [--dim N] [--evals N] [--seeds N] [--local SHARE] [--shifted-rotated]"
-                        .into(),
-                );
-            }
-            other => return Err(format!("unknown argument {other}")),
+    for name in names {
+        if !all.iter().any(|e| e.name().eq_ignore_ascii_case(name)) {
+            return Err(Error::setting(
+                "--engines",
+                name,
+                "PSO, GA, HPSOGA, DE, L-SHADE, jSO or CMA-ES",
+            ));
         }
     }
-    Ok(args)
+    Ok(all
+        .into_iter()
+        .filter(|e| names.iter().any(|n| e.name().eq_ignore_ascii_case(n)))
+        .collect())
+}
+
+/// Errors over the seeds, sorted, and evaluations per second.
+fn errors(
+    f: &dyn Benchmark,
+    engine: &dyn Optimizer,
+    local: Option<&LocalSearch>,
+    args: &Args,
+) -> Result<(Vec<f64>, f64), Error> {
+    let mut best = Vec::new();
+    let (mut evals, mut secs) = (0u64, 0.0f64);
+    for seed in 0..args.seeds {
+        let termination = Termination::new().max_evaluations(args.evals);
+        let mut options = RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
+        if let Some(l) = local {
+            options = options.stage(l.clone());
+        }
+        let r = engine.minimize_with(f, &options, &mut NoObserver)?;
+        best.push(r.best.objective - f.minimum());
+        evals += r.evaluations;
+        secs += r.elapsed.as_secs_f64();
+    }
+    best.sort_by(f64::total_cmp);
+    Ok((best, evals as f64 / secs))
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("benchmark_functions: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), Error> {
+    let d = args.dim;
+    let engines = engines(d, &args.engines)?;
+    let stages: Vec<Option<LocalSearch>> = std::iter::once(None)
+        .chain(args.local.map(|s| Some(LocalSearch::new().budget_share(s))))
+        .collect();
+    for local in stages.iter().flatten() {
+        local.validate()?;
+    }
+    let label = |engine: &dyn Optimizer, local: &Option<LocalSearch>| match local {
+        Some(_) => format!("{} + SLSQP", engine.name()),
+        None => engine.name().to_string(),
+    };
+    let success = |e: &[f64]| e.iter().filter(|&&v| v <= 1e-8).count();
+    println!(
+        "{:?} suite, {d}-D, {} evaluations, seeds 0 to {}\n",
+        args.suite,
+        args.evals,
+        args.seeds - 1
+    );
+    if args.suite == Suite::ShiftCheck {
+        let plain = moved(d, args.instance_seed, false)?;
+        println!("function | engine | median plain | median shifted | ratio");
+        println!("---|---|---|---|---");
+        for shifted in &plain {
+            let name = shifted.name();
+            let unmoved = plain_of(name, d)?;
+            for engine in &engines {
+                let (a, _) = errors(unmoved.as_ref(), engine.as_ref(), None, args)?;
+                let (b, _) = errors(shifted.benchmark(), engine.as_ref(), None, args)?;
+                let (ma, mb) = (median(&a), median(&b));
+                println!(
+                    "{name} | {} | {ma:.3e} | {mb:.3e} | {:.2}",
+                    engine.name(),
+                    mb.max(1e-8) / ma.max(1e-8)
+                );
+            }
+        }
+        return Ok(());
+    }
+    let functions: Functions = match args.suite {
+        Suite::Plain => plain(d)?,
+        _ => {
+            let suite = moved(d, args.instance_seed, true)?;
+            if let Some(path) = &args.instances {
+                let all: Vec<_> = suite
+                    .iter()
+                    .map(|f| f.instance(args.instance_seed))
+                    .collect();
+                let text = serde_json::to_string_pretty(&serde_json::json!({
+                    "generator": "hpsoga::testfns::ShiftedRotated::new(function, seed)",
+                    "evaluate": "f(z) with z = M (x - shift) + inner_minimizer, M row-major",
+                    "instances": all,
+                }))
+                .map_err(|e| Error::setting("--instances", e.to_string(), "JSON"))?;
+                std::fs::write(path, text).map_err(|e| Error::file(path, "write", e))?;
+            }
+            suite.into_iter().map(|f| f as Box<dyn Benchmark>).collect()
+        }
+    };
+    println!("function | engine | median | best | worst | success | evals/s");
+    println!("---|---|---|---|---|---|---");
+    for f in &functions {
+        for (engine, local) in engines
+            .iter()
+            .flat_map(|e| stages.iter().map(move |l| (e, l)))
+        {
+            let (e, rate) = errors(f.as_ref(), engine.as_ref(), local.as_ref(), args)?;
+            println!(
+                "{} | {} | {:.3e} | {:.3e} | {:.3e} | {}/{} | {:.2e}",
+                f.name(),
+                label(engine.as_ref(), local),
+                median(&e),
+                e[0],
+                e[e.len() - 1],
+                success(&e),
+                e.len(),
+                rate
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The plain function of a name in the moved suites.
+fn plain_of(name: &str, d: usize) -> Result<Box<dyn Benchmark>, Error> {
+    Ok(match name {
+        "ellipsoid" => Box::new(Ellipsoid::new(d)?),
+        "rosenbrock" => Box::new(Rosenbrock::new(d)?),
+        "rastrigin" => Box::new(Rastrigin::new(d)?),
+        "modified schwefel" => Box::new(ModifiedSchwefel::new(d)?),
+        "ackley" => Box::new(Ackley::new(d)?),
+        "griewank" => Box::new(Griewank::new(d)?),
+        _ => Box::new(Weierstrass::new(d)?),
+    })
 }
 
 fn median(sorted: &[f64]) -> f64 {
@@ -92,109 +325,4 @@ fn median(sorted: &[f64]) -> f64 {
     } else {
         0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
     }
-}
-
-fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(msg) => {
-            eprintln!("{msg}");
-            return ExitCode::from(2);
-        }
-    };
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-fn run(args: &Args) -> Result<(), hpsoga::Error> {
-    let d = args.dim;
-    // The functions of one seed: plain, or shifted and rotated by draws
-    // from that seed.
-    let functions = |seed: u64| -> Result<Vec<Box<dyn Benchmark>>, hpsoga::Error> {
-        if args.shifted_rotated {
-            return Ok(vec![
-                Box::new(ShiftedRotated::new(Sphere::new(d)?, seed)?),
-                Box::new(ShiftedRotated::new(Rosenbrock::new(d)?, seed)?),
-                Box::new(ShiftedRotated::new(Rastrigin::new(d)?, seed)?),
-                Box::new(ShiftedRotated::new(Ackley::new(d)?, seed)?),
-                Box::new(ShiftedRotated::new(Griewank::new(d)?, seed)?),
-            ]);
-        }
-        Ok(vec![
-            Box::new(Sphere::new(d)?),
-            Box::new(Rosenbrock::new(d)?),
-            Box::new(Rastrigin::new(d)?),
-            Box::new(Ackley::new(d)?),
-            Box::new(Griewank::new(d)?),
-            Box::new(Schwefel::new(d)?),
-        ])
-    };
-    let count = functions(0)?.len();
-    let engines: Vec<Box<dyn Optimizer>> = vec![
-        Box::new(Pso::new().population(40)),
-        Box::new(Ga::new().population(40)),
-        Box::new(Hpsoga::new().population(40)),
-        Box::new(De::new()),
-        Box::new(Lshade::new(d)),
-        Box::new(Lshade::jso(d)),
-    ];
-    let termination = Termination::new().max_evaluations(args.evals);
-
-    // Each engine alone, then (with --local) followed by the local stage;
-    // a share outside (0, 1) is the library's error, named, before any run.
-    let stages: Vec<Option<LocalSearch>> = std::iter::once(None)
-        .chain(args.local.map(|s| Some(LocalSearch::new().budget_share(s))))
-        .collect();
-    for local in stages.iter().flatten() {
-        local.validate()?;
-    }
-
-    println!("function | engine | median | min | max | evals/s");
-    println!("---|---|---|---|---|---");
-    for which in 0..count {
-        let name = functions(0)?[which].name();
-        for (engine, local) in engines
-            .iter()
-            .flat_map(|e| stages.iter().map(move |l| (e, l)))
-        {
-            let mut best = Vec::new();
-            let (mut evals, mut secs) = (0u64, 0.0f64);
-            for seed in 0..args.seeds {
-                let f = &functions(seed)?[which];
-                let mut options =
-                    RunOptions::new(termination, seed).parallelism(Parallelism::Serial);
-                if let Some(l) = local {
-                    options = options.stage(l.clone());
-                }
-                let r = engine.minimize_with(f.as_ref(), &options, &mut NoObserver)?;
-                best.push(r.best.objective - f.minimum());
-                evals += r.evaluations;
-                secs += r.elapsed.as_secs_f64();
-            }
-            best.sort_by(f64::total_cmp);
-            println!(
-                "{}{} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e}",
-                if args.shifted_rotated {
-                    "shifted rotated "
-                } else {
-                    ""
-                },
-                name,
-                match local {
-                    Some(_) => format!("{} + SLSQP", engine.name()),
-                    None => engine.name().to_string(),
-                },
-                median(&best),
-                best[0],
-                best[best.len() - 1],
-                evals as f64 / secs
-            );
-        }
-    }
-    Ok(())
 }

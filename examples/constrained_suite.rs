@@ -18,8 +18,8 @@ use std::time::Instant;
 use clap::Parser;
 use hpsoga::testfns::Cec2006;
 use hpsoga::{
-    AnyEngine, De, Error, Ga, Hpsoga, Lshade, NoObserver, Optimizer, Parallelism, Pso, Ranking,
-    RunOptions, Termination,
+    AnyEngine, Cmaes, De, Error, Ga, Hpsoga, Lshade, NoObserver, Optimizer, Parallelism, Pso,
+    Ranking, RunOptions, Termination,
 };
 use rayon::prelude::*;
 
@@ -39,11 +39,11 @@ struct Args {
         default_value = "1,2,3,4,5,6,7,8,9,10,11,12,13"
     )]
     problems: Vec<usize>,
-    /// Engines, comma-separated: PSO, GA, HPSOGA, DE, L-SHADE, jSO.
+    /// Engines, comma-separated: PSO, GA, HPSOGA, DE, L-SHADE, jSO, CMA-ES.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "PSO,GA,HPSOGA,DE,L-SHADE,jSO"
+        default_value = "PSO,GA,HPSOGA,DE,L-SHADE,jSO,CMA-ES"
     )]
     engines: Vec<String>,
     /// Rankings, comma-separated: feasibility, penalty, epsilon.
@@ -69,11 +69,12 @@ fn engine(name: &str, dimension: usize) -> Result<AnyEngine, Error> {
         "de" => De::new().into(),
         "l-shade" | "lshade" => Lshade::new(dimension).into(),
         "jso" => Lshade::jso(dimension).into(),
+        "cma-es" | "cmaes" => Cmaes::new(dimension).into(),
         _ => {
             return Err(Error::setting(
                 "--engines",
                 name,
-                "PSO, GA, HPSOGA, DE, L-SHADE or jSO",
+                "PSO, GA, HPSOGA, DE, L-SHADE, jSO or CMA-ES",
             ));
         }
     })

@@ -128,8 +128,8 @@ pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use derivatives::{DerivativeCheck, Discrepancy, check_derivatives};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
-    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Lshade, Pso,
-    ShadeVariant, SwarmMove, Topology, VelocityAfterGa,
+    AnyEngine, BreedFrom, Cmaes, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Lshade, Pso,
+    Restarts, ShadeVariant, SwarmMove, Topology, VelocityAfterGa,
 };
 pub use error::{Error, IoError, Result};
 pub use fingerprint::Fingerprint;

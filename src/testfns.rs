@@ -9,6 +9,11 @@
 //! | [`Ackley`] | [-32.768, 32.768] | 0 | 0 |
 //! | [`Griewank`] | [-600, 600] | 0 | 0 |
 //! | [`Schwefel`] (2.26) | [-500, 500] | 420.9687... | 0 (to 1e-4 per coordinate) |
+//! | [`Ellipsoid`] | [-100, 100] | 0 | 0 |
+//! | [`Weierstrass`] | [-0.5, 0.5] | 0 | 0 |
+//! | [`ModifiedSchwefel`] | [-500, 500] | 0 | 0 |
+//!
+//! [`Cec2006`] holds the constrained problems g01 to g13.
 //!
 //! [`ShiftedRotated`] moves any of them (but Schwefel's) off the origin
 //! and off the axes, as the CEC benchmarks do, so that neither a pull to
@@ -172,4 +177,70 @@ test_function!(
         .iter()
         .map(|v| SCHWEFEL_PEAK - v * v.abs().sqrt().sin())
         .sum()
+);
+
+test_function!(
+    /// High-conditioned elliptic, `sum 10^(6 (i-1)/(d-1)) x_i^2` (CEC 2005
+    /// and 2014): a convex valley whose axes differ in length by a factor
+    /// of 1000, condition number 10^6. Rotated, it needs a learned metric.
+    Ellipsoid, "ellipsoid", -100.0, 100.0, 0.0, 0.0, true,
+    |x| {
+        let last = x.len().saturating_sub(1).max(1) as f64;
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| 1e6f64.powf(i as f64 / last) * v * v)
+            .sum()
+    }
+);
+
+/// Weierstrass's terms `a^k` and `b^k`, k = 0 to 20, with a = 0.5, b = 3.
+fn weierstrass_terms() -> impl Iterator<Item = (f64, f64)> {
+    (0..=20).map(|k| (0.5f64.powi(k), 3f64.powi(k)))
+}
+
+test_function!(
+    /// Weierstrass (CEC 2005 and 2014), `sum_i sum_k a^k cos(2 pi b^k
+    /// (x_i + 0.5)) - d sum_k a^k cos(pi b^k)` with a = 0.5, b = 3, k = 0
+    /// to 20: continuous but nowhere smooth at fine scales.
+    Weierstrass, "weierstrass", -0.5, 0.5, 0.0, 0.0, true,
+    |x| {
+        let offset: f64 = weierstrass_terms().map(|(a, b)| a * (PI * b).cos()).sum();
+        let sum: f64 = x
+            .iter()
+            .map(|v| {
+                weierstrass_terms()
+                    .map(|(a, b)| a * (2.0 * PI * b * (v + 0.5)).cos())
+                    .sum::<f64>()
+            })
+            .sum();
+        sum - x.len() as f64 * offset
+    }
+);
+
+/// The coordinate offset of the modified Schwefel function: Schwefel
+/// 2.26's minimiser.
+const SCHWEFEL_OFFSET: f64 = 420.968_746_227_503_6;
+
+test_function!(
+    /// Modified Schwefel (CEC 2014): Schwefel 2.26 moved so that its
+    /// minimiser is the origin, `z_i = x_i + 420.9687...`, and continued
+    /// outside `|z_i| <= 500` by reflection with a quadratic penalty, so
+    /// that its minimum is the least value everywhere and a rotation
+    /// keeps it. The best minimum still lies far from the next best.
+    ModifiedSchwefel, "modified schwefel", -500.0, 500.0, 0.0, 0.0, true,
+    |x| {
+        let d = x.len() as f64;
+        let g = |z: f64| {
+            if z.abs() <= 500.0 {
+                z * z.abs().sqrt().sin()
+            } else if z > 500.0 {
+                let r = 500.0 - z % 500.0;
+                r * r.abs().sqrt().sin() - (z - 500.0).powi(2) / (10_000.0 * d)
+            } else {
+                let r = z.abs() % 500.0 - 500.0;
+                r * r.abs().sqrt().sin() - (z + 500.0).powi(2) / (10_000.0 * d)
+            }
+        };
+        x.iter().map(|v| SCHWEFEL_PEAK - g(v + SCHWEFEL_OFFSET)).sum()
+    }
 );

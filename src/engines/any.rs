@@ -20,7 +20,7 @@ use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
 use crate::termination::Termination;
 
-use super::{De, Ga, Hpsoga, Lshade, Pso};
+use super::{Cmaes, De, Ga, Hpsoga, Lshade, Pso};
 
 /// Any engine, as one [`Engine`]: the crate's four, or one of your own
 /// ([`AnyEngine::new`], or `AnyEngine::checkpointable` (feature `serde`) for one whose
@@ -185,7 +185,7 @@ macro_rules! from_crate_engine {
     )*};
 }
 
-from_crate_engine!(Pso, Ga, Hpsoga, De, Lshade);
+from_crate_engine!(Pso, Ga, Hpsoga, De, Lshade, Cmaes);
 
 impl fmt::Debug for AnyEngine {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

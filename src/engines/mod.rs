@@ -1,5 +1,6 @@
 //! The engines: [`Pso`], [`Ga`], the paper's hybrid [`Hpsoga`], and
-//! differential evolution: [`De`] (jDE) and [`Lshade`] (L-SHADE, jSO).
+//! differential evolution: [`De`] (jDE) and [`Lshade`] (L-SHADE, jSO);
+//! and the evolution strategy [`Cmaes`] (CMA-ES with restarts).
 //!
 //! Each is a plain settings value that implements [`Engine`](crate::Engine);
 //! a [`Run`](crate::Run) drives it. The swarm move and the genetic step are
@@ -8,6 +9,7 @@
 //! any evaluation.
 
 mod any;
+mod cmaes;
 mod de;
 mod ga;
 mod genetic;
@@ -17,6 +19,7 @@ mod shade;
 mod swarm;
 
 pub use any::{AnyEngine, AnyState};
+pub use cmaes::{Cmaes, CmaesState, Restarts};
 pub use de::{De, DeState};
 pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;

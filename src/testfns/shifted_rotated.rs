@@ -43,6 +43,7 @@ pub struct ShiftedRotated<F> {
     /// The inner function's minimiser.
     centre: Vec<f64>,
     seed: u64,
+    rotated: bool,
 }
 
 impl<F: Benchmark> ShiftedRotated<F> {
@@ -89,7 +90,39 @@ impl<F: Benchmark> ShiftedRotated<F> {
             rotation,
             centre,
             seed,
+            rotated: true,
         })
+    }
+
+    /// `inner` shifted by a draw from `seed` (the same shift as
+    /// [`new`](Self::new) draws) and not rotated: `M = I`. Beside the
+    /// unshifted function, it tells whether an engine is pulled to the
+    /// centre of the box.
+    ///
+    /// ```
+    /// use hpsoga::testfns::{Benchmark, Rastrigin, ShiftedRotated};
+    /// let turned = ShiftedRotated::new(Rastrigin::new(3)?, 5)?;
+    /// let moved = ShiftedRotated::shifted(Rastrigin::new(3)?, 5)?;
+    /// assert_eq!(moved.minimizer(), turned.minimizer());
+    /// assert_eq!(moved.rotation(), &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn shifted(inner: F, seed: u64) -> Result<Self> {
+        let mut f = Self::new(inner, seed)?;
+        let d = f.shift.len();
+        f.rotation = (0..d * d)
+            .map(|k| if k / d == k % d { 1.0 } else { 0.0 })
+            .collect();
+        f.rotated = false;
+        Ok(f)
+    }
+
+    /// The function shifted and rotated.
+    pub fn inner(&self) -> &F {
+        &self.inner
     }
 
     /// The point `z = M (x - o) + x*` at which the inner function is
@@ -124,7 +157,7 @@ impl<F: Benchmark> Problem for ShiftedRotated<F> {
     }
     fn fingerprint(&self) -> Option<crate::Fingerprint> {
         let mut f = crate::Fingerprint::new("shifted and rotated")
-            .with_u64s("seed", &[self.seed])
+            .with_u64s("seed", &[self.seed, u64::from(self.rotated)])
             .with_f64s("shift", &self.shift);
         if let Some(inner) = self.inner.fingerprint() {
             f = f.with_parts_of("inner", &inner);

@@ -2,6 +2,7 @@
 //! ends exactly where the uninterrupted run ends; a checkpoint of another
 //! run, or a damaged one, is refused with a reason that names the cause.
 
+use hpsoga::Cmaes;
 use hpsoga::testfns::Rastrigin;
 use hpsoga::{
     Bounds, Checkpointing, De, Engine, Error, EvaluationResult, Ga, Hpsoga, Lshade, NoObserver,
@@ -78,6 +79,8 @@ proptest! {
         prop_assert!(interrupted(de.clone(), told, mid).same_outcome(&uninterrupted(de)));
         let shade = Lshade::jso(3).population(12);
         prop_assert!(interrupted(shade.clone(), told, mid).same_outcome(&uninterrupted(shade)));
+        let cma = Cmaes::new(3);
+        prop_assert!(interrupted(cma.clone(), told, mid).same_outcome(&uninterrupted(cma)));
     }
 }
 

@@ -2,6 +2,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use hpsoga::Cmaes;
 use hpsoga::operators::Selection;
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
@@ -74,6 +75,7 @@ fn engines(ranking: Ranking) -> Vec<Case> {
         case(Box::new(De::new().population(30)), threads),
         case(Box::new(Lshade::new(4).population(40)), threads),
         case(Box::new(Lshade::jso(4)), threads),
+        case(Box::new(Cmaes::new(4)), threads),
     ]
 }
 
@@ -285,6 +287,7 @@ fn constrained_optimum_on_the_constraint_under_feasibility_rules() {
         Box::new(De::new().population(40)),
         Box::new(Lshade::new(5)),
         Box::new(Lshade::jso(5)),
+        Box::new(Cmaes::new(5)),
     ];
     for engine in engines {
         let r = engine

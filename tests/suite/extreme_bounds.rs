@@ -5,6 +5,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use hpsoga::Cmaes;
 use hpsoga::{
     AnyEngine, BasinHopping, Bounds, De, Evaluation, EvaluationResult, Ga, Hpsoga, LocalSearch,
     Lshade, NoObserver, Problem, Pso, Run, RunOptions, Termination,
@@ -58,6 +59,7 @@ fn engines() -> Vec<AnyEngine> {
         AnyEngine::from(Hpsoga::new().population(12)),
         AnyEngine::from(De::new().population(12)),
         AnyEngine::from(Lshade::new(2).population(12)),
+        AnyEngine::from(Cmaes::new(2)),
     ]
 }
 

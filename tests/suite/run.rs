@@ -1,6 +1,7 @@
 //! The run loop: ask/tell by hand against `minimize`, misuse of ask/tell,
 //! warm starts, what observers see, and how a report reads.
 
+use hpsoga::Cmaes;
 use hpsoga::testfns::Rastrigin;
 use hpsoga::{
     Bounds, Control, De, Engine, Error, Evaluation, EvaluationFailure, EvaluationResult, Ga,
@@ -75,6 +76,7 @@ fn ask_tell_by_hand_equals_minimize_for_every_engine() {
         check!(De::new().population(20));
         check!(Lshade::new(4).population(30));
         check!(Lshade::jso(4));
+        check!(Cmaes::new(4));
     }
 }
 
