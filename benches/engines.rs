@@ -9,7 +9,8 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
-    De, Ga, Hpsoga, NoObserver, Optimizer, Parallelism, Problem, Pso, RunOptions, Termination,
+    Cmaes, De, Ga, Hpsoga, Lshade, NoObserver, Optimizer, Parallelism, Problem, Pso, RunOptions,
+    Termination,
 };
 
 const EVALUATIONS: u64 = 40_000;
@@ -35,11 +36,14 @@ fn engines(c: &mut Criterion) {
             ("parallel", Parallelism::Parallel),
             ("auto", Parallelism::Auto),
         ] {
-            let list: [Box<dyn Optimizer>; 4] = [
+            let list: [Box<dyn Optimizer>; 7] = [
                 Box::new(Pso::new()),
                 Box::new(Ga::new()),
                 Box::new(Hpsoga::new()),
                 Box::new(De::new()),
+                Box::new(Lshade::new(30)),
+                Box::new(Lshade::jso(30)),
+                Box::new(Cmaes::new(30)),
             ];
             let options = RunOptions::new(termination, 1).parallelism(parallelism);
             for engine in list {
@@ -62,5 +66,31 @@ fn engines(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, engines);
+/// CMA-ES's cost per sample as the dimension grows: drawing a sample is
+/// O(n^2), the update O(mu n^2) per generation and the eigendecomposition
+/// O(n^3) every O(n) generations, so per evaluation it grows about as n^2.
+fn cmaes_by_dimension(c: &mut Criterion) {
+    let mut group = c.benchmark_group("cmaes_sphere");
+    group.sample_size(10);
+    for n in [10usize, 30, 100] {
+        let problem = Sphere::new(n).unwrap();
+        let evaluations = 20_000;
+        group.throughput(Throughput::Elements(evaluations));
+        let options = RunOptions::new(Termination::new().max_evaluations(evaluations), 1)
+            .parallelism(Parallelism::Serial);
+        let engine = Cmaes::new(n);
+        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+            b.iter(|| {
+                black_box(
+                    engine
+                        .minimize_with(black_box(&problem), &options, &mut NoObserver)
+                        .unwrap(),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, engines, cmaes_by_dimension);
 criterion_main!(benches);

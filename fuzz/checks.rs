@@ -10,8 +10,8 @@ use hpsoga::operators::Repair;
 use hpsoga::study::Solution;
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
-    Bounds, De, Ga, GeneticStep, Hpsoga, NoObserver, Optimizer, Problem, Pso, Ranking, RunOptions,
-    SwarmMove, Termination,
+    Bounds, Cmaes, De, Ga, GeneticStep, Hpsoga, Lshade, NoObserver, Optimizer, Problem, Pso,
+    Ranking, RunOptions, SwarmMove, Termination,
 };
 
 /// Reads `data` as little-endian numbers, zero past its end.
@@ -121,7 +121,7 @@ pub fn engines(data: &[u8]) {
     let genetic = GeneticStep::new()
         .crossover_probability(b.f64())
         .mutation_probability(b.f64());
-    let engine: Box<dyn Optimizer> = match b.small(4) {
+    let engine: Box<dyn Optimizer> = match b.small(6) {
         0 => Box::new(Pso::new().population(population).swarm(swarm)),
         1 => Box::new(Ga::new().population(population).genetic(genetic)),
         2 => Box::new(
@@ -131,7 +131,9 @@ pub fn engines(data: &[u8]) {
                 .swarm(swarm)
                 .genetic(genetic),
         ),
-        _ => Box::new(De::new().population(population)),
+        3 => Box::new(De::new().population(population)),
+        4 => Box::new(Lshade::new(dim).population(population)),
+        _ => Box::new(Cmaes::new(dim).population(population)),
     };
     let budget = b.u64() % 3000;
     let ranking = if b.small(2) == 0 {
@@ -177,11 +179,13 @@ pub fn islands(data: &[u8]) {
     let engines: Vec<AnyEngine> = (0..count)
         .map(|_| {
             let population = b.small(12);
-            match b.small(4) {
+            match b.small(6) {
                 0 => Pso::new().population(population).into(),
                 1 => Ga::new().population(population).into(),
                 2 => Hpsoga::new().population(population).into(),
-                _ => De::new().population(population).into(),
+                3 => De::new().population(population).into(),
+                4 => Lshade::jso(dim).population(population).into(),
+                _ => Cmaes::new(dim).population(population).into(),
             }
         })
         .collect();
@@ -224,29 +228,17 @@ pub fn islands(data: &[u8]) {
 /// forger would: read back for one of the four engines, it is refused or
 /// becomes a run that goes on to the end within its bounds, never a panic.
 pub fn checkpoint(data: &[u8]) {
-    use hpsoga::AnyEngine;
     let Some((&which, payload)) = data.split_first() else {
         return;
     };
-    let mut bytes = b"HPSOGA-C".to_vec();
-    bytes.extend_from_slice(&6u32.to_le_bytes());
-    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    // FNV-1a 64, the checkpoint's checksum, computed as a forger would.
-    let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    });
-    bytes.extend_from_slice(&checksum.to_le_bytes());
-    bytes.extend_from_slice(payload);
-    let engine: AnyEngine = match which % 4 {
-        0 => Pso::new().population(6).into(),
-        1 => Ga::new().population(6).into(),
-        2 => Hpsoga::new().population(6).into(),
-        _ => De::new().population(6).into(),
-    };
-    let sphere = Sphere::new(3).expect("a dimension of at least 1");
-    let options = RunOptions::new(Termination::new().max_iterations(20), 4);
-    let Ok(mut run) = hpsoga::Run::from_checkpoint_bytes(engine, sphere.bounds(), &options, &bytes)
-    else {
+    let bytes = checkpoint_file(payload);
+    let (sphere, options) = checkpoint_problem();
+    let Ok(mut run) = hpsoga::Run::from_checkpoint_bytes(
+        checkpoint_engine(which),
+        sphere.bounds(),
+        &options,
+        &bytes,
+    ) else {
         return;
     };
     let Ok(report) = run.minimize(&sphere, &mut NoObserver) else {
@@ -258,4 +250,39 @@ pub fn checkpoint(data: &[u8]) {
             "best out of bounds"
         );
     }
+}
+
+/// The engine the checkpoint target resumes for a first byte of `which`.
+pub fn checkpoint_engine(which: u8) -> hpsoga::AnyEngine {
+    match which % 6 {
+        0 => Pso::new().population(6).into(),
+        1 => Ga::new().population(6).into(),
+        2 => Hpsoga::new().population(6).into(),
+        3 => De::new().population(6).into(),
+        4 => Lshade::new(3).population(6).into(),
+        _ => Cmaes::new(3).population(6).into(),
+    }
+}
+
+/// The problem and options the checkpoint target resumes with.
+pub fn checkpoint_problem() -> (Sphere, RunOptions) {
+    let sphere = Sphere::new(3).expect("a dimension of at least 1");
+    (
+        sphere,
+        RunOptions::new(Termination::new().max_iterations(20), 4),
+    )
+}
+
+/// A checkpoint file around `payload`, its header and checksum made as a
+/// forger would: magic, format 7, length, FNV-1a 64.
+pub fn checkpoint_file(payload: &[u8]) -> Vec<u8> {
+    let mut bytes = b"HPSOGA-C".to_vec();
+    bytes.extend_from_slice(&7u32.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    bytes.extend_from_slice(&checksum.to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
 }

@@ -15,7 +15,8 @@ comma-separated list of functions. Each instance is checked first against
 the values the crate wrote for two points. Seeds 0 to 9; each algorithm
 with its library's default settings but for the population (pygmo's
 cmaes and xnes with `force_bounds=True`, so that they stay in the box as
-the crate's engines do). One JSON line per function: the median, smallest
+the crate's engines do, and with their stopping tolerances tightened from
+1e-6 to 1e-15). One JSON line per function: the median, smallest
 and largest final error over the seeds, and the share of runs with an
 error of at most 1e-8.
 """
@@ -129,10 +130,13 @@ def pygmo_run(f, algorithm, seed, pop, evals):
 
     problem = pg.problem(Udp())
     gen = evals // pop - 1
+    # pygmo's strategies stop at ftol = xtol = 1e-6 by default, far above
+    # the 1e-8 a success needs: tightened, they use the budget as the
+    # crate's engines do.
     if algorithm == "cmaes":
-        algo = pg.cmaes(gen=gen, force_bounds=True, seed=seed)
+        algo = pg.cmaes(gen=gen, ftol=1e-15, xtol=1e-15, force_bounds=True, seed=seed)
     elif algorithm == "xnes":
-        algo = pg.xnes(gen=gen, force_bounds=True, seed=seed)
+        algo = pg.xnes(gen=gen, ftol=1e-15, xtol=1e-15, force_bounds=True, seed=seed)
     else:
         make = {"sade": pg.sade, "de1220": pg.de1220, "pso_gen": pg.pso_gen}[algorithm]
         algo = make(gen=gen, seed=seed)

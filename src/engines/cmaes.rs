@@ -401,10 +401,12 @@ impl Engine for Cmaes {
         let n = bounds.dimension();
         let lambda = s.strategy.lambda;
         let finite = |m: &DMatrix<f64>| m.iter().all(|v| v.is_finite());
+        // The population is bounded before the strategy is rebuilt from
+        // it: a forged one must not allocate.
         s.n == n
             && n > 0
             && s.box_ == UnitBox::of(bounds)
-            && lambda >= 4
+            && (4..=self.largest_population(n)).contains(&lambda)
             && s.strategy == Strategy::new(n, lambda)
             && [s.mean.len(), s.p_c.len(), s.p_sigma.len(), s.scales.len()] == [n; 4]
             && s.cov.shape() == (n, n)
@@ -586,6 +588,14 @@ impl CmaesState {
 }
 
 impl Cmaes {
+    /// The largest population a restart may reach: `max_doublings`
+    /// doublings, and no more points than a run may hold
+    /// ([`MAX_POPULATION_VALUES`](crate::MAX_POPULATION_VALUES)).
+    fn largest_population(&self, n: usize) -> usize {
+        let doubled = self.population.saturating_mul(1 << self.max_doublings);
+        doubled.min(crate::MAX_POPULATION_VALUES / n.max(1))
+    }
+
     /// A new search from a uniform random mean, its population and step
     /// as the restart strategy says.
     fn restart(&self, s: &mut CmaesState, ctx: &mut Context<'_>) {
@@ -594,8 +604,9 @@ impl Cmaes {
             *v = rng.random::<f64>();
         }
         s.searches += 1;
+        let largest = self.largest_population(s.n);
         let large = |s: &mut CmaesState| {
-            if s.doublings < self.max_doublings {
+            if s.doublings < self.max_doublings && self.population << (s.doublings + 1) <= largest {
                 s.doublings += 1;
             }
             let lambda = self.population << s.doublings;
