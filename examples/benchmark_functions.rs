@@ -32,6 +32,10 @@
 
 use std::process::ExitCode;
 
+#[path = "shared/median.rs"]
+mod median;
+use median::median;
+
 use clap::{Parser, ValueEnum};
 use hpsoga::testfns::{
     Ackley, Benchmark, Ellipsoid, Griewank, ModifiedSchwefel, Rastrigin, Rosenbrock, Schwefel,
@@ -316,13 +320,4 @@ fn plain_of(name: &str, d: usize) -> Result<Box<dyn Benchmark>, Error> {
         "griewank" => Box::new(Griewank::new(d)?),
         _ => Box::new(Weierstrass::new(d)?),
     })
-}
-
-fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    }
 }

@@ -15,6 +15,10 @@
 
 use std::time::Instant;
 
+#[path = "shared/median.rs"]
+mod median;
+use median::median;
+
 use clap::Parser;
 use hpsoga::testfns::Cec2006;
 use hpsoga::{
@@ -78,17 +82,6 @@ fn engine(name: &str, dimension: usize) -> Result<AnyEngine, Error> {
             ));
         }
     })
-}
-
-/// The median of sorted errors, an infeasible run's +inf included (the
-/// library's `stats::median` leaves infinite values out).
-fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    }
 }
 
 fn main() -> Result<(), Error> {

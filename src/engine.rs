@@ -238,7 +238,7 @@ pub trait Engine {
     /// Whether the engine can take migrants from other islands through
     /// [`replace`](Engine::replace): what an
     /// [`Archipelago`](crate::islands::Archipelago) checks before its first
-    /// evaluation. `false` by default; the crate's four engines say `true`.
+    /// evaluation. `false` by default; every engine of the crate says `true`.
     fn takes_migrants(&self) -> bool {
         false
     }

@@ -161,6 +161,11 @@ pub struct ReadmeDoctests;
 #[cfg(doctest)]
 pub struct IslandsDoctests;
 
+/// The code of `docs/engines.md`, compiled and run as a doctest.
+#[doc = include_str!("../docs/engines.md")]
+#[cfg(doctest)]
+pub struct EnginesDoctests;
+
 /// The guide to writing an engine (`docs/guide/engine.md`), compiled and run
 /// as a doctest.
 #[doc = include_str!("../docs/guide/engine.md")]

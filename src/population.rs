@@ -4,6 +4,11 @@
 use crate::error::{Error, Result};
 use crate::problem::{Bounds, Evaluation};
 
+/// Most numbers a population's points may hold, population x dimension
+/// (2^27, 1 GiB of `f64`): an engine keeps a few arrays of that size, so a
+/// population beyond it would exhaust a machine's memory rather than run.
+pub const MAX_POPULATION_VALUES: usize = 1 << 27;
+
 /// A set of points of one dimension, stored row after row, with their
 /// evaluations when they have been evaluated.
 ///

@@ -75,7 +75,14 @@ impl std::str::FromStr for Ranking {
 
 impl Ranking {
     /// Total order on evaluations: `Less` means `a` is better than `b`.
+    ///
+    /// Inlined where engines compare, in their hot loops; the epsilon
+    /// comparison stays out of line so that the two common rules stay small.
+    #[inline]
     pub fn compare(&self, a: &Evaluation, b: &Evaluation) -> Ordering {
+        if let Ranking::Epsilon(schedule) = self {
+            return epsilon_compare(schedule, a, b);
+        }
         match (a.is_valid(), b.is_valid()) {
             (false, false) => return Ordering::Equal,
             (true, false) => return Ordering::Less,
@@ -129,6 +136,7 @@ impl Ranking {
     }
 
     /// Whether `a` is strictly better than `b`.
+    #[inline]
     pub fn is_better(&self, a: &Evaluation, b: &Evaluation) -> bool {
         self.compare(a, b) == Ordering::Less
     }
@@ -189,6 +197,18 @@ impl Ranking {
                 }
             }
         }
+    }
+}
+
+/// The epsilon comparison, invalid evaluations last (see
+/// [`Ranking::compare`]).
+#[inline(never)]
+fn epsilon_compare(schedule: &EpsilonSchedule, a: &Evaluation, b: &Evaluation) -> Ordering {
+    match (a.is_valid(), b.is_valid()) {
+        (false, false) => Ordering::Equal,
+        (true, false) => Ordering::Less,
+        (false, true) => Ordering::Greater,
+        (true, true) => schedule.compare(a, b),
     }
 }
 

@@ -22,7 +22,7 @@ use crate::termination::Termination;
 
 use super::{Cmaes, De, Ga, Hpsoga, Lshade, Pso};
 
-/// Any engine, as one [`Engine`]: the crate's four, or one of your own
+/// Any engine, as one [`Engine`]: the crate's, or one of your own
 /// ([`AnyEngine::new`], or `AnyEngine::checkpointable` (feature `serde`) for one whose
 /// runs are checkpointed). A run of it is exactly the run of the engine
 /// inside (tested, to the bit); two compare equal when they hold engines

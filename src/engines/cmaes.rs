@@ -593,7 +593,7 @@ impl Cmaes {
     /// ([`MAX_POPULATION_VALUES`](crate::MAX_POPULATION_VALUES)).
     fn largest_population(&self, n: usize) -> usize {
         let doubled = self.population.saturating_mul(1 << self.max_doublings);
-        doubled.min(crate::MAX_POPULATION_VALUES / n.max(1))
+        doubled.min(crate::population::MAX_POPULATION_VALUES / n.max(1))
     }
 
     /// A new search from a uniform random mean, its population and step

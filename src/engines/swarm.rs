@@ -415,10 +415,10 @@ impl Swarm {
                     let mut best = (i + m - k) % m;
                     for d in 0..=2 * k {
                         let j = (i + m - k + d) % m;
-                        let better = ranking.is_better(&self.pbest_eval[j], &self.pbest_eval[best]);
-                        let tie = ranking.compare(&self.pbest_eval[j], &self.pbest_eval[best])
-                            == std::cmp::Ordering::Equal;
-                        if better || (tie && j < best) {
+                        // One comparison decides both: better, or tied
+                        // and earlier in the ring's order.
+                        let order = ranking.compare(&self.pbest_eval[j], &self.pbest_eval[best]);
+                        if order.then(j.cmp(&best)) == std::cmp::Ordering::Less {
                             best = j;
                         }
                     }

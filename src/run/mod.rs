@@ -156,10 +156,7 @@ impl ProblemIdentity {
     }
 }
 
-/// Most numbers a population's points may hold, population x dimension
-/// (2^27, 1 GiB of `f64`): an engine keeps a few arrays of that size, so a
-/// population beyond it would exhaust a machine's memory rather than run.
-pub const MAX_POPULATION_VALUES: usize = 1 << 27;
+pub use crate::population::MAX_POPULATION_VALUES;
 
 impl<E: Engine> Run<E> {
     /// A run of `engine` inside `bounds`: checks every setting and the

@@ -3,9 +3,7 @@
 //! restarts buy on a multimodal function.
 
 use hpsoga::testfns::{Benchmark, Ellipsoid, Rastrigin, ShiftedRotated};
-use hpsoga::{
-    Bounds, Cmaes, Error, Evaluation, EvaluationResult, Optimizer, Problem, Restarts, Termination,
-};
+use hpsoga::{Bounds, Cmaes, Error, Optimizer, Problem, Restarts, Termination};
 
 #[test]
 fn bad_settings_are_refused_by_name() {
@@ -76,22 +74,12 @@ fn the_covariance_learns_a_rotated_ill_conditioned_valley() {
 
 /// `sum (x_i - 2)^2` on [-1, 1]^5: the optimum is the corner x = 1, f = 5,
 /// reached through the repair of samples outside the box.
-struct Corner(Bounds);
-
-impl Problem for Corner {
-    fn bounds(&self) -> &Bounds {
-        &self.0
-    }
-    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
-        Ok(Evaluation::feasible(
-            x.iter().map(|v| (v - 2.0).powi(2)).sum(),
-        ))
-    }
-}
-
 #[test]
 fn an_optimum_on_the_corner_is_reached_through_the_repair() {
-    let corner = Corner(Bounds::uniform(5, -1.0, 1.0).unwrap());
+    let corner = crate::common::Corner {
+        bounds: Bounds::uniform(5, -1.0, 1.0).unwrap(),
+        target: 2.0,
+    };
     for seed in 0..3 {
         let r = Cmaes::new(5)
             .minimize(&corner, &Termination::new().max_evaluations(5_000), seed)

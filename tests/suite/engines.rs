@@ -109,26 +109,14 @@ impl<P: Problem> Problem for Guarded<P> {
     }
 }
 
-/// A sphere whose optimum lies on its bounds' corner, to make the engines
-/// push against the walls.
-struct Corner(Bounds);
-
-impl Problem for Corner {
-    fn bounds(&self) -> &Bounds {
-        &self.0
-    }
-    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
-        Ok(Evaluation::feasible(
-            x.iter().map(|v| (v - 3.0) * (v - 3.0)).sum(),
-        ))
-    }
-}
-
 #[test]
 fn no_point_outside_the_bounds_is_ever_evaluated() {
     for ranking in [Ranking::Penalty, Ranking::Feasibility] {
         for engine in engines(ranking) {
-            let p = Guarded::new(Corner(Bounds::uniform(8, -1.0, 1.0).unwrap()));
+            let p = Guarded::new(crate::common::Corner {
+                bounds: Bounds::uniform(8, -1.0, 1.0).unwrap(),
+                target: 3.0,
+            });
             let r = engine
                 .minimize(&p, &Termination::new().max_evaluations(8_000), 5)
                 .unwrap();

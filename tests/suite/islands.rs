@@ -9,9 +9,9 @@ use hpsoga::islands::{
 };
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
-    AnyEngine, Checkpointing, Context, Control, De, Engine, Error, Evaluation, Ga, Hpsoga,
-    NoObserver, Optimizer, Parallelism, Population, PopulationView, Problem, Progress, Pso, Run,
-    RunOptions, Termination,
+    AnyEngine, Checkpointing, Cmaes, Context, Control, De, Engine, Error, Evaluation, Ga, Hpsoga,
+    Lshade, NoObserver, Optimizer, Parallelism, Population, PopulationView, Problem, Progress, Pso,
+    Run, RunOptions, Termination,
 };
 
 /// Ranks as threads of this process, meeting at a barrier for every
@@ -100,6 +100,43 @@ fn mixed(population: usize) -> Vec<AnyEngine> {
     ]
 }
 
+/// The engines beyond the four of `mixed`, whose population sizes vary
+/// over a run (L-SHADE's shrinks, CMA-ES's restarts change it).
+fn newer() -> Vec<AnyEngine> {
+    vec![Lshade::jso(6).population(14).into(), Cmaes::new(6).into()]
+}
+
+/// Six engines, the shrinking and restarting ones among them, exchange
+/// migrants with the same outcome on one thread, many, and two ranks.
+#[test]
+fn engines_of_varying_populations_give_one_report_anywhere() {
+    let problem = Rastrigin::new(6).unwrap();
+    let build = |parallelism| {
+        let options =
+            RunOptions::new(Termination::new().max_evaluations(6_000), 13).parallelism(parallelism);
+        let engines: Vec<AnyEngine> = mixed(12).into_iter().chain(newer()).collect();
+        Archipelago::new(
+            engines,
+            MigrationTopology::Ring,
+            Migration::new(5, 2).unwrap(),
+            options,
+        )
+        .unwrap()
+    };
+    let serial = build(Parallelism::Serial)
+        .minimize(&problem, &mut NoObserver)
+        .unwrap();
+    let threads = build(Parallelism::Parallel)
+        .minimize(&problem, &mut NoObserver)
+        .unwrap();
+    assert!(serial.same_outcome(&threads));
+    assert!(serial.migrations > 0);
+    let islands = build(Parallelism::Parallel);
+    for report in on_ranks(2, |t| islands.minimize_on(&problem, &mut NoObserver, t)) {
+        assert!(serial.same_outcome(&report.unwrap()));
+    }
+}
+
 fn archipelago(topology: MigrationTopology, parallelism: Parallelism) -> Archipelago<AnyEngine> {
     let options =
         RunOptions::new(Termination::new().max_iterations(60), 11).parallelism(parallelism);
@@ -172,7 +209,7 @@ fn the_report_is_the_best_of_the_islands() {
 fn a_lone_island_is_its_engines_run() {
     let problem = Sphere::new(4).unwrap();
     let options = RunOptions::new(Termination::new().max_iterations(30), 5);
-    for engine in mixed(10) {
+    for engine in mixed(10).into_iter().chain(newer()) {
         let islands = Archipelago::new(
             vec![engine.clone()],
             MigrationTopology::Ring,

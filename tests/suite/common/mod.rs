@@ -140,3 +140,23 @@ pub fn climbing_flights(
     }
     rows
 }
+
+/// `sum (x_i - target)^2` on a box the target lies outside of: the optimum
+/// is on the box's corner, which makes the engines push against the walls.
+pub struct Corner {
+    pub bounds: Bounds,
+    pub target: f64,
+}
+
+impl hpsoga::Problem for Corner {
+    fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+        Ok(hpsoga::Evaluation::feasible(
+            x.iter()
+                .map(|v| (v - self.target) * (v - self.target))
+                .sum(),
+        ))
+    }
+}
