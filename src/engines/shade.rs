@@ -22,8 +22,8 @@ pub enum ShadeVariant {
     /// L-SHADE (Tanabe and Fukunaga, IEEE CEC 2014): each memory cell is
     /// replaced by the weighted Lehmer mean of the generation's successes.
     Lshade,
-    /// jSO (Brest, Maucec and Boskovic, IEEE CEC 2017; first among the
-    /// DE entries of CEC 2017), after iL-SHADE: the last memory cell holds
+    /// jSO (Brest, Maucec and Boskovic, IEEE CEC 2017; second in that
+    /// year's competition), after iL-SHADE: the last memory cell holds
     /// 0.9 for both F and CR and is never updated; a cell becomes the mean
     /// of its old value and the new Lehmer mean; CR is at least 0.7 in the
     /// first quarter of the run and 0.6 in the second; F is at most 0.7 in
@@ -34,8 +34,8 @@ pub enum ShadeVariant {
 
 /// Differential evolution with success-history parameter adaptation and
 /// linear population-size reduction: L-SHADE (Tanabe and Fukunaga 2014)
-/// or jSO (Brest et al. 2017), the winners of the CEC 2014 and the best DE
-/// of the CEC 2017 single-objective competitions.
+/// or jSO (Brest et al. 2017): the winner of the CEC 2014 single-objective
+/// competition and the runner-up of CEC 2017's.
 ///
 /// Each generation, every target `x_i` makes a trial by
 /// current-to-p-best/1/bin,
