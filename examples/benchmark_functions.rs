@@ -66,7 +66,7 @@ struct Args {
     #[arg(long, default_value_t = 200_000)]
     evals: u64,
     /// Seeds per function and engine: 0 to SEEDS - 1.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     seeds: u64,
     /// Also run each engine followed by SLSQP on this share of the budget.
     #[arg(long)]

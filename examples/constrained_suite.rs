@@ -13,6 +13,7 @@
 //! error is at most 1e-4 of the best known value's magnitude. Seeds run side by side on rayon's threads, each run on one
 //! thread, so the table is the same on any machine.
 
+use std::process::ExitCode;
 use std::time::Instant;
 
 #[path = "shared/median.rs"]
@@ -34,7 +35,7 @@ struct Args {
     #[arg(long, default_value_t = 500_000)]
     evals: u64,
     /// Seeds per problem, engine and ranking: 0 to SEEDS - 1.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     seeds: u64,
     /// Problems, comma-separated numbers from 1 to 13.
     #[arg(
@@ -84,8 +85,17 @@ fn engine(name: &str, dimension: usize) -> Result<AnyEngine, Error> {
     })
 }
 
-fn main() -> Result<(), Error> {
-    let args = Args::parse();
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("constrained_suite: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), Error> {
     let problems: Vec<Cec2006> = (args.problems.iter())
         .map(|&n| Cec2006::new(n))
         .collect::<Result<_, _>>()?;

@@ -14,6 +14,7 @@
 //! the median, best and worst T over them, and the median wall time of a
 //! run. Per-run lines go to stderr.
 
+use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
@@ -36,7 +37,7 @@ struct Args {
     )]
     engines: Vec<String>,
     /// Seeds per engine, from --seed.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     seeds: u64,
     /// First seed.
     #[arg(long, default_value_t = 1)]
@@ -48,12 +49,27 @@ fn engine(preset: &Preset, name: &str, dimension: usize) -> Result<AnyEngine, Er
         "l-shade" | "lshade" => Lshade::new(dimension).into(),
         "jso" => Lshade::jso(dimension).into(),
         "cma-es" | "cmaes" => Cmaes::new(dimension).into(),
-        other => preset.engine(other.parse::<Algorithm>()?),
+        other => preset.engine(other.parse::<Algorithm>().map_err(|_| {
+            Error::setting(
+                "--engines",
+                name,
+                "HPSOGA, PSO, GA, DE, L-SHADE, jSO or CMA-ES",
+            )
+        })?),
     })
 }
 
-fn main() -> Result<(), Error> {
-    let args = Args::parse();
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("formation_engines: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), Error> {
     let preset = Preset::memetic();
     let problem = preset.problem(Scenario::duan2013())?;
     for name in &args.engines {

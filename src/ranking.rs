@@ -97,6 +97,7 @@ impl Ranking {
                 (false, true) => Ordering::Greater,
                 (false, false) => a.violation.total_cmp(&b.violation),
             },
+            // Taken above, before the validity test; kept for a total match.
             Ranking::Epsilon(schedule) => schedule.compare(a, b),
         }
     }
