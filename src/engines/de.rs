@@ -200,16 +200,7 @@ impl Engine for De {
             for j in 0..dim {
                 let crossed = j == always || rng.random::<f64>() < cr;
                 trial[j] = if crossed {
-                    let v = a[j] + f * (b[j] - c[j]);
-                    if v < lower[j] {
-                        midpoint(lower[j], target[j])
-                    } else if v > upper[j] {
-                        midpoint(upper[j], target[j])
-                    } else if v.is_nan() {
-                        target[j]
-                    } else {
-                        v
-                    }
+                    inside(a[j] + f * (b[j] - c[j]), (lower[j], upper[j]), target[j])
                 } else {
                     target[j]
                 };
@@ -262,13 +253,30 @@ impl Engine for De {
     }
 }
 
+/// A mutant coordinate `v` kept in `[lower, upper]`: halfway between the
+/// target's coordinate and the bound it crossed (as in SHADE), which keeps
+/// it inside without piling the population on the walls; the target's own
+/// coordinate for a NaN.
+#[inline]
+pub(super) fn inside(v: f64, (lower, upper): (f64, f64), target: f64) -> f64 {
+    if v < lower {
+        midpoint(lower, target)
+    } else if v > upper {
+        midpoint(upper, target)
+    } else if v.is_nan() {
+        target
+    } else {
+        v
+    }
+}
+
 /// The midpoint of a bound and a point inside the box: `(a + b) / 2`
 /// where that sum is finite (the bits every run has had), else a form that
 /// cannot overflow (both near `f64::MAX` of one sign), inside the box
 /// since the width is finite ([`Bounds::new`](crate::Bounds::new) refuses
 /// another).
 #[inline]
-pub(super) fn midpoint(bound: f64, point: f64) -> f64 {
+fn midpoint(bound: f64, point: f64) -> f64 {
     let m = 0.5 * (bound + point);
     if m.is_finite() {
         m

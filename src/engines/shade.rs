@@ -365,15 +365,7 @@ impl Engine for Lshade {
             for j in 0..dim {
                 trial[j] = if j == always || rng.random::<f64>() < cr {
                     let v = target[j] + f_w * (best[j] - target[j]) + f * (a[j] - b[j]);
-                    if v < lower[j] {
-                        super::de::midpoint(lower[j], target[j])
-                    } else if v > upper[j] {
-                        super::de::midpoint(upper[j], target[j])
-                    } else if v.is_nan() {
-                        target[j]
-                    } else {
-                        v
-                    }
+                    super::de::inside(v, (lower[j], upper[j]), target[j])
                 } else {
                     target[j]
                 };
