@@ -80,9 +80,6 @@ impl Ranking {
     /// comparison stays out of line so that the two common rules stay small.
     #[inline]
     pub fn compare(&self, a: &Evaluation, b: &Evaluation) -> Ordering {
-        if let Ranking::Epsilon(schedule) = self {
-            return epsilon_compare(schedule, a, b);
-        }
         match (a.is_valid(), b.is_valid()) {
             (false, false) => return Ordering::Equal,
             (true, false) => return Ordering::Less,
@@ -97,7 +94,6 @@ impl Ranking {
                 (false, true) => Ordering::Greater,
                 (false, false) => a.violation.total_cmp(&b.violation),
             },
-            // Taken above, before the validity test; kept for a total match.
             Ranking::Epsilon(schedule) => schedule.compare(a, b),
         }
     }
@@ -198,18 +194,6 @@ impl Ranking {
                 }
             }
         }
-    }
-}
-
-/// The epsilon comparison, invalid evaluations last (see
-/// [`Ranking::compare`]).
-#[inline(never)]
-fn epsilon_compare(schedule: &EpsilonSchedule, a: &Evaluation, b: &Evaluation) -> Ordering {
-    match (a.is_valid(), b.is_valid()) {
-        (false, false) => Ordering::Equal,
-        (true, false) => Ordering::Less,
-        (false, true) => Ordering::Greater,
-        (true, true) => schedule.compare(a, b),
     }
 }
 

@@ -574,9 +574,8 @@ impl CmaesState {
                 if broken || ill {
                     // Start the same search over rather than sample from
                     // a broken distribution.
-                    let centre = DVector::from_element(n, 0.5);
                     if broken {
-                        self.mean = centre;
+                        self.mean = DVector::from_element(n, 0.5);
                     }
                     self.reset(st.lambda, settings.initial_step);
                 }

@@ -193,7 +193,10 @@ impl EpsilonSchedule {
         Ok(())
     }
 
-    /// The epsilon comparison of two valid evaluations.
+    /// The epsilon comparison of two valid evaluations. Kept out of line:
+    /// [`Ranking::compare`](super::Ranking::compare) is inlined into the
+    /// engines' loops, where the two common rules should stay small.
+    #[inline(never)]
     pub(super) fn compare(&self, a: &Evaluation, b: &Evaluation) -> Ordering {
         let (ka, kb) = (self.excess(a), self.excess(b));
         ka.total_cmp(&kb)
