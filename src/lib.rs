@@ -25,6 +25,9 @@
 //!   ([`Problem::constraints`], [`ConstrainedProblem`] with
 //!   [`VectorConstrained`] and its [`ViolationMeasure`]).
 //! - [`testfns`]: the usual test functions, each a `Problem`.
+//! - [`multi`]: several objectives at once: NSGA-II on its run loop, an
+//!   archive of the non-dominated points, hypervolume, IGD and IGD+, and
+//!   the ZDT and DTLZ problems with their Pareto fronts.
 //! - [`formation`]: the paper's multi-UAV formation-reconfiguration
 //!   problem, for its point-mass aircraft or any vehicle model of yours.
 //! - [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4)
@@ -105,6 +108,7 @@ pub mod integrate;
 pub mod islands;
 pub mod lanes;
 mod local;
+pub mod multi;
 pub mod operators;
 mod optimizer;
 mod parallel;

@@ -91,7 +91,7 @@ impl Evaluator {
 /// evaluates eight points at a time in SIMD lanes (the formation problem)
 /// from padding every slice.
 #[cfg(feature = "parallel")]
-fn slice_rows(rows: usize, threads: usize) -> usize {
+pub(crate) fn slice_rows(rows: usize, threads: usize) -> usize {
     rows.div_ceil(4 * threads).max(1).next_multiple_of(8)
 }
 

@@ -15,6 +15,9 @@
 //!
 //! [`Cec2006`] holds the constrained problems g01 to g13.
 //!
+//! [`Zdt`] and [`Dtlz`] are the usual multi-objective problems, each a
+//! [`MultiProblem`](crate::multi::MultiProblem) with its Pareto front.
+//!
 //! [`ShiftedRotated`] moves any of them (but Schwefel's) off the origin
 //! and off the axes, as the CEC benchmarks do, so that neither a pull to
 //! the centre nor coordinate-wise moves find the optimum by construction.
@@ -31,10 +34,14 @@ use std::f64::consts::PI;
 use crate::error::{Error, Result};
 
 mod cec2006;
+mod dtlz;
 mod shifted_rotated;
+mod zdt;
 use crate::problem::{Bounds, Evaluation, EvaluationResult, Problem};
 pub use cec2006::Cec2006;
+pub use dtlz::Dtlz;
 pub use shifted_rotated::ShiftedRotated;
+pub use zdt::Zdt;
 
 /// A test function with a known optimum.
 pub trait Benchmark: Problem {

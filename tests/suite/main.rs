@@ -24,6 +24,7 @@ mod islands;
 mod json_roundtrip;
 mod lanes;
 mod local;
+mod multi;
 mod no_fly_zones;
 mod operators;
 mod problem_identity;
