@@ -170,6 +170,11 @@ pub struct IslandsDoctests;
 #[cfg(doctest)]
 pub struct EnginesDoctests;
 
+/// The code of `docs/multi-objective.md`, compiled and run as a doctest.
+#[doc = include_str!("../docs/multi-objective.md")]
+#[cfg(doctest)]
+pub struct MultiObjectiveDoctests;
+
 /// The guide to writing an engine (`docs/guide/engine.md`), compiled and run
 /// as a doctest.
 #[doc = include_str!("../docs/guide/engine.md")]

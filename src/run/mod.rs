@@ -624,8 +624,26 @@ pub(crate) fn uniform_points(bounds: &Bounds, points: &mut [f64], rng: &mut Sear
 #[cfg(all(test, feature = "serde"))]
 mod tests {
     use super::*;
-    use crate::testfns::Sphere;
     use crate::{AnyEngine, De, Pso, Termination};
+
+    /// The sum of squares, here rather than from `testfns`, which comes
+    /// after the run in the crate's layers.
+    struct Sphere(Bounds);
+
+    impl Sphere {
+        fn new(dimension: usize) -> Result<Self> {
+            Ok(Sphere(Bounds::uniform(dimension, -5.12, 5.12)?))
+        }
+    }
+
+    impl Problem for Sphere {
+        fn bounds(&self) -> &Bounds {
+            &self.0
+        }
+        fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+            Ok(Evaluation::feasible(x.iter().map(|v| v * v).sum()))
+        }
+    }
 
     fn stepped(engine: AnyEngine) -> Run<AnyEngine> {
         let sphere = Sphere::new(3).unwrap();
