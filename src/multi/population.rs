@@ -2,6 +2,7 @@
 //! population, an archive, a front.
 
 use super::dominance::{constrained_dominates, nondominated_ranks};
+use crate::error::{Error, Result};
 
 /// Points of one dimension, each with its objective vector and its total
 /// constraint violation, row after row: a multi-objective engine's
@@ -28,7 +29,11 @@ pub struct Scored {
     dimension: usize,
     objective_count: usize,
     points: Vec<f64>,
+    // A failed point's objectives and violation are infinite: JSON has no
+    // such number, so they are written as "inf".
+    #[cfg_attr(feature = "serde", serde(with = "crate::float_serde::vec"))]
     objectives: Vec<f64>,
+    #[cfg_attr(feature = "serde", serde(with = "crate::float_serde::vec"))]
     violations: Vec<f64>,
 }
 
@@ -45,18 +50,39 @@ impl Scored {
 
     /// From rows already laid out: `points` (`dimension` a row),
     /// `objectives` (`objective_count` a row) and one violation a row.
-    /// `None` when the lengths do not agree.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] naming the points or the objectives when
+    /// their length is not the violations' count of rows.
+    ///
+    /// ```
+    /// use hpsoga::multi::Scored;
+    /// let s = Scored::from_parts(1, 2, vec![0.1, 0.2], vec![1.0, 2.0, 2.0, 1.0], vec![0.0, 0.0])?;
+    /// assert_eq!(s.nondominated().len(), 2);
+    /// assert!(Scored::from_parts(1, 2, vec![0.1], vec![1.0, 2.0], vec![0.0, 0.0]).is_err());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
     pub fn from_parts(
         dimension: usize,
         objective_count: usize,
         points: Vec<f64>,
         objectives: Vec<f64>,
         violations: Vec<f64>,
-    ) -> Option<Self> {
+    ) -> Result<Self> {
         let n = violations.len();
-        (points.len() == n.checked_mul(dimension)?
-            && objectives.len() == n.checked_mul(objective_count)?)
-        .then_some(Scored {
+        for (what, len, width) in [
+            ("points", points.len(), dimension),
+            ("objectives", objectives.len(), objective_count),
+        ] {
+            if Some(len) != n.checked_mul(width) {
+                return Err(Error::LengthMismatch {
+                    what,
+                    actual: len,
+                    expected: n.saturating_mul(width),
+                });
+            }
+        }
+        Ok(Scored {
             dimension,
             objective_count,
             points,

@@ -458,8 +458,8 @@ impl<E: FrontEngine> FrontRun<E> {
         };
         match &mut self.phase {
             Phase::Initial(points) => {
-                let initial = Scored::from_parts(dim, m, std::mem::take(points), f, v)
-                    .expect("rows of the run's own lengths");
+                // The rows of the run's own lengths: this cannot fail.
+                let initial = Scored::from_parts(dim, m, std::mem::take(points), f, v)?;
                 self.phase = Phase::Running(self.engine.start(&mut context, initial));
             }
             Phase::Running(state) => self.engine.tell(state, &mut context, &f, &v),
@@ -611,5 +611,69 @@ impl<E: FrontEngine> FrontRun<E> {
             && self
                 .pending
                 .is_none_or(|n| n.saturating_mul(dim) <= self.all_candidates().len())
+    }
+}
+
+#[cfg(all(test, feature = "serde"))]
+mod tests {
+    use super::*;
+    use crate::multi::Nsga2;
+
+    /// Schaffer's problem on [-10, 10], by hand.
+    fn stepped(population: usize, steps: usize) -> FrontRun<Nsga2> {
+        let bounds = Bounds::uniform(1, -10.0, 10.0).unwrap();
+        let options = FrontOptions::new(Termination::new().max_iterations(20), 2);
+        let mut run =
+            FrontRun::new(Nsga2::new().population(population), &bounds, 2, options).unwrap();
+        for _ in 0..steps {
+            let f: Vec<f64> = run
+                .ask()
+                .iter()
+                .flat_map(|&x| [x * x, (x - 2.0).powi(2)])
+                .collect();
+            let v = vec![0.0; f.len() / 2];
+            run.tell(&f, &v).unwrap();
+        }
+        run
+    }
+
+    /// A checkpoint whose state does not fit its settings (as a file with a
+    /// forged checksum could hold) is refused, never run.
+    #[test]
+    fn a_state_that_does_not_fit_is_refused() {
+        let good = stepped(6, 3);
+        let (engine, bounds, options) = (
+            good.engine.clone(),
+            good.bounds.clone(),
+            good.options.clone(),
+        );
+        let read = |run: &FrontRun<Nsga2>| {
+            let bytes = run.to_checkpoint_bytes().unwrap();
+            FrontRun::from_checkpoint_bytes(engine.clone(), &bounds, 2, &options, &bytes)
+        };
+        assert!(read(&good).is_ok());
+
+        let mut forged = good.clone();
+        forged.phase = stepped(8, 3).phase;
+        assert!(
+            read(&forged)
+                .unwrap_err()
+                .to_string()
+                .contains("does not fit")
+        );
+
+        let mut forged = good.clone();
+        forged.archive.push(&[11.0], &[0.0, 0.0], 0.0);
+        assert!(read(&forged).is_err());
+
+        let mut forged = good.clone();
+        forged.pending = Some(7);
+        assert!(read(&forged).is_err());
+
+        let mut forged = stepped(6, 0);
+        if let Phase::Initial(points) = &mut forged.phase {
+            points.pop();
+        }
+        assert!(read(&forged).is_err());
     }
 }

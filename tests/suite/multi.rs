@@ -463,6 +463,11 @@ fn constrained_fronts_are_feasible_and_failures_never_enter_them() {
     .unwrap();
     assert!(report.invalid_evaluations > 0);
     assert!(report.archive.objectives().iter().all(|v| v.is_finite()));
+    // The report, infinite values of failed members included, reads back
+    // from JSON as it was.
+    let json = serde_json::to_string(&report).unwrap();
+    let read: hpsoga::multi::FrontReport = serde_json::from_str(&json).unwrap();
+    assert_eq!(read, report);
     assert!(report.archive.points().chunks(30).all(|x| x[1] <= 0.5));
 }
 
