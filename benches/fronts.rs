@@ -1,14 +1,14 @@
 //! The cost of ranking a front: non-dominated sorting of 10,000 points
 //! (two and three objectives) beside Deb's O(M N^2) fast non-dominated
-//! sort on the same points, the crowding distance, the hypervolume, and one
-//! NSGA-II generation on ZDT1.
+//! sort on the same points, the crowding distance, the hypervolume, and
+//! NSGA-II's generations on ZDT1 under each truncation.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hpsoga::multi::{
-    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, crowding_distances, dominates,
-    nondominated_ranks,
+    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Truncation, crowding_distances,
+    dominates, nondominated_ranks,
 };
 use hpsoga::testfns::Zdt;
 use hpsoga::{NoObserver, Parallelism, SearchRng, Termination};
@@ -97,14 +97,22 @@ fn generation(c: &mut Criterion) {
     let zdt1 = Zdt::new(1).unwrap();
     let mut group = c.benchmark_group("nsga2_zdt1");
     group.sample_size(20);
-    group.bench_function("100_generations_of_100", |b| {
-        b.iter(|| {
-            let options = FrontOptions::new(Termination::new().max_iterations(100), 1)
-                .parallelism(Parallelism::Serial);
-            let mut run = FrontRun::new(Nsga2::new(), zdt1.bounds(), 2, options).unwrap();
-            run.run(&zdt1, &mut NoObserver).unwrap()
-        })
-    });
+    for truncation in [
+        Truncation::Crowding,
+        Truncation::Pruning,
+        Truncation::Neighbours,
+    ] {
+        let name = format!("100_generations_of_100_{truncation:?}");
+        group.bench_function(&name, |b| {
+            b.iter(|| {
+                let options = FrontOptions::new(Termination::new().max_iterations(100), 1)
+                    .parallelism(Parallelism::Serial);
+                let engine = Nsga2::new().truncation(truncation);
+                let mut run = FrontRun::new(engine, zdt1.bounds(), 2, options).unwrap();
+                run.run(&zdt1, &mut NoObserver).unwrap()
+            })
+        });
+    }
     group.finish();
 }
 

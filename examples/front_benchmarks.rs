@@ -26,7 +26,9 @@ mod median;
 use median::median;
 
 use clap::Parser;
-use hpsoga::multi::{FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, igd, igd_plus};
+use hpsoga::multi::{
+    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Truncation, igd, igd_plus,
+};
 use hpsoga::testfns::{Dtlz, Zdt};
 use hpsoga::{NoObserver, Parallelism, Termination};
 use rayon::prelude::*;
@@ -49,6 +51,30 @@ struct Args {
     /// pymoo's fronts, as written by benches/reference/peers_front.py.
     #[arg(long)]
     peers: Option<std::path::PathBuf>,
+    /// How NSGA-II cuts its last front.
+    #[arg(long, value_enum, default_value_t = Cut::Neighbours)]
+    truncation: Cut,
+}
+
+/// `Truncation`, as the command line names it.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Cut {
+    /// Deb et al. 2002: one crowding-distance cut.
+    Crowding,
+    /// Kukkonen and Deb 2006: drop the most crowded, recompute, again.
+    Pruning,
+    /// Kukkonen and Deb 2006: by the distances to the M nearest neighbours.
+    Neighbours,
+}
+
+impl From<Cut> for Truncation {
+    fn from(cut: Cut) -> Truncation {
+        match cut {
+            Cut::Crowding => Truncation::Crowding,
+            Cut::Pruning => Truncation::Pruning,
+            Cut::Neighbours => Truncation::Neighbours,
+        }
+    }
 }
 
 struct Case {
@@ -132,8 +158,11 @@ fn run() -> Result<(), String> {
         ));
     }
     println!(
-        "NSGA-II, population {}, {} evaluations, seeds 1-{}: median (smallest-largest)\n",
-        args.population, args.evals, args.seeds
+        "NSGA-II ({:?} truncation), population {}, {} evaluations, seeds 1-{}: median (smallest-largest)\n",
+        Truncation::from(args.truncation),
+        args.population,
+        args.evals,
+        args.seeds
     );
     println!(
         "| problem | hypervolume, hpsoga | hypervolume, pymoo | IGD, hpsoga | IGD, pymoo | IGD+, hpsoga | IGD+, pymoo | front points | evaluations/s |"
@@ -149,7 +178,9 @@ fn run() -> Result<(), String> {
                 let options =
                     FrontOptions::new(Termination::new().max_evaluations(args.evals), seed)
                         .parallelism(Parallelism::Serial);
-                let engine = Nsga2::new().population(args.population);
+                let engine = Nsga2::new()
+                    .population(args.population)
+                    .truncation(args.truncation.into());
                 let mut run = FrontRun::new(
                     engine,
                     case.problem.bounds(),

@@ -3,8 +3,14 @@
 
     python3 -m venv /tmp/peers
     /tmp/peers/bin/pip install pymoo==0.6.2
-    /tmp/peers/bin/python benches/reference/peers_front.py > results/fronts-pymoo.json
-    cargo run --release --example front_benchmarks -- --peers results/fronts-pymoo.json
+    /tmp/peers/bin/python benches/reference/peers_front.py > /tmp/fronts-pymoo.json
+    cargo run --release --example front_benchmarks -- --peers /tmp/fronts-pymoo.json
+    /tmp/peers/bin/python benches/reference/peers_front.py all mnn > /tmp/fronts-mnn.json
+
+Arguments, both optional: a comma-separated list of problems (or "all"),
+and pymoo's crowding function for the survival ("cd", its default, or
+"mnn", its M-nearest-neighbour pruning, the counterpart of the crate's
+default truncation; "pcd", "2nn").
 
 ZDT1, ZDT2, ZDT3, ZDT4 and ZDT6 (30, 30, 30, 10 and 10 variables) and DTLZ1
 and DTLZ2 with 3 objectives (7 and 12 variables), pymoo's definitions;
@@ -23,6 +29,7 @@ import time
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.indicators.hv import HV
+from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
 from pymoo.optimize import minimize
 from pymoo.problems import get_problem
 
@@ -42,16 +49,18 @@ PROBLEMS = {
 
 
 def main():
-    wanted = sys.argv[1].split(",") if len(sys.argv) > 1 else list(PROBLEMS)
-    out = {"library": "pymoo 0.6.2", "algorithm": "NSGA2", "population": POPULATION,
-           "evaluations": EVALS, "problems": {}}
+    wanted = sys.argv[1].split(",") if len(sys.argv) > 1 and sys.argv[1] != "all" else list(PROBLEMS)
+    crowding = sys.argv[2] if len(sys.argv) > 2 else "cd"
+    out = {"library": "pymoo 0.6.2", "algorithm": "NSGA2", "crowding": crowding,
+           "population": POPULATION, "evaluations": EVALS, "problems": {}}
     for name in wanted:
         make, reference = PROBLEMS[name]
         fronts, hvs, seconds = [], [], []
         for seed in SEEDS:
             start = time.perf_counter()
-            res = minimize(make(), NSGA2(pop_size=POPULATION), ("n_eval", EVALS), seed=seed,
-                           verbose=False)
+            algorithm = NSGA2(pop_size=POPULATION,
+                              survival=RankAndCrowding(crowding_func=crowding))
+            res = minimize(make(), algorithm, ("n_eval", EVALS), seed=seed, verbose=False)
             seconds.append(time.perf_counter() - start)
             F = np.atleast_2d(res.F)
             fronts.append(F.tolist())

@@ -46,7 +46,7 @@ mod simplex;
 pub use dominance::{constrained_dominates, crowding_distances, dominates, nondominated_ranks};
 pub use engine::{FrontContext, FrontEngine};
 pub use indicators::{Hypervolume, igd, igd_plus};
-pub use nsga2::{Nsga2, Nsga2State};
+pub use nsga2::{Nsga2, Nsga2State, Truncation};
 pub use population::Scored;
 pub use problem::{MultiProblem, MultiResult, OneObjective};
 pub use run::{FrontObserver, FrontOptions, FrontProgress, FrontRecord, FrontReport, FrontRun};

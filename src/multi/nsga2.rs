@@ -32,9 +32,13 @@ const MAX_BREEDING_TRIES: usize = 20;
 /// `mutation_rate` (1 / dimension by default); a child equal to a member
 /// or to an earlier child is bred again. Parents and children are then
 /// sorted together into fronts under Deb's constrained domination, and
-/// the next population is filled front by front, the last front that does
-/// not fit whole cut by crowding distance. The defaults are the paper's
-/// and pymoo's: 100 members, 0.9, 15 and 20.
+/// the next population is filled front by front. The last front that does
+/// not fit whole is cut as `truncation` says: by default one member at a
+/// time, the most crowded by its nearest neighbours first (Kukkonen and
+/// Deb 2006, [`Truncation::Neighbours`]), which spreads the front evener
+/// than the paper's one cut by crowding distance
+/// ([`Truncation::Crowding`]). The other defaults are the paper's and
+/// pymoo's: 100 members, 0.9, 15 and 20.
 ///
 /// ```
 /// use hpsoga::Termination;
@@ -65,6 +69,133 @@ pub struct Nsga2 {
     /// The probability that a coordinate is mutated, in `[0, 1]`; `None`:
     /// 1 / dimension.
     pub mutation_rate: Option<f64>,
+    /// How the front that does not fit whole is cut.
+    pub truncation: Truncation,
+}
+
+/// How NSGA-II cuts the last front that does not fit whole into the next
+/// population.
+///
+/// ```
+/// use hpsoga::multi::{Nsga2, Truncation};
+/// assert_eq!(Nsga2::new().truncation, Truncation::Neighbours);
+/// let as_in_2002 = Nsga2::new().truncation(Truncation::Crowding);
+/// assert_eq!(as_in_2002.truncation, Truncation::Crowding);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Truncation {
+    /// Deb et al. 2002: the crowding distances are computed once and the
+    /// members with the largest kept.
+    Crowding,
+    /// Kukkonen and Deb 2006 ("Improved pruning of non-dominated solutions
+    /// based on crowding distance for bi-objective optimization
+    /// problems"): the most crowded member is dropped and its neighbours'
+    /// distances computed again, one member at a time. Evener fronts, at
+    /// the cost of one crowding computation a member dropped.
+    Pruning,
+    /// Kukkonen and Deb 2006 ("A fast and effective method for pruning of
+    /// non-dominated solutions in many-objective problems"): each member's
+    /// crowding is the product of the distances to its `M` nearest
+    /// neighbours in the front (objectives scaled to the front's range,
+    /// the extremes of each objective kept), and the most crowded member
+    /// is dropped, one at a time. The crowding distance's sum of
+    /// one-objective gaps says little of how crowded a point is in three
+    /// objectives or more; this does. The default: on the benchmark
+    /// fronts it gives the largest hypervolume of the three
+    /// (`docs/measurements/benchmarks.md`).
+    #[default]
+    Neighbours,
+}
+
+/// The members of `front` that survive [`Truncation::Neighbours`] down to
+/// `keep`, with their crowding (the product of the distances to their `M`
+/// nearest neighbours; infinite for the extremes).
+fn prune_by_neighbours(members: &Scored, front: &[usize], keep: usize) -> (Vec<usize>, Vec<f64>) {
+    let m = members.objective_count();
+    let k = front.len();
+    // The objectives scaled to [0, 1] over the front.
+    let mut scaled = vec![0.0; k * m];
+    let mut extreme = vec![false; k];
+    for j in 0..m {
+        let value = |p: usize| members.objectives_of(front[p])[j];
+        let (mut lo, mut hi) = (0, 0);
+        for p in 0..k {
+            if value(p) < value(lo) {
+                lo = p;
+            }
+            if value(p) > value(hi) {
+                hi = p;
+            }
+        }
+        extreme[lo] = true;
+        extreme[hi] = true;
+        let range = value(hi) - value(lo);
+        for p in 0..k {
+            scaled[p * m + j] = if range > 0.0 {
+                (value(p) - value(lo)) / range
+            } else {
+                0.0
+            };
+        }
+    }
+    let distance = |a: usize, b: usize| {
+        (0..m)
+            .map(|j| (scaled[a * m + j] - scaled[b * m + j]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let mut alive = vec![true; k];
+    // Each member's M nearest distances, ascending, and their product.
+    let nearest = |p: usize, alive: &[bool]| {
+        let mut d: Vec<f64> = (0..k)
+            .filter(|&q| q != p && alive[q])
+            .map(|q| distance(p, q))
+            .collect();
+        let take = m.min(d.len());
+        if take > 0 {
+            d.select_nth_unstable_by(take - 1, f64::total_cmp);
+        }
+        d.truncate(take);
+        d.sort_by(f64::total_cmp);
+        d
+    };
+    let mut neighbours: Vec<Vec<f64>> = (0..k).map(|p| nearest(p, &alive)).collect();
+    let density = |p: usize, neighbours: &[Vec<f64>]| {
+        if extreme[p] {
+            f64::INFINITY
+        } else {
+            neighbours[p].iter().product::<f64>()
+        }
+    };
+    let mut left = k;
+    while left > keep {
+        let worst = (0..k)
+            .filter(|&p| alive[p])
+            .min_by(|&a, &b| {
+                density(a, &neighbours)
+                    .total_cmp(&density(b, &neighbours))
+                    .then(a.cmp(&b))
+            })
+            .unwrap_or(0);
+        alive[worst] = false;
+        left -= 1;
+        // Only members that had the dropped one among their nearest need
+        // their neighbours again.
+        for p in 0..k {
+            if alive[p]
+                && neighbours[p]
+                    .last()
+                    .is_some_and(|&far| distance(p, worst) <= far)
+            {
+                neighbours[p] = nearest(p, &alive);
+            }
+        }
+    }
+    let survivors: Vec<usize> = (0..k).filter(|&p| alive[p]).collect();
+    let crowding = survivors.iter().map(|&p| density(p, &neighbours)).collect();
+    (survivors.iter().map(|&p| front[p]).collect(), crowding)
 }
 
 impl Default for Nsga2 {
@@ -75,6 +206,7 @@ impl Default for Nsga2 {
             crossover_eta: 15.0,
             mutation_eta: 20.0,
             mutation_rate: None,
+            truncation: Truncation::Neighbours,
         }
     }
 }
@@ -109,6 +241,12 @@ impl Nsga2 {
         self
     }
 
+    /// With the last front cut by `truncation`.
+    pub fn truncation(mut self, truncation: Truncation) -> Self {
+        self.truncation = truncation;
+        self
+    }
+
     /// With mutation rate `rate` per coordinate.
     pub fn mutation_rate(mut self, rate: f64) -> Self {
         self.mutation_rate = Some(rate);
@@ -118,7 +256,11 @@ impl Nsga2 {
     /// Ranks and crowding distances of `members`, and the indices of the
     /// best `keep` of them in the order NSGA-II fills a population: front
     /// by front, the last front cut by decreasing crowding distance.
-    fn survivors(members: &Scored, keep: usize) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+    fn survivors(
+        members: &Scored,
+        keep: usize,
+        truncation: Truncation,
+    ) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
         let m = members.objective_count();
         let n = members.len();
         let mut ranks = vec![0; n];
@@ -142,18 +284,47 @@ impl Nsga2 {
             }
             if chosen.len() + front.len() <= keep {
                 chosen.extend_from_slice(&front);
-            } else {
-                let mut order: Vec<usize> = (0..front.len()).collect();
-                order.sort_by(|&a, &b| distances[b].total_cmp(&distances[a]).then(a.cmp(&b)));
-                let room = keep - chosen.len();
-                chosen.extend(order[..room].iter().map(|&k| front[k]));
+                continue;
+            }
+            let room = keep - chosen.len();
+            match truncation {
+                Truncation::Crowding => {
+                    let mut order: Vec<usize> = (0..front.len()).collect();
+                    order.sort_by(|&a, &b| distances[b].total_cmp(&distances[a]).then(a.cmp(&b)));
+                    chosen.extend(order[..room].iter().map(|&k| front[k]));
+                }
+                Truncation::Pruning => {
+                    // Drop the most crowded member, recompute its
+                    // neighbours' distances, and again, until the rest fit.
+                    let mut alive = front;
+                    while alive.len() > room {
+                        let worst = (0..alive.len())
+                            .min_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)))
+                            .unwrap_or(0);
+                        alive.remove(worst);
+                        distances.truncate(alive.len());
+                        crowding_distances(members.objectives(), m, &alive, &mut distances);
+                    }
+                    for (&i, &d) in alive.iter().zip(&distances) {
+                        crowding[i] = d;
+                    }
+                    chosen.extend_from_slice(&alive);
+                }
+                Truncation::Neighbours => {
+                    let (alive, density) = prune_by_neighbours(members, &front, room);
+                    for (&i, &d) in alive.iter().zip(&density) {
+                        crowding[i] = d;
+                    }
+                    chosen.extend_from_slice(&alive);
+                }
             }
         }
         (chosen, ranks, crowding)
     }
 
-    fn settle(members: &Scored, keep: usize) -> Nsga2State {
-        let (chosen, ranks, crowding) = Nsga2::survivors(members, keep);
+    fn settle(&self, members: &Scored) -> Nsga2State {
+        let keep = self.population;
+        let (chosen, ranks, crowding) = Nsga2::survivors(members, keep, self.truncation);
         let mut next = Scored::new(members.dimension(), members.objective_count());
         for &i in &chosen {
             next.push(
@@ -243,7 +414,7 @@ impl FrontEngine for Nsga2 {
     }
 
     fn start(&self, _: &mut FrontContext<'_>, initial: Scored) -> Nsga2State {
-        Nsga2::settle(&initial, self.population)
+        self.settle(&initial)
     }
 
     fn ask(&self, state: &mut Nsga2State, context: &mut FrontContext<'_>) {
@@ -338,7 +509,7 @@ impl FrontEngine for Nsga2 {
             );
         }
         let offspring = std::mem::take(&mut state.offspring);
-        *state = Nsga2::settle(&merged, self.population);
+        *state = self.settle(&merged);
         state.offspring = offspring;
     }
 

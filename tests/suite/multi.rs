@@ -5,7 +5,7 @@
 
 use hpsoga::multi::{
     FrontOptions, FrontRun, Hypervolume, MultiProblem, MultiResult, Nsga2, OneObjective, Scored,
-    constrained_dominates, crowding_distances, igd, igd_plus, nondominated_ranks,
+    Truncation, constrained_dominates, crowding_distances, igd, igd_plus, nondominated_ranks,
 };
 use hpsoga::testfns::{Dtlz, Sphere, Zdt};
 use hpsoga::{Bounds, Control, Error, EvaluationFailure, NoObserver, Parallelism, Termination};
@@ -552,4 +552,30 @@ fn a_single_objective_problem_runs_through_one_objective() {
         .fold(f64::INFINITY, f64::min);
     assert!(report.archive.objectives()[0] <= best);
     let _: &Scored = &report.archive;
+}
+
+proptest! {
+    /// However it cuts the last front, NSGA-II keeps the population's size
+    /// and the front's two extremes.
+    #[test]
+    fn every_truncation_keeps_the_extremes_of_the_front(
+        f1 in prop::collection::btree_set(0u32..10_000, 20),
+        seed in any::<u64>(),
+        truncation in prop_oneof![Just(Truncation::Crowding), Just(Truncation::Pruning), Just(Truncation::Neighbours)],
+    ) {
+        // Twenty points on the line f2 = 1 - f1: none dominates another.
+        let f1: Vec<f64> = f1.into_iter().map(|v| f64::from(v) / 10_000.0).collect();
+        let bounds = Bounds::uniform(1, 0.0, 1.0).unwrap();
+        let options = FrontOptions::new(Termination::new().max_iterations(1), seed);
+        let mut run = FrontRun::new(Nsga2::new().population(10).truncation(truncation), &bounds, 2, options).unwrap();
+        for half in f1.chunks(10) {
+            assert_eq!(run.ask().len(), 10);
+            let f: Vec<f64> = half.iter().flat_map(|&a| [a, 1.0 - a]).collect();
+            run.tell(&f, &[0.0; 10]).unwrap();
+        }
+        let population = run.population();
+        prop_assert_eq!(population.len(), 10);
+        let kept: Vec<f64> = population.objectives().chunks(2).map(|r| r[0]).collect();
+        prop_assert!(kept.contains(&f1[0]) && kept.contains(&f1[19]), "{:?}", kept);
+    }
 }
