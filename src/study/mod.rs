@@ -22,11 +22,13 @@
 //! # Ok::<(), hpsoga::Error>(())
 //! ```
 
+mod front;
 mod preset;
 mod seeds;
 #[cfg(feature = "serde")]
 mod solution;
 
+pub use front::TimeEffortFront;
 pub use preset::{Algorithm, MAX_PRESET_SIZE, Preset, PresetName};
 pub use seeds::{Comparison, MAX_SEEDS, SeedRun, SeedStudy, SeedSummary};
 #[cfg(feature = "serde")]

@@ -579,3 +579,43 @@ proptest! {
         prop_assert!(kept.contains(&f1[0]) && kept.contains(&f1[19]), "{:?}", kept);
     }
 }
+
+/// The formation problem's two objectives: the time is the decision's
+/// interval length times the interval count (eq. 17), the effort and the
+/// violation are the formation problem's own, and a batch (in SIMD lanes)
+/// gives each decision the bits it gets alone.
+#[test]
+fn the_time_effort_front_reads_the_formation_problem() {
+    use hpsoga::formation::{FormationProblem, MinimumEffort, Scenario};
+    use hpsoga::study::TimeEffortFront;
+    use hpsoga::{Problem, SearchRng};
+    use rand::{RngExt, SeedableRng};
+
+    let front = TimeEffortFront::new(FormationProblem::new(Scenario::duan2013()).unwrap()).unwrap();
+    let effort = FormationProblem::new(Scenario::duan2013())
+        .unwrap()
+        .with_objective(MinimumEffort)
+        .unwrap();
+    let bounds = front.bounds().clone();
+    let mut rng = SearchRng::seed_from_u64(3);
+    let points: Vec<f64> = (0..9)
+        .flat_map(|_| {
+            bounds
+                .lower()
+                .iter()
+                .zip(bounds.upper())
+                .map(|(lo, hi)| lo + (hi - lo) * rng.random::<f64>())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let (f, v) = front.evaluate_rows(&points);
+    for (i, x) in points.chunks(bounds.dimension()).enumerate() {
+        assert_eq!(f[2 * i], 10.0 * x[x.len() - 1]);
+        let e = effort.evaluate(x).unwrap();
+        assert_eq!((f[2 * i + 1], v[i]), (e.objective, e.violation));
+        let mut alone = [0.0; 2];
+        assert_eq!(front.evaluate(x, &mut alone), Ok(v[i]));
+        assert_eq!(alone, [f[2 * i], f[2 * i + 1]]);
+    }
+    assert_ne!(front.fingerprint(), Problem::fingerprint(front.problem()));
+}
