@@ -2,7 +2,8 @@
 //! (the paper's "shortest time and minimum energy integrated control
 //! problem"), by the epsilon-constraint method: the minimum-time manoeuvre
 //! first, then the least effort with the time bounded, for a rising
-//! sweep of bounds, each solve started from the last one's manoeuvre.
+//! sweep of bounds, each solve started from the last one's manoeuvre, and
+//! from each weighted-sum solution with its own time as the bound.
 //! Every point is flown again by the independent re-simulation; the
 //! weighted-sum solutions (`formation::TimeAndEffort`) are set beside the
 //! front.
@@ -38,6 +39,10 @@ struct Args {
     /// Seed of the minimum-time solve and of every bounded one.
     #[arg(long, default_value_t = 2013)]
     seed: u64,
+    /// The engine of the minimum-time solve (and of the weighted sums):
+    /// hpsoga, pso, ga or de.
+    #[arg(long, default_value = "hpsoga")]
+    algorithm: String,
     /// Time bounds in the sweep, from the minimum time up.
     #[arg(long, default_value_t = 28, value_parser = clap::value_parser!(u64).range(2..))]
     points: u64,
@@ -118,12 +123,16 @@ fn bounded(preset: &Preset, bound: f64) -> Result<Aircraft, Error> {
 
 fn run() -> Result<(), Error> {
     let args = Args::parse();
+    let algorithm = Algorithm::ALL
+        .into_iter()
+        .find(|a| a.name().eq_ignore_ascii_case(&args.algorithm))
+        .ok_or_else(|| Error::setting("algorithm", &args.algorithm, "hpsoga, pso, ga or de"))?;
     let preset = Preset::memetic();
     let front = TimeEffortFront::new(preset.problem(Scenario::duan2013())?)?;
 
     // The minimum-time manoeuvre: the default command's solve.
     let fastest = preset.solve(
-        Algorithm::Hpsoga,
+        algorithm,
         &preset.problem(Scenario::duan2013())?,
         args.seed,
         &mut NoObserver,
@@ -140,18 +149,21 @@ fn run() -> Result<(), Error> {
     let mut points = vec![measure(&front, "minimum time".into(), &x)?];
 
     // The sweep: least effort with T <= b, from the last manoeuvre.
-    for k in 1..args.points {
-        let bound = t_min * (1.0 + (args.last - 1.0) * k as f64 / (args.points - 1) as f64);
+    let least_effort = |bound: f64, start: &[f64]| -> Result<Option<Vec<f64>>, Error> {
         let problem = bounded(&preset, bound)?;
         let options = RunOptions::new(Termination::new().max_evaluations(args.evals), args.seed)
             .ranking(Ranking::Feasibility)
-            .initial_population(Population::from_points(x.len(), x.clone())?)
+            .initial_population(Population::from_points(start.len(), start.to_vec())?)
             .stage(LocalSearch::new().budget_share(0.95).starts(1));
         let report = De::new()
             .population(4)
             .minimize_with(&problem, &options, &mut NoObserver)?;
-        if report.best.is_feasible() {
-            x = report.best_point.clone();
+        Ok(report.best.is_feasible().then_some(report.best_point))
+    };
+    for k in 1..args.points {
+        let bound = t_min * (1.0 + (args.last - 1.0) * k as f64 / (args.points - 1) as f64);
+        if let Some(better) = least_effort(bound, &x)? {
+            x = better;
         }
         points.push(measure(&front, format!("T <= {bound:.2} s"), &x)?);
     }
@@ -162,13 +174,24 @@ fn run() -> Result<(), Error> {
         let problem = preset
             .problem(Scenario::duan2013())?
             .with_objective(TimeAndEffort::new(1.0, w)?)?;
-        let report = preset.solve(Algorithm::Hpsoga, &problem, args.seed, &mut NoObserver)?;
-        weighted.push(measure(
-            &front,
-            format!("T + {w} effort"),
-            &report.best_point,
-        )?);
+        let report = preset.solve(algorithm, &problem, args.seed, &mut NoObserver)?;
+        let point = measure(&front, format!("T + {w} effort"), &report.best_point)?;
+        // The same refinement from the weighted sum's own manoeuvre, with
+        // its time as the bound: where the sum found a better basin than
+        // the sweep, the front takes it.
+        let bound = point.terminal_time_s;
+        let start = (bound <= t_min * args.last).then(|| point.decision.clone());
+        weighted.push(point);
+        if let Some(start) = start {
+            let refined = least_effort(bound, &start)?.unwrap_or(start);
+            points.push(measure(
+                &front,
+                format!("T <= {bound:.2} s, from T + {w} effort"),
+                &refined,
+            )?);
+        }
     }
+    points.sort_by(|a, b| a.terminal_time_s.total_cmp(&b.terminal_time_s));
 
     // The front: the verified sweep points no other verified one dominates.
     let mut kept = Scored::new(1, 2);
