@@ -56,6 +56,14 @@ struct Args {
     /// solves set beside the front; none to skip them.
     #[arg(long, value_delimiter = ',', default_value = "0.25,1,4")]
     weights: Vec<f64>,
+    /// A generated fleet of this many aircraft (`Scenario::line_to_wedge`)
+    /// instead of the reference scenario (0).
+    #[arg(long, default_value_t = 0)]
+    fleet: usize,
+    /// Let the local stage use the problem's exact derivatives, each call
+    /// counted as this many evaluations (what larger fleets need).
+    #[arg(long)]
+    exact_derivatives: Option<u64>,
     /// Where the front's JSON goes.
     #[arg(long, default_value = "results/front.json")]
     out: PathBuf,
@@ -71,6 +79,9 @@ type Aircraft = FormationProblem<PointMassAircraft, 6, 3>;
 #[derive(serde::Serialize)]
 struct Point {
     label: String,
+    /// The bound on the time it was solved under, s (its own time for the
+    /// minimum-time and weighted-sum solves).
+    bound_s: f64,
     terminal_time_s: f64,
     control_effort_s: f64,
     verified: bool,
@@ -93,6 +104,7 @@ fn measure(
     let check = front.problem().recheck(x, &RecheckSettings::default())?;
     Ok(Point {
         label,
+        bound_s: f[0],
         terminal_time_s: f[0],
         control_effort_s: f[1],
         verified: violation == 0.0 && check.is_solution,
@@ -103,13 +115,22 @@ fn measure(
     })
 }
 
-/// The reference scenario with the time bounded by `bound`, s.
-fn bounded(preset: &Preset, bound: f64) -> Result<Aircraft, Error> {
-    let scenario: Scenario<PointMassAircraft, 6, 3> = Scenario::duan2013();
+/// The scenario: the reference one, or `Scenario::line_to_wedge(fleet)`.
+fn scenario(fleet: usize) -> Result<Scenario<PointMassAircraft, 6, 3>, Error> {
+    if fleet == 0 {
+        Ok(Scenario::duan2013())
+    } else {
+        Scenario::line_to_wedge(fleet)
+    }
+}
+
+/// The scenario with each interval at most `longest_interval` long, s:
+/// the time bounded by `n_p` times it (eq. 17).
+fn bounded(preset: &Preset, fleet: usize, longest_interval: f64) -> Result<Aircraft, Error> {
+    let scenario = scenario(fleet)?;
     let (lower, _) = scenario.interval_length_range();
-    let intervals = scenario.intervals() as f64;
     let scenario = ScenarioBuilder::from(scenario)
-        .interval_length(lower, bound / intervals)
+        .interval_length(lower, longest_interval)
         .build()?;
     // One metre inside the slot tolerance, so that the manoeuvre the RK4
     // nodes put at the limit is not a few centimetres over it when the
@@ -128,12 +149,12 @@ fn run() -> Result<(), Error> {
         .find(|a| a.name().eq_ignore_ascii_case(&args.algorithm))
         .ok_or_else(|| Error::setting("algorithm", &args.algorithm, "hpsoga, pso, ga or de"))?;
     let preset = Preset::memetic();
-    let front = TimeEffortFront::new(preset.problem(Scenario::duan2013())?)?;
+    let front = TimeEffortFront::new(preset.problem(scenario(args.fleet)?)?)?;
 
     // The minimum-time manoeuvre: the default command's solve.
     let fastest = preset.solve(
         algorithm,
-        &preset.problem(Scenario::duan2013())?,
+        &preset.problem(scenario(args.fleet)?)?,
         args.seed,
         &mut NoObserver,
     )?;
@@ -148,58 +169,101 @@ fn run() -> Result<(), Error> {
     let t_min = front.terminal_time(&x);
     let mut points = vec![measure(&front, "minimum time".into(), &x)?];
 
-    // The sweep: least effort with T <= b, from the last manoeuvre.
-    let least_effort = |bound: f64, start: &[f64]| -> Result<Option<Vec<f64>>, Error> {
-        let problem = bounded(&preset, bound)?;
+    // Least effort with T <= bound, by the local stage from `start`.
+    let intervals = scenario(args.fleet)?.intervals() as f64;
+    let least_effort = |longest_interval: f64, start: &[f64]| -> Result<Option<Vec<f64>>, Error> {
+        let problem = bounded(&preset, args.fleet, longest_interval)?;
         let options = RunOptions::new(Termination::new().max_evaluations(args.evals), args.seed)
             .ranking(Ranking::Feasibility)
             .initial_population(Population::from_points(start.len(), start.to_vec())?)
-            .stage(LocalSearch::new().budget_share(0.95).starts(1));
+            .stage(
+                LocalSearch::new()
+                    .budget_share(0.95)
+                    .starts(1)
+                    .exact_derivatives(args.exact_derivatives),
+            );
         let report = De::new()
             .population(4)
             .minimize_with(&problem, &options, &mut NoObserver)?;
         Ok(report.best.is_feasible().then_some(report.best_point))
     };
-    for k in 1..args.points {
-        let bound = t_min * (1.0 + (args.last - 1.0) * k as f64 / (args.points - 1) as f64);
-        if let Some(better) = least_effort(bound, &x)? {
-            x = better;
-        }
-        points.push(measure(&front, format!("T <= {bound:.2} s"), &x)?);
-    }
+    let effort = |x: &[f64]| -> f64 {
+        let mut f = [0.0; 2];
+        front.evaluate(x, &mut f).map_or(f64::INFINITY, |_| f[1])
+    };
 
-    // The weighted sums, each a full solve of the default preset.
+    // The weighted sums, each a full solve of the default preset, and each
+    // refined with its own time as the bound.
     let mut weighted = Vec::new();
+    let mut basins: Vec<(f64, Vec<f64>)> = Vec::new();
     for &w in &args.weights {
         let problem = preset
-            .problem(Scenario::duan2013())?
+            .problem(scenario(args.fleet)?)?
             .with_objective(TimeAndEffort::new(1.0, w)?)?;
         let report = preset.solve(algorithm, &problem, args.seed, &mut NoObserver)?;
         let point = measure(&front, format!("T + {w} effort"), &report.best_point)?;
-        // The same refinement from the weighted sum's own manoeuvre, with
-        // its time as the bound: where the sum found a better basin than
-        // the sweep, the front takes it.
         let bound = point.terminal_time_s;
-        let start = (bound <= t_min * args.last).then(|| point.decision.clone());
+        let start = point.decision.clone();
         weighted.push(point);
-        if let Some(start) = start {
-            let refined = least_effort(bound, &start)?.unwrap_or(start);
+        // Its own interval length as the bound: no refined time above its.
+        if let Some(refined) = least_effort(start[start.len() - 1], &start)? {
             points.push(measure(
                 &front,
                 format!("T <= {bound:.2} s, from T + {w} effort"),
                 &refined,
             )?);
+            basins.push((bound, refined));
         }
     }
-    points.sort_by(|a, b| a.terminal_time_s.total_cmp(&b.terminal_time_s));
 
-    // The front: the verified sweep points no other verified one dominates.
+    // The sweep: least effort with T <= b, from the last bound's manoeuvre
+    // and from the least-effort weighted-sum manoeuvre that the bound
+    // admits (a sum may have found a better basin than the continuation).
+    for k in 1..args.points {
+        let bound = t_min * (1.0 + (args.last - 1.0) * k as f64 / (args.points - 1) as f64);
+        let longest = bound / intervals;
+        let mut best = least_effort(longest, &x)?;
+        let basin = basins
+            .iter()
+            .filter(|(t, _)| *t <= bound)
+            .min_by(|a, b| effort(&a.1).total_cmp(&effort(&b.1)));
+        if let Some((_, start)) = basin
+            && effort(start) < best.as_deref().map_or(effort(&x), effort)
+            && let Some(other) = least_effort(longest, start)?
+            && effort(&other) < best.as_deref().map_or(f64::INFINITY, effort)
+        {
+            best = Some(other);
+        }
+        if let Some(better) = best {
+            x = better;
+        }
+        let mut point = measure(&front, format!("T <= {bound:.2} s"), &x)?;
+        point.bound_s = bound;
+        points.push(point);
+    }
+    points.sort_by(|a, b| a.bound_s.total_cmp(&b.bound_s));
+
+    // The front: the verified points, the weighted sums' among them, that
+    // no other verified point dominates.
+    // A bound the last manoeuvre already met leaves it where it was: one
+    // copy of each point.
+    let mut candidates: Vec<&Point> = Vec::new();
+    for p in points.iter().chain(&weighted).filter(|p| p.verified) {
+        if !candidates.iter().any(|q| q.decision == p.decision) {
+            candidates.push(p);
+        }
+    }
     let mut kept = Scored::new(1, 2);
-    for (i, p) in points.iter().enumerate().filter(|(_, p)| p.verified) {
+    for (i, p) in candidates.iter().enumerate() {
         kept.push(&[i as f64], &[p.terminal_time_s, p.control_effort_s], 0.0);
     }
     let kept = kept.nondominated();
-    let on_front: Vec<&Point> = kept.points().iter().map(|&i| &points[i as usize]).collect();
+    let mut on_front: Vec<&Point> = kept
+        .points()
+        .iter()
+        .map(|&i| candidates[i as usize])
+        .collect();
+    on_front.sort_by(|a, b| a.terminal_time_s.total_cmp(&b.terminal_time_s));
 
     println!("| point | T (s) | control effort (s) | verified | RMS slot error (m) |");
     println!("|---|---|---|---|---|");
@@ -224,22 +288,27 @@ fn run() -> Result<(), Error> {
         t_min
     );
     for w in &weighted {
-        let covered = on_front.iter().any(|p| {
-            p.terminal_time_s <= w.terminal_time_s && p.control_effort_s <= w.control_effort_s
+        let by = on_front.iter().find(|p| {
+            !std::ptr::eq(**p, w)
+                && p.terminal_time_s <= w.terminal_time_s
+                && p.control_effort_s <= w.control_effort_s
         });
-        println!(
-            "{}: {}",
-            w.label,
-            if covered {
-                "dominated or equalled by a front point"
-            } else {
-                "not dominated by any front point"
-            }
-        );
+        let on = on_front.iter().any(|p| std::ptr::eq(*p, w));
+        match (by, on) {
+            (Some(p), _) => println!(
+                "{}: dominated or equalled by {} ({:.2} s, {:.1} s)",
+                w.label, p.label, p.terminal_time_s, p.control_effort_s
+            ),
+            (None, true) => println!("{}: on the front itself", w.label),
+            (None, false) => println!(
+                "{}: not a re-simulated solution, and above no front point",
+                w.label
+            ),
+        }
     }
 
     let json = serde_json::json!({
-        "scenario": "duan2013",
+        "scenario": if args.fleet == 0 { "duan2013".to_string() } else { format!("line_to_wedge({})", args.fleet) },
         "seed": args.seed,
         "minimum_time_s": t_min,
         "front": on_front,
