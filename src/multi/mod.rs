@@ -31,6 +31,7 @@
 //! options, observer and report), `evaluate` (batches on threads) and
 //! `checkpoint` (feature `serde`).
 
+mod breed;
 #[cfg(feature = "serde")]
 mod checkpoint;
 mod dominance;
@@ -42,12 +43,14 @@ mod population;
 mod problem;
 mod run;
 mod simplex;
+mod truncation;
 
 pub use dominance::{constrained_dominates, crowding_distances, dominates, nondominated_ranks};
 pub use engine::{FrontContext, FrontEngine};
 pub use indicators::{Hypervolume, igd, igd_plus};
-pub use nsga2::{Nsga2, Nsga2State, Truncation};
+pub use nsga2::{Nsga2, Nsga2State};
 pub use population::Scored;
 pub use problem::{MultiProblem, MultiResult, OneObjective};
 pub use run::{FrontObserver, FrontOptions, FrontProgress, FrontRecord, FrontReport, FrontRun};
 pub use simplex::simplex_lattice;
+pub use truncation::Truncation;

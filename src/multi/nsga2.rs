@@ -1,23 +1,18 @@
 //! NSGA-II (Deb, Pratap, Agarwal and Meyarivan 2002), as a
 //! [`FrontEngine`].
 
-use std::collections::HashSet;
-
-use rand::RngExt;
-use rand::seq::SliceRandom;
-
+use crate::engine::SearchRng;
 use crate::error::{Error, Result};
-use crate::operators::{polynomial_mutation, simulated_binary_crossover};
 use crate::problem::Bounds;
 use crate::termination::Termination;
+
+use super::breed::{Deck, Variation, breed};
 
 use super::dominance::{crowding_distances, nondominated_ranks};
 use super::engine::{FrontContext, FrontEngine};
 use super::population::Scored;
-
-/// Pairs of parents bred in a row whose children are all duplicates,
-/// before a duplicate is taken.
-const MAX_BREEDING_TRIES: usize = 20;
+pub use super::truncation::Truncation;
+use super::truncation::prune_by_neighbours;
 
 /// NSGA-II: the elitist non-dominated sorting genetic algorithm of Deb,
 /// Pratap, Agarwal and Meyarivan ("A fast and elitist multiobjective
@@ -71,131 +66,6 @@ pub struct Nsga2 {
     pub mutation_rate: Option<f64>,
     /// How the front that does not fit whole is cut.
     pub truncation: Truncation,
-}
-
-/// How NSGA-II cuts the last front that does not fit whole into the next
-/// population.
-///
-/// ```
-/// use hpsoga::multi::{Nsga2, Truncation};
-/// assert_eq!(Nsga2::new().truncation, Truncation::Neighbours);
-/// let as_in_2002 = Nsga2::new().truncation(Truncation::Crowding);
-/// assert_eq!(as_in_2002.truncation, Truncation::Crowding);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub enum Truncation {
-    /// Deb et al. 2002: the crowding distances are computed once and the
-    /// members with the largest kept.
-    Crowding,
-    /// Kukkonen and Deb 2006 ("Improved pruning of non-dominated solutions
-    /// based on crowding distance for bi-objective optimization
-    /// problems"): the most crowded member is dropped and its neighbours'
-    /// distances computed again, one member at a time. Evener fronts, at
-    /// the cost of one crowding computation a member dropped.
-    Pruning,
-    /// Kukkonen and Deb 2006 ("A fast and effective method for pruning of
-    /// non-dominated solutions in many-objective problems"): each member's
-    /// crowding is the product of the distances to its `M` nearest
-    /// neighbours in the front (objectives scaled to the front's range,
-    /// the extremes of each objective kept), and the most crowded member
-    /// is dropped, one at a time. The crowding distance's sum of
-    /// one-objective gaps says little of how crowded a point is in three
-    /// objectives or more; this does. The default: on the benchmark
-    /// fronts it gives the largest hypervolume of the three
-    /// (`docs/measurements/benchmarks.md`).
-    #[default]
-    Neighbours,
-}
-
-/// The members of `front` that survive [`Truncation::Neighbours`] down to
-/// `keep`, with their crowding (the product of the distances to their `M`
-/// nearest neighbours; infinite for the extremes).
-fn prune_by_neighbours(members: &Scored, front: &[usize], keep: usize) -> (Vec<usize>, Vec<f64>) {
-    let m = members.objective_count();
-    let k = front.len();
-    // The objectives scaled to [0, 1] over the front.
-    let mut scaled = vec![0.0; k * m];
-    let mut extreme = vec![false; k];
-    for j in 0..m {
-        let value = |p: usize| members.objectives_of(front[p])[j];
-        let (mut lo, mut hi) = (0, 0);
-        for p in 0..k {
-            if value(p) < value(lo) {
-                lo = p;
-            }
-            if value(p) > value(hi) {
-                hi = p;
-            }
-        }
-        extreme[lo] = true;
-        extreme[hi] = true;
-        let range = value(hi) - value(lo);
-        for p in 0..k {
-            scaled[p * m + j] = if range > 0.0 {
-                (value(p) - value(lo)) / range
-            } else {
-                0.0
-            };
-        }
-    }
-    let distance = |a: usize, b: usize| {
-        (0..m)
-            .map(|j| (scaled[a * m + j] - scaled[b * m + j]).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    };
-    let mut alive = vec![true; k];
-    // Each member's M nearest distances, ascending, and their product.
-    let nearest = |p: usize, alive: &[bool]| {
-        let mut d: Vec<f64> = (0..k)
-            .filter(|&q| q != p && alive[q])
-            .map(|q| distance(p, q))
-            .collect();
-        let take = m.min(d.len());
-        if take > 0 {
-            d.select_nth_unstable_by(take - 1, f64::total_cmp);
-        }
-        d.truncate(take);
-        d.sort_by(f64::total_cmp);
-        d
-    };
-    let mut neighbours: Vec<Vec<f64>> = (0..k).map(|p| nearest(p, &alive)).collect();
-    let density = |p: usize, neighbours: &[Vec<f64>]| {
-        if extreme[p] {
-            f64::INFINITY
-        } else {
-            neighbours[p].iter().product::<f64>()
-        }
-    };
-    let mut left = k;
-    while left > keep {
-        let worst = (0..k)
-            .filter(|&p| alive[p])
-            .min_by(|&a, &b| {
-                density(a, &neighbours)
-                    .total_cmp(&density(b, &neighbours))
-                    .then(a.cmp(&b))
-            })
-            .unwrap_or(0);
-        alive[worst] = false;
-        left -= 1;
-        // Only members that had the dropped one among their nearest need
-        // their neighbours again.
-        for p in 0..k {
-            if alive[p]
-                && neighbours[p]
-                    .last()
-                    .is_some_and(|&far| distance(p, worst) <= far)
-            {
-                neighbours[p] = nearest(p, &alive);
-            }
-        }
-    }
-    let survivors: Vec<usize> = (0..k).filter(|&p| alive[p]).collect();
-    let crowding = survivors.iter().map(|&p| density(p, &neighbours)).collect();
-    (survivors.iter().map(|&p| front[p]).collect(), crowding)
 }
 
 impl Default for Nsga2 {
@@ -418,74 +288,28 @@ impl FrontEngine for Nsga2 {
     }
 
     fn ask(&self, state: &mut Nsga2State, context: &mut FrontContext<'_>) {
-        let n = state.members.len();
-        let dim = state.members.dimension();
-        let (lower, upper) = (context.bounds.lower(), context.bounds.upper());
-        let rate = self.mutation_rate.unwrap_or(1.0 / dim as f64);
-        let rng = &mut *context.rng;
-        // Contestants come in pairs from shuffled decks of the members, so
-        // that every member enters as many tournaments as every other (two
-        // a generation), as Deb's and pymoo's mating selection do.
-        let mut deck: Vec<usize> = Vec::with_capacity(2 * n);
-        let mut pick = |rng: &mut crate::SearchRng| {
-            if deck.len() < 2 {
-                let mut fresh: Vec<usize> = (0..n).collect();
-                fresh.shuffle(rng);
-                // A member left over from the last deck must not meet
-                // itself: it goes after the new deck's first member.
-                deck.splice(0..0, fresh);
-                let last = deck.len() - 1;
-                if deck.len() > n && deck[last] == deck[last - 1] {
-                    deck.swap(last - 1, 0);
-                }
-            }
-            let (a, b) = (deck.pop().unwrap_or(0), deck.pop().unwrap_or(0));
-            // The crowded comparison: rank, then crowding distance.
-            let better = state.ranks[b] < state.ranks[a]
-                || (state.ranks[b] == state.ranks[a] && state.crowding[b] > state.crowding[a]);
+        let mut deck = Deck::new(state.members.len());
+        let (ranks, crowding) = (&state.ranks, &state.crowding);
+        // The crowded comparison: rank, then crowding distance.
+        let pick = |rng: &mut SearchRng| {
+            let (a, b) = deck.pair(rng);
+            let better = ranks[b] < ranks[a] || (ranks[b] == ranks[a] && crowding[b] > crowding[a]);
             if better { b } else { a }
         };
-        state.offspring.resize(n * dim, 0.0);
-        let mut u = vec![0.0; 3 * dim];
-        let (mut c1, mut c2) = (vec![0.0; dim], vec![0.0; dim]);
-        // A child equal to a member or to an earlier child would spend an
-        // evaluation on a point already known, and take a second place in
-        // its front: it is bred again (as pymoo eliminates duplicates), a
-        // few times at most.
-        let key = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
-        let mut seen: HashSet<Vec<u64>> =
-            state.members.points().chunks_exact(dim).map(key).collect();
-        let mut row = 0;
-        let mut tries = 0;
-        while row < n {
-            let (p1, p2) = (pick(rng), pick(rng));
-            let (x1, x2) = (state.members.point(p1), state.members.point(p2));
-            if rng.random::<f64>() < self.crossover_probability {
-                u.iter_mut().for_each(|v| *v = rng.random());
-                simulated_binary_crossover(
-                    x1,
-                    x2,
-                    lower,
-                    upper,
-                    self.crossover_eta,
-                    &u,
-                    &mut c1,
-                    &mut c2,
-                );
-            } else {
-                c1.copy_from_slice(x1);
-                c2.copy_from_slice(x2);
-            }
-            tries += 1;
-            for child in [&mut c1, &mut c2] {
-                polynomial_mutation(child, lower, upper, self.mutation_eta, rate, rng);
-                if row < n && (seen.insert(key(child)) || tries > MAX_BREEDING_TRIES) {
-                    state.offspring[row * dim..(row + 1) * dim].copy_from_slice(child);
-                    row += 1;
-                    tries = 0;
-                }
-            }
-        }
+        let variation = Variation {
+            crossover_probability: self.crossover_probability,
+            crossover_eta: self.crossover_eta,
+            mutation_eta: self.mutation_eta,
+            mutation_rate: self.mutation_rate,
+        };
+        breed(
+            &state.members,
+            context.bounds,
+            variation,
+            context.rng,
+            pick,
+            &mut state.offspring,
+        );
     }
 
     fn candidates<'s>(&self, state: &'s Nsga2State) -> &'s [f64] {
