@@ -27,7 +27,7 @@ use median::median;
 
 use clap::Parser;
 use hpsoga::multi::{
-    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Truncation, igd, igd_plus,
+    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Nsga3, Truncation, igd, igd_plus,
 };
 use hpsoga::testfns::{Dtlz, Zdt};
 use hpsoga::{NoObserver, Parallelism, Termination};
@@ -51,6 +51,9 @@ struct Args {
     /// pymoo's fronts, as written by benches/reference/peers_front.py.
     #[arg(long)]
     peers: Option<std::path::PathBuf>,
+    /// NSGA-III instead of NSGA-II (its population set by its directions).
+    #[arg(long)]
+    nsga3: bool,
     /// How NSGA-II cuts its last front.
     #[arg(long, value_enum, default_value_t = Cut::Neighbours)]
     truncation: Cut,
@@ -157,12 +160,18 @@ fn run() -> Result<(), String> {
             args.problems
         ));
     }
+    let engine = if args.nsga3 {
+        "NSGA-III (Das-Dennis directions, 100 members in two objectives, 92 in three)".to_string()
+    } else {
+        format!(
+            "NSGA-II ({:?} truncation), population {}",
+            Truncation::from(args.truncation),
+            args.population
+        )
+    };
     println!(
-        "NSGA-II ({:?} truncation), population {}, {} evaluations, seeds 1-{}: median (smallest-largest)\n",
-        Truncation::from(args.truncation),
-        args.population,
-        args.evals,
-        args.seeds
+        "{engine}, {} evaluations, seeds 1-{}: median (smallest-largest)\n",
+        args.evals, args.seeds
     );
     println!(
         "| problem | hypervolume, hpsoga | hypervolume, pymoo | IGD, hpsoga | IGD, pymoo | IGD+, hpsoga | IGD+, pymoo | front points | evaluations/s |"
@@ -178,16 +187,20 @@ fn run() -> Result<(), String> {
                 let options =
                     FrontOptions::new(Termination::new().max_evaluations(args.evals), seed)
                         .parallelism(Parallelism::Serial);
-                let engine = Nsga2::new()
-                    .population(args.population)
-                    .truncation(args.truncation.into());
-                let mut run = FrontRun::new(
-                    engine,
-                    case.problem.bounds(),
-                    case.problem.objective_count(),
-                    options,
-                )?;
-                let report = run.run(case.problem.as_ref(), &mut NoObserver)?;
+                let (bounds, m) = (case.problem.bounds(), case.problem.objective_count());
+                let report = if args.nsga3 {
+                    // Das-Dennis directions: 99 partitions in two
+                    // objectives (100), 12 in three (91, 92 members).
+                    let engine = Nsga3::new(m, if m == 2 { 99 } else { 12 })?;
+                    FrontRun::new(engine, bounds, m, options)?
+                        .run(case.problem.as_ref(), &mut NoObserver)?
+                } else {
+                    let engine = Nsga2::new()
+                        .population(args.population)
+                        .truncation(args.truncation.into());
+                    FrontRun::new(engine, bounds, m, options)?
+                        .run(case.problem.as_ref(), &mut NoObserver)?
+                };
                 let front = report.population.nondominated();
                 Ok((front.objectives().to_vec(), front.len() as f64))
             })

@@ -8,9 +8,11 @@
     /tmp/peers/bin/python benches/reference/peers_front.py all mnn > /tmp/fronts-mnn.json
 
 Arguments, both optional: a comma-separated list of problems (or "all"),
-and pymoo's crowding function for the survival ("cd", its default, or
-"mnn", its M-nearest-neighbour pruning, the counterpart of the crate's
-default truncation; "pcd", "2nn").
+and pymoo's crowding function for NSGA-II's survival ("cd", its default,
+or "mnn", its M-nearest-neighbour pruning, the counterpart of the crate's
+default truncation; "pcd", "2nn"), or "nsga3" for pymoo's NSGA3 with
+Das-Dennis directions of 99 partitions in two objectives and 12 in three
+(100 and 91 directions; populations of 100 and 92).
 
 ZDT1, ZDT2, ZDT3, ZDT4 and ZDT6 (30, 30, 30, 10 and 10 variables) and DTLZ1
 and DTLZ2 with 3 objectives (7 and 12 variables), pymoo's definitions;
@@ -28,6 +30,8 @@ import time
 
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.algorithms.moo.nsga3 import NSGA3
+from pymoo.util.ref_dirs import get_reference_directions
 from pymoo.indicators.hv import HV
 from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
 from pymoo.optimize import minimize
@@ -51,15 +55,22 @@ PROBLEMS = {
 def main():
     wanted = sys.argv[1].split(",") if len(sys.argv) > 1 and sys.argv[1] != "all" else list(PROBLEMS)
     crowding = sys.argv[2] if len(sys.argv) > 2 else "cd"
-    out = {"library": "pymoo 0.6.2", "algorithm": "NSGA2", "crowding": crowding,
+    out = {"library": "pymoo 0.6.2", "algorithm": "NSGA3" if crowding == "nsga3" else "NSGA2",
+           "crowding": crowding,
            "population": POPULATION, "evaluations": EVALS, "problems": {}}
     for name in wanted:
         make, reference = PROBLEMS[name]
         fronts, hvs, seconds = [], [], []
         for seed in SEEDS:
             start = time.perf_counter()
-            algorithm = NSGA2(pop_size=POPULATION,
-                              survival=RankAndCrowding(crowding_func=crowding))
+            if crowding == "nsga3":
+                m = len(reference)
+                directions = get_reference_directions("das-dennis", m,
+                                                      n_partitions=99 if m == 2 else 12)
+                algorithm = NSGA3(ref_dirs=directions, pop_size=100 if m == 2 else 92)
+            else:
+                algorithm = NSGA2(pop_size=POPULATION,
+                                  survival=RankAndCrowding(crowding_func=crowding))
             res = minimize(make(), algorithm, ("n_eval", EVALS), seed=seed, verbose=False)
             seconds.append(time.perf_counter() - start)
             F = np.atleast_2d(res.F)

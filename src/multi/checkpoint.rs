@@ -136,6 +136,7 @@ where
         path: &str,
     ) -> Result<Self> {
         engine.validate(&options.termination)?;
+        engine.check_objectives(objective_count)?;
         let payload = unframe(MAGIC, bytes, path)?;
         let corrupt =
             |e: postcard::Error| refuse(path, format!("corrupt or of another engine: {e}"));

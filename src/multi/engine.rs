@@ -51,6 +51,18 @@ pub trait FrontEngine {
     /// first bad setting.
     fn validate(&self, termination: &Termination) -> Result<()>;
 
+    /// Checks the settings against the problem's objective count (an
+    /// engine whose settings have one, as reference directions do).
+    /// Called before the first evaluation; the default accepts any.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`](crate::Error::InvalidSetting) naming the
+    /// setting.
+    fn check_objectives(&self, objective_count: usize) -> Result<()> {
+        let _ = objective_count;
+        Ok(())
+    }
+
     /// The size of the initial population the run draws.
     fn population_size(&self) -> usize;
 

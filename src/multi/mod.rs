@@ -39,6 +39,7 @@ mod engine;
 mod evaluate;
 mod indicators;
 mod nsga2;
+mod nsga3;
 mod population;
 mod problem;
 mod run;
@@ -49,6 +50,7 @@ pub use dominance::{constrained_dominates, crowding_distances, dominates, nondom
 pub use engine::{FrontContext, FrontEngine};
 pub use indicators::{Hypervolume, igd, igd_plus};
 pub use nsga2::{Nsga2, Nsga2State};
+pub use nsga3::{Nsga3, Nsga3State};
 pub use population::Scored;
 pub use problem::{MultiProblem, MultiResult, OneObjective};
 pub use run::{FrontObserver, FrontOptions, FrontProgress, FrontRecord, FrontReport, FrontRun};

@@ -238,6 +238,7 @@ impl<E: FrontEngine> FrontRun<E> {
             ));
         }
         engine.validate(t)?;
+        engine.check_objectives(objective_count)?;
         let size = engine.population_size();
         let dim = bounds.dimension();
         let width = dim.max(objective_count);

@@ -158,25 +158,41 @@ proptest! {
         }
     }
 
-    /// Every candidate NSGA-II asks for lies inside the bounds, whatever
-    /// they are.
+    /// Every candidate NSGA-II and NSGA-III ask for lies inside the
+    /// bounds, whatever they are.
     #[test]
-    fn nsga2_keeps_every_candidate_inside_the_bounds(
+    fn front_engines_keep_every_candidate_inside_the_bounds(
         corners in prop::collection::vec((-1e6f64..1e6, 1e-9f64..1e6), 1..5),
         seed in any::<u64>(),
     ) {
         let lower: Vec<f64> = corners.iter().map(|c| c.0).collect();
         let upper: Vec<f64> = corners.iter().map(|c| c.0 + c.1).collect();
         let bounds = Bounds::new(lower, upper).unwrap();
-        let options = FrontOptions::new(Termination::new().max_iterations(5), seed);
-        let mut run = FrontRun::new(Nsga2::new().population(10), &bounds, 2, options).unwrap();
-        while !run.is_finished() {
-            let x = run.ask().to_vec();
-            prop_assert!(x.chunks(bounds.dimension()).all(|r| bounds.contains(r)));
-            let f: Vec<f64> = x.chunks(bounds.dimension()).flat_map(|r| [r[0], -r[0] * r[0]]).collect();
-            run.tell(&f, &vec![0.0; f.len() / 2]).unwrap();
-        }
+        inside(FrontRun::new(Nsga2::new().population(10), &bounds, 2, options(seed)).unwrap(), &bounds)?;
+        let nsga3 = hpsoga::multi::Nsga3::new(2, 9).unwrap();
+        inside(FrontRun::new(nsga3, &bounds, 2, options(seed)).unwrap(), &bounds)?;
     }
+}
+
+fn options(seed: u64) -> FrontOptions {
+    FrontOptions::new(Termination::new().max_iterations(5), seed)
+}
+
+/// Runs `run` by hand on (x0, -x0^2), checking each candidate.
+fn inside<E: hpsoga::multi::FrontEngine>(
+    mut run: FrontRun<E>,
+    bounds: &Bounds,
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    while !run.is_finished() {
+        let x = run.ask().to_vec();
+        prop_assert!(x.chunks(bounds.dimension()).all(|r| bounds.contains(r)));
+        let f: Vec<f64> = x
+            .chunks(bounds.dimension())
+            .flat_map(|r| [r[0], -r[0] * r[0]])
+            .collect();
+        run.tell(&f, &vec![0.0; f.len() / 2]).unwrap();
+    }
+    Ok(())
 }
 
 #[test]
@@ -618,4 +634,103 @@ fn the_time_effort_front_reads_the_formation_problem() {
         assert_eq!(alone, [f[2 * i], f[2 * i + 1]]);
     }
     assert_ne!(front.fingerprint(), Problem::fingerprint(front.problem()));
+}
+
+#[test]
+fn nsga3_spreads_dtlz_fronts_and_keeps_the_run_contracts() {
+    use hpsoga::multi::Nsga3;
+    // DTLZ2 at 20,000 evaluations: near the unit sphere and evenly along
+    // the directions, by IGD against the lattice.
+    let dtlz2 = Dtlz::new(2, 3).unwrap();
+    let report = FrontRun::minimize(
+        Nsga3::new(3, 12).unwrap(),
+        &dtlz2,
+        Termination::new().max_evaluations(20_000),
+        4,
+    )
+    .unwrap();
+    let front = report.population.nondominated();
+    assert_eq!(report.population.len(), 92);
+    assert!(igd(front.objectives(), &dtlz2.pareto_front(30), 3).unwrap() < 0.06);
+
+    // The same front on two threads, and after a resume.
+    let options = |p| FrontOptions::new(Termination::new().max_iterations(30), 2).parallelism(p);
+    let engine = Nsga3::new(3, 6).unwrap();
+    let serial = FrontRun::new(
+        engine.clone(),
+        dtlz2.bounds(),
+        3,
+        options(Parallelism::Serial),
+    )
+    .unwrap()
+    .run(&dtlz2, &mut NoObserver)
+    .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let threaded = pool.install(|| {
+        FrontRun::new(
+            engine.clone(),
+            dtlz2.bounds(),
+            3,
+            options(Parallelism::Parallel),
+        )
+        .unwrap()
+        .run(&dtlz2, &mut NoObserver)
+        .unwrap()
+    });
+    assert_eq!(serial.population, threaded.population);
+    let mut half = FrontRun::new(
+        engine.clone(),
+        dtlz2.bounds(),
+        3,
+        options(Parallelism::Serial),
+    )
+    .unwrap();
+    for _ in 0..11 {
+        let (f, v) = dtlz2.evaluate_rows(half.ask());
+        half.tell(&f, &v).unwrap();
+    }
+    let bytes = half.to_checkpoint_bytes().unwrap();
+    let mut resumed = FrontRun::from_checkpoint_bytes(
+        engine.clone(),
+        dtlz2.bounds(),
+        3,
+        &options(Parallelism::Serial),
+        &bytes,
+    )
+    .unwrap();
+    assert_eq!(
+        resumed.run(&dtlz2, &mut NoObserver).unwrap().population,
+        serial.population
+    );
+
+    // Directions of another objective count, or bad ones, are refused.
+    let zdt1 = Zdt::new(1).unwrap();
+    let e = FrontRun::new(engine, zdt1.bounds(), 2, options(Parallelism::Serial))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("directions"), "{e}");
+    assert!(Nsga3::with_directions(2, vec![1.0, -1.0]).is_err());
+    assert!(Nsga3::with_directions(2, vec![0.0, 0.0]).is_err());
+    assert!(Nsga3::with_directions(2, vec![0.5, 0.5, 1.0]).is_err());
+    assert!(
+        Nsga3::new(3, 1_000)
+            .unwrap_err()
+            .to_string()
+            .contains("100,000")
+    );
+
+    // Constraints: every archived point of SRN feasible.
+    let srn = Srn(Bounds::uniform(2, -20.0, 20.0).unwrap());
+    let report = FrontRun::minimize(
+        Nsga3::new(2, 49).unwrap(),
+        &srn,
+        Termination::new().max_evaluations(5_000),
+        2,
+    )
+    .unwrap();
+    assert!(!report.archive.is_empty());
+    assert!(report.archive.violations().iter().all(|v| *v == 0.0));
 }
