@@ -27,7 +27,8 @@ use median::median;
 
 use clap::Parser;
 use hpsoga::multi::{
-    FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Nsga3, Truncation, igd, igd_plus,
+    FrontIslands, FrontMigration, FrontOptions, FrontRun, Hypervolume, MultiProblem, Nsga2, Nsga3,
+    Truncation, igd, igd_plus,
 };
 use hpsoga::testfns::{Dtlz, Zdt};
 use hpsoga::{NoObserver, Parallelism, Termination};
@@ -51,6 +52,11 @@ struct Args {
     /// pymoo's fronts, as written by benches/reference/peers_front.py.
     #[arg(long)]
     peers: Option<std::path::PathBuf>,
+    /// NSGA-II on this many islands (`FrontIslands`: the population and
+    /// the budget split between them, 4 members migrating along a ring
+    /// every 10 iterations); 1: one run.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..64))]
+    islands: u64,
     /// NSGA-III instead of NSGA-II (its population set by its directions).
     #[arg(long)]
     nsga3: bool,
@@ -194,6 +200,33 @@ fn run() -> Result<(), String> {
                     let engine = Nsga3::new(m, if m == 2 { 99 } else { 12 })?;
                     FrontRun::new(engine, bounds, m, options)?
                         .run(case.problem.as_ref(), &mut NoObserver)?
+                } else if args.islands > 1 {
+                    // The population split over the islands, the budget
+                    // too; the final front is the islands' together.
+                    let engine = Nsga2::new()
+                        .population(args.population / args.islands as usize)
+                        .truncation(args.truncation.into());
+                    let each = FrontOptions::new(
+                        Termination::new().max_evaluations(args.evals / args.islands as u64),
+                        seed,
+                    );
+                    let mut islands = FrontIslands::new(
+                        vec![engine; args.islands as usize],
+                        case.problem.as_ref(),
+                        each,
+                        FrontMigration::new(10, 4)?,
+                    )?;
+                    let report = islands.run(case.problem.as_ref())?;
+                    let mut all = report.islands[0].population.clone();
+                    for island in &report.islands[1..] {
+                        let p = &island.population;
+                        for i in 0..p.len() {
+                            all.push(p.point(i), p.objectives_of(i), p.violations()[i]);
+                        }
+                    }
+                    let mut first = report.islands[0].clone();
+                    first.population = all;
+                    first
                 } else {
                     let engine = Nsga2::new()
                         .population(args.population)

@@ -15,7 +15,8 @@ use crate::run::checkpoint::{
 };
 
 use super::engine::FrontEngine;
-use super::run::{FrontOptions, FrontRun};
+use super::report::FrontOptions;
+use super::run::FrontRun;
 
 const MAGIC: &[u8; 8] = b"HPSOGA-F";
 

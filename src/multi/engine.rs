@@ -89,6 +89,28 @@ pub trait FrontEngine {
     /// The current population.
     fn population<'s>(&self, state: &'s Self::State) -> &'s Scored;
 
+    /// Whether the engine takes migrants through
+    /// [`immigrate`](FrontEngine::immigrate): what
+    /// [`FrontIslands`](super::FrontIslands) checks before its first
+    /// evaluation. `false` by default.
+    fn takes_migrants(&self) -> bool {
+        false
+    }
+
+    /// Takes evaluated points from another island into the population, as
+    /// the engine's own survival judges them against its members. Called
+    /// between a [`tell`](FrontEngine::tell) and the next
+    /// [`ask`](FrontEngine::ask), with points inside the bounds and finite
+    /// values. The default does nothing.
+    fn immigrate(
+        &self,
+        state: &mut Self::State,
+        context: &mut FrontContext<'_>,
+        migrants: &Scored,
+    ) {
+        let _ = (state, context, migrants);
+    }
+
     /// Whether `state` is one these settings could make inside `bounds`
     /// with `objective_count` objectives (a checkpoint read back is
     /// checked with it). The default trusts the state.

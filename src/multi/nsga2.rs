@@ -337,6 +337,26 @@ impl FrontEngine for Nsga2 {
         state.offspring = offspring;
     }
 
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    /// Migrants join the members, and the population is settled again:
+    /// the best `population` of both by rank and truncation.
+    fn immigrate(&self, state: &mut Nsga2State, _: &mut FrontContext<'_>, migrants: &Scored) {
+        let mut merged = state.members.clone();
+        for i in 0..migrants.len() {
+            merged.push(
+                migrants.point(i),
+                migrants.objectives_of(i),
+                migrants.violations()[i],
+            );
+        }
+        let offspring = std::mem::take(&mut state.offspring);
+        *state = self.settle(&merged);
+        state.offspring = offspring;
+    }
+
     fn population<'s>(&self, state: &'s Nsga2State) -> &'s Scored {
         &state.members
     }

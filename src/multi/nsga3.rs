@@ -522,6 +522,24 @@ impl FrontEngine for Nsga3 {
         state.members = self.survive(state, &merged, context.rng);
     }
 
+    fn takes_migrants(&self) -> bool {
+        true
+    }
+
+    /// Migrants join the members, and the reference-direction survival
+    /// keeps `population` of both.
+    fn immigrate(&self, state: &mut Nsga3State, context: &mut FrontContext<'_>, migrants: &Scored) {
+        let mut merged = state.members.clone();
+        for i in 0..migrants.len() {
+            merged.push(
+                migrants.point(i),
+                migrants.objectives_of(i),
+                migrants.violations()[i],
+            );
+        }
+        state.members = self.survive(state, &merged, context.rng);
+    }
+
     fn population<'s>(&self, state: &'s Nsga3State) -> &'s Scored {
         &state.members
     }

@@ -1,5 +1,4 @@
-//! [`FrontRun`]: the run loop of a multi-objective engine, with its
-//! options, observer and report.
+//! [`FrontRun`]: the run loop of a multi-objective engine.
 
 use std::time::{Duration, Instant};
 
@@ -8,7 +7,6 @@ use rand::SeedableRng;
 use crate::engine::SearchRng;
 use crate::error::{Error, Result};
 use crate::fingerprint::Fingerprint;
-use crate::parallel::Parallelism;
 use crate::problem::Bounds;
 use crate::run::{Control, NoObserver};
 use crate::termination::{StopReason, Termination};
@@ -17,121 +15,7 @@ use super::engine::{FrontContext, FrontEngine};
 use super::evaluate::Evaluator;
 use super::population::Scored;
 use super::problem::{MultiProblem, MultiResult};
-
-/// What a [`FrontRun`] is besides its engine: when it ends, its seed and
-/// where it evaluates.
-///
-/// ```
-/// use hpsoga::{Parallelism, Termination};
-/// use hpsoga::multi::FrontOptions;
-/// let o = FrontOptions::new(Termination::new().max_evaluations(5_000), 3)
-///     .parallelism(Parallelism::Serial);
-/// assert_eq!(o.seed, 3);
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub struct FrontOptions {
-    /// When the run ends: an iteration or evaluation limit, and a stall
-    /// limit counted in iterations that added nothing to the archive. A
-    /// target value means nothing for several objectives and is refused.
-    pub termination: Termination,
-    /// The seed of the run's one random stream.
-    pub seed: u64,
-    /// Where batches are evaluated; the results do not depend on it.
-    pub parallelism: Parallelism,
-}
-
-impl FrontOptions {
-    /// Ends by `termination`, draws from `seed`, evaluates where
-    /// [`Parallelism::default`] says.
-    pub fn new(termination: Termination, seed: u64) -> Self {
-        FrontOptions {
-            termination,
-            seed,
-            parallelism: Parallelism::default(),
-        }
-    }
-
-    /// Evaluates where `parallelism` says.
-    pub fn parallelism(mut self, parallelism: Parallelism) -> Self {
-        self.parallelism = parallelism;
-        self
-    }
-}
-
-/// What a [`FrontObserver`] sees after each iteration.
-#[derive(Debug, Clone, Copy)]
-#[non_exhaustive]
-pub struct FrontProgress<'a> {
-    /// Iterations completed (0 after the initial population).
-    pub iteration: usize,
-    /// Points evaluated so far.
-    pub evaluations: u64,
-    /// The engine's population.
-    pub population: &'a Scored,
-    /// The archive: every point evaluated so far that no other dominates.
-    pub archive: &'a Scored,
-}
-
-/// Watches a [`FrontRun`] after every iteration and may end it; any
-/// `FnMut(&FrontProgress) -> Control` closure is one.
-pub trait FrontObserver {
-    /// Called once after the initial population and after every
-    /// iteration.
-    fn observe(&mut self, progress: &FrontProgress<'_>) -> Control;
-}
-
-impl<F: FnMut(&FrontProgress<'_>) -> Control> FrontObserver for F {
-    fn observe(&mut self, progress: &FrontProgress<'_>) -> Control {
-        self(progress)
-    }
-}
-
-impl FrontObserver for NoObserver {
-    fn observe(&mut self, _: &FrontProgress<'_>) -> Control {
-        Control::Continue
-    }
-}
-
-/// One iteration of a [`FrontReport`]'s history.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct FrontRecord {
-    /// Points evaluated by the end of the iteration.
-    pub evaluations: u64,
-    /// Points in the archive then.
-    pub archive_size: usize,
-}
-
-/// What a [`FrontRun`] gives back.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub struct FrontReport {
-    /// Every point evaluated in the run that no other evaluated point
-    /// dominates under Deb's constrained domination: the feasible
-    /// non-dominated points once one is feasible, in the order they were
-    /// found.
-    pub archive: Scored,
-    /// The engine's last population (its
-    /// [`nondominated`](Scored::nondominated) rows are what pymoo reports
-    /// as a result).
-    pub population: Scored,
-    /// Points evaluated.
-    pub evaluations: u64,
-    /// Iterations after the initial population.
-    pub iterations: usize,
-    /// Evaluations that failed or gave a value that was not finite (or a
-    /// negative violation), each kept as the worst point.
-    pub invalid_evaluations: u64,
-    /// Why the run ended.
-    pub stop_reason: Option<StopReason>,
-    /// One record an iteration, the initial population's first.
-    pub history: Vec<FrontRecord>,
-    /// Wall time spent in [`FrontRun::run`].
-    pub elapsed: Duration,
-}
+use super::report::{FrontObserver, FrontOptions, FrontProgress, FrontRecord, FrontReport};
 
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -578,6 +462,85 @@ impl<E: FrontEngine> FrontRun<E> {
             self.elapsed = before + clock.elapsed();
         }
         Ok(self.report())
+    }
+
+    /// Evaluates the pending candidates (asking for them if need be) with
+    /// `problem` on the calling thread and tells their results: one
+    /// iteration of [`run`](Self::run), without its observer. Returns why
+    /// the run ended, if it has.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run).
+    pub fn step(&mut self, problem: &dyn MultiProblem) -> Result<Option<StopReason>> {
+        self.check_problem(problem)?;
+        if self.is_finished() {
+            return Ok(self.stop);
+        }
+        let (objectives, violations) = problem.evaluate_rows(self.ask());
+        self.tell(&objectives, &violations)
+    }
+
+    /// Takes evaluated points from elsewhere (another island's front) into
+    /// the archive and, where the engine takes migrants, into its
+    /// population, judged by the engine's own survival.
+    ///
+    /// # Errors
+    /// [`Error::OutOfOrder`] before the initial population is told, with an
+    /// ask pending or after the end; [`Error::LengthMismatch`] for points
+    /// of another dimension or objective count; [`Error::InvalidSetting`]
+    /// for a point outside the bounds, a value that is not finite or a
+    /// negative violation. The run is unchanged by any of them.
+    pub fn immigrate(&mut self, migrants: &Scored) -> Result<()> {
+        if self.stop.is_some() || self.pending.is_some() {
+            return Err(Error::OutOfOrder(
+                "migrants with an ask pending or after the end",
+            ));
+        }
+        if migrants.dimension() != self.bounds.dimension()
+            || migrants.objective_count() != self.objective_count
+        {
+            return Err(Error::LengthMismatch {
+                what: "migrants (dimension, objectives)",
+                actual: migrants.dimension(),
+                expected: self.bounds.dimension(),
+            });
+        }
+        let valid = (0..migrants.len()).all(|i| {
+            let v = migrants.violations()[i];
+            self.bounds.contains(migrants.point(i))
+                && migrants.objectives_of(i).iter().all(|f| f.is_finite())
+                && v.is_finite()
+                && v >= 0.0
+        });
+        if !valid {
+            return Err(Error::setting(
+                "migrants",
+                "a point outside the bounds or a value that is not finite",
+                "evaluated points inside the bounds with finite values",
+            ));
+        }
+        let progress = self.progress();
+        let Phase::Running(state) = &mut self.phase else {
+            return Err(Error::OutOfOrder(
+                "migrants before the initial population is told",
+            ));
+        };
+        for i in 0..migrants.len() {
+            self.archive.offer(
+                migrants.point(i),
+                migrants.objectives_of(i),
+                migrants.violations()[i],
+            );
+        }
+        let mut context = FrontContext {
+            bounds: &self.bounds,
+            objective_count: self.objective_count,
+            rng: &mut self.rng,
+            iteration: self.iterations,
+            progress,
+        };
+        self.engine.immigrate(state, &mut context, migrants);
+        Ok(())
     }
 
     /// The report so far.

@@ -734,3 +734,87 @@ fn nsga3_spreads_dtlz_fronts_and_keeps_the_run_contracts() {
     assert!(!report.archive.is_empty());
     assert!(report.archive.violations().iter().all(|v| *v == 0.0));
 }
+
+#[test]
+fn front_islands_are_the_same_on_any_number_of_threads_and_exchange_members() {
+    use hpsoga::multi::{FrontIslands, FrontMigration, Nsga3};
+    let zdt1 = Zdt::new(1).unwrap();
+    let options = FrontOptions::new(Termination::new().max_iterations(25), 11);
+    let engines = vec![Nsga2::new().population(20); 4];
+    let run = |migration: FrontMigration| {
+        FrontIslands::new(engines.clone(), &zdt1, options.clone(), migration)
+            .unwrap()
+            .run(&zdt1)
+            .unwrap()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let migrating = FrontMigration::new(5, 3).unwrap();
+    let a = one.install(|| run(migrating));
+    let b = two.install(|| run(migrating));
+    assert_eq!(a, b);
+    // Without migrants each island is the run of its own seed alone.
+    let alone = run(FrontMigration::new(5, 0).unwrap());
+    let islands = FrontIslands::new(
+        engines.clone(),
+        &zdt1,
+        options.clone(),
+        FrontMigration::new(5, 0).unwrap(),
+    )
+    .unwrap();
+    for (island, report) in islands.runs().iter().zip(&alone.islands) {
+        let own = FrontOptions::new(Termination::new().max_iterations(25), island.options().seed);
+        let single = FrontRun::minimize(
+            Nsga2::new().population(20),
+            &zdt1,
+            own.termination,
+            own.seed,
+        )
+        .unwrap();
+        assert_eq!(single.population, report.population);
+    }
+    // Migration changes what the islands find; the union archive holds no
+    // point another dominates.
+    assert_ne!(a.islands[1].population, alone.islands[1].population);
+    let front = &a.archive;
+    for i in 0..front.len() {
+        assert!(
+            !(0..front.len())
+                .any(|j| hpsoga::multi::dominates(front.objectives_of(j), front.objectives_of(i)))
+        );
+    }
+    // NSGA-III islands too; bad settings are refused by name.
+    let dtlz2 = Dtlz::new(2, 3).unwrap();
+    let three = FrontIslands::new(
+        vec![Nsga3::new(3, 4).unwrap(); 2],
+        &dtlz2,
+        options.clone(),
+        migrating,
+    )
+    .unwrap()
+    .run(&dtlz2)
+    .unwrap();
+    assert_eq!(three.islands.len(), 2);
+    let err = |e: hpsoga::Error| e.to_string();
+    assert!(
+        err(FrontIslands::new(Vec::<Nsga2>::new(), &zdt1, options.clone(), migrating).unwrap_err())
+            .contains("islands")
+    );
+    assert!(
+        err(FrontIslands::new(
+            engines.clone(),
+            &zdt1,
+            options.clone(),
+            FrontMigration::new(5, 21).unwrap()
+        )
+        .unwrap_err())
+        .contains("migrants")
+    );
+    assert!(FrontMigration::new(0, 3).is_err());
+}
