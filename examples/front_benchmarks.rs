@@ -207,7 +207,7 @@ fn run() -> Result<(), String> {
                         .population(args.population / args.islands as usize)
                         .truncation(args.truncation.into());
                     let each = FrontOptions::new(
-                        Termination::new().max_evaluations(args.evals / args.islands as u64),
+                        Termination::new().max_evaluations(args.evals / args.islands),
                         seed,
                     );
                     let mut islands = FrontIslands::new(
