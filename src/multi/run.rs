@@ -332,7 +332,8 @@ impl<E: FrontEngine> FrontRun<E> {
                 self.invalid += 1;
             }
         }
-        self.evaluations += n as u64;
+        // Saturating: a forged checkpoint may hold any count.
+        self.evaluations = self.evaluations.saturating_add(n as u64);
         let progress = self.progress();
         let mut context = FrontContext {
             bounds: &self.bounds,
@@ -350,8 +351,12 @@ impl<E: FrontEngine> FrontRun<E> {
             Phase::Running(state) => self.engine.tell(state, &mut context, &f, &v),
         }
         if !self.history.is_empty() {
-            self.iterations += 1;
-            self.since_improvement = if added { 0 } else { self.since_improvement + 1 };
+            self.iterations = self.iterations.saturating_add(1);
+            self.since_improvement = if added {
+                0
+            } else {
+                self.since_improvement.saturating_add(1)
+            };
         }
         self.history.push(FrontRecord {
             evaluations: self.evaluations,

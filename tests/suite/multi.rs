@@ -10,6 +10,7 @@ use hpsoga::multi::{
 use hpsoga::testfns::{Dtlz, Sphere, Zdt};
 use hpsoga::{Bounds, Control, Error, EvaluationFailure, NoObserver, Parallelism, Termination};
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 
 /// Ranks by the definition: peel off, again and again, the rows no
 /// remaining row dominates.
@@ -817,4 +818,67 @@ fn front_islands_are_the_same_on_any_number_of_threads_and_exchange_members() {
         .contains("migrants")
     );
     assert!(FrontMigration::new(0, 3).is_err());
+}
+
+/// `payload` behind a front checkpoint's header with its true checksum:
+/// what a forged file looks like.
+fn front_checkpoint(payload: &[u8]) -> Vec<u8> {
+    let mut bytes = b"HPSOGA-F".to_vec();
+    bytes.extend_from_slice(&7u32.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    bytes.extend_from_slice(&checksum.to_le_bytes());
+    bytes.extend_from_slice(payload);
+    bytes
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// A forged front checkpoint (any bytes changed in a real payload,
+    /// its checksum made to match) is refused or resumes into a run that
+    /// goes to its end: it never panics, never evaluates outside the
+    /// bounds.
+    #[test]
+    fn forged_front_checkpoints_never_panic(
+        flips in prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 1..6),
+        nsga3 in any::<bool>(),
+    ) {
+        let zdt1 = Zdt::new(1).unwrap();
+        let options = FrontOptions::new(Termination::new().max_iterations(6), 3);
+        fn forge<E>(engine: E, zdt1: &Zdt, options: &FrontOptions, flips: &[(prop::sample::Index, u8)]) -> Result<(), TestCaseError>
+        where
+            E: hpsoga::multi::FrontEngine + serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug + Clone,
+            E::State: serde::Serialize + serde::de::DeserializeOwned,
+        {
+            let mut run = FrontRun::new(engine.clone(), zdt1.bounds(), 2, options.clone()).unwrap();
+            for _ in 0..3 {
+                let (f, v) = zdt1.evaluate_rows(run.ask());
+                run.tell(&f, &v).unwrap();
+            }
+            let bytes = run.to_checkpoint_bytes().unwrap();
+            let mut payload = bytes[28..].to_vec();
+            for (at, value) in flips {
+                let i = at.index(payload.len());
+                payload[i] = *value;
+            }
+            let read = FrontRun::from_checkpoint_bytes(engine, zdt1.bounds(), 2, options, &front_checkpoint(&payload));
+            if let Ok(mut resumed) = read {
+                while !resumed.is_finished() {
+                    let x = resumed.ask().to_vec();
+                    prop_assert!(x.chunks(30).all(|r| zdt1.bounds().contains(r)));
+                    let (f, v) = zdt1.evaluate_rows(&x);
+                    resumed.tell(&f, &v).unwrap();
+                }
+            }
+            Ok(())
+        }
+        if nsga3 {
+            forge(hpsoga::multi::Nsga3::new(2, 7).unwrap(), &zdt1, &options, &flips)?;
+        } else {
+            forge(Nsga2::new().population(8), &zdt1, &options, &flips)?;
+        }
+    }
 }
