@@ -1,7 +1,8 @@
 //! The cost of ranking a front: non-dominated sorting of 10,000 points
 //! (two and three objectives) beside Deb's O(M N^2) fast non-dominated
-//! sort on the same points, the crowding distance, the hypervolume, and
-//! NSGA-II's generations on ZDT1 under each truncation.
+//! sort on the same points, the crowding distance, the hypervolume,
+//! NSGA-II's generations on ZDT1 under each truncation, and a DTLZ2 run
+//! with its archive bounded or not.
 
 use std::hint::black_box;
 
@@ -110,6 +111,28 @@ fn generation(c: &mut Criterion) {
                 let engine = Nsga2::new().truncation(truncation);
                 let mut run = FrontRun::new(engine, zdt1.bounds(), 2, options).unwrap();
                 run.run(&zdt1, &mut NoObserver).unwrap()
+            })
+        });
+    }
+    group.finish();
+
+    // DTLZ2, three objectives, 40,000 evaluations: the archive of every
+    // non-dominated point against one held to 200.
+    let dtlz2 = hpsoga::testfns::Dtlz::new(2, 3).unwrap();
+    let mut group = c.benchmark_group("nsga2_dtlz2_40000");
+    group.sample_size(10);
+    for capacity in [None, Some(200)] {
+        let name = format!(
+            "archive_{}",
+            capacity.map_or("unbounded".to_string(), |c| c.to_string())
+        );
+        group.bench_function(&name, |b| {
+            b.iter(|| {
+                let mut options = FrontOptions::new(Termination::new().max_evaluations(40_000), 1)
+                    .parallelism(Parallelism::Serial);
+                options.archive_capacity = capacity;
+                let mut run = FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options).unwrap();
+                run.run(&dtlz2, &mut NoObserver).unwrap()
             })
         });
     }

@@ -95,7 +95,7 @@ where
     /// [`Error::Checkpoint`](crate::Error::Checkpoint) for bytes that are
     /// not a front checkpoint, are truncated or corrupt, come from another
     /// crate version, engine, engine settings, bounds, objective count,
-    /// seed or termination; the reason names which.
+    /// seed, termination or archive capacity; the reason names which.
     pub fn from_checkpoint_bytes(
         engine: E,
         bounds: &Bounds,
@@ -198,6 +198,15 @@ where
                 format!("{:?}", options.termination),
             ));
         }
+        if run.options.archive_capacity != options.archive_capacity {
+            return Err(mismatch(
+                "archive capacities",
+                format!("{:?}", run.options.archive_capacity),
+                format!("{:?}", options.archive_capacity),
+            ));
+        }
+        // Parallelism never changes a result: the resumed run takes the
+        // caller's.
         run.options = options.clone();
         Ok(run)
     }

@@ -32,6 +32,14 @@ pub struct FrontOptions {
     pub seed: u64,
     /// Where batches are evaluated; the results do not depend on it.
     pub parallelism: Parallelism,
+    /// The most points the archive keeps, or `None` (the default) for
+    /// every non-dominated point. When the archive passes twice this, it
+    /// is cut back to it by the nearest-neighbour pruning
+    /// ([`Truncation::Neighbours`](super::Truncation::Neighbours)): each
+    /// offer compares with every archived point, and in three objectives
+    /// an archive of every non-dominated point grows to thousands.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub archive_capacity: Option<usize>,
 }
 
 impl FrontOptions {
@@ -42,7 +50,28 @@ impl FrontOptions {
             termination,
             seed,
             parallelism: Parallelism::default(),
+            archive_capacity: None,
         }
+    }
+
+    /// With an archive of at most about `points` points (see
+    /// [`archive_capacity`](Self::archive_capacity)).
+    ///
+    /// ```
+    /// use hpsoga::Termination;
+    /// use hpsoga::multi::{FrontRun, FrontOptions, MultiProblem, Nsga2};
+    /// use hpsoga::testfns::Dtlz;
+    ///
+    /// let dtlz2 = Dtlz::new(2, 3)?;
+    /// let options = FrontOptions::new(Termination::new().max_evaluations(10_000), 1).archive_capacity(200);
+    /// let mut run = FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options)?;
+    /// let report = run.run(&dtlz2, &mut hpsoga::NoObserver)?;
+    /// assert!(report.archive.len() <= 400);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn archive_capacity(mut self, points: usize) -> Self {
+        self.archive_capacity = Some(points);
+        self
     }
 
     /// Evaluates where `parallelism` says.

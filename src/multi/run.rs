@@ -16,6 +16,7 @@ use super::evaluate::Evaluator;
 use super::population::Scored;
 use super::problem::{MultiProblem, MultiResult};
 use super::report::{FrontObserver, FrontOptions, FrontProgress, FrontRecord, FrontReport};
+use super::truncation::prune_by_neighbours;
 
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -123,6 +124,13 @@ impl<E: FrontEngine> FrontRun<E> {
         }
         engine.validate(t)?;
         engine.check_objectives(objective_count)?;
+        if options.archive_capacity == Some(0) {
+            return Err(Error::setting(
+                "archive_capacity",
+                0,
+                "at least 1 point, or None for every non-dominated point",
+            ));
+        }
         let size = engine.population_size();
         let dim = bounds.dimension();
         let width = dim.max(objective_count);
@@ -350,6 +358,7 @@ impl<E: FrontEngine> FrontRun<E> {
             }
             Phase::Running(state) => self.engine.tell(state, &mut context, &f, &v),
         }
+        self.bound_archive();
         if !self.history.is_empty() {
             self.iterations = self.iterations.saturating_add(1);
             self.since_improvement = if added {
@@ -545,7 +554,31 @@ impl<E: FrontEngine> FrontRun<E> {
             progress,
         };
         self.engine.immigrate(state, &mut context, migrants);
+        self.bound_archive();
         Ok(())
+    }
+
+    /// Cuts the archive back to its capacity once it holds twice as many
+    /// points, keeping each objective's extremes and the least crowded.
+    fn bound_archive(&mut self) {
+        let Some(capacity) = self.options.archive_capacity else {
+            return;
+        };
+        if self.archive.len() <= capacity.saturating_mul(2) {
+            return;
+        }
+        let all: Vec<usize> = (0..self.archive.len()).collect();
+        let (mut kept, _) = prune_by_neighbours(&self.archive, &all, capacity);
+        kept.sort_unstable();
+        let mut next = Scored::new(self.archive.dimension(), self.objective_count);
+        for i in kept {
+            next.push(
+                self.archive.point(i),
+                self.archive.objectives_of(i),
+                self.archive.violations()[i],
+            );
+        }
+        self.archive = next;
     }
 
     /// The report so far.

@@ -882,3 +882,43 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_bounded_archive_stays_within_twice_its_capacity_and_non_dominated() {
+    let dtlz2 = Dtlz::new(2, 3).unwrap();
+    let options =
+        FrontOptions::new(Termination::new().max_evaluations(12_000), 6).archive_capacity(60);
+    let mut run = FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options.clone()).unwrap();
+    let mut largest = 0;
+    let mut watch = |p: &hpsoga::multi::FrontProgress| {
+        largest = largest.max(p.archive.len());
+        Control::Continue
+    };
+    let report = run.run(&dtlz2, &mut watch).unwrap();
+    assert!(largest <= 120 && report.archive.len() >= 60, "{largest}");
+    let a = &report.archive;
+    for i in 0..a.len() {
+        assert!(
+            !(0..a.len()).any(|j| hpsoga::multi::dominates(a.objectives_of(j), a.objectives_of(i)))
+        );
+    }
+    // Unbounded, the same run keeps every non-dominated point: more.
+    let unbounded = FrontRun::minimize(
+        Nsga2::new(),
+        &dtlz2,
+        Termination::new().max_evaluations(12_000),
+        6,
+    )
+    .unwrap();
+    assert!(unbounded.archive.len() > 120);
+    // A resume must keep the capacity.
+    let mut half = FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options.clone()).unwrap();
+    let (f, v) = dtlz2.evaluate_rows(half.ask());
+    half.tell(&f, &v).unwrap();
+    let bytes = half.to_checkpoint_bytes().unwrap();
+    let other = FrontOptions::new(Termination::new().max_evaluations(12_000), 6);
+    let e = FrontRun::from_checkpoint_bytes(Nsga2::new(), dtlz2.bounds(), 3, &other, &bytes)
+        .unwrap_err();
+    assert!(e.to_string().contains("archive capacities"), "{e}");
+    assert!(FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options.archive_capacity(0)).is_err());
+}
