@@ -324,14 +324,7 @@ impl FrontEngine for Nsga2 {
         violations: &[f64],
     ) {
         let mut merged = state.members.clone();
-        let (dim, m) = (merged.dimension(), merged.objective_count());
-        for (i, &v) in violations.iter().enumerate() {
-            merged.push(
-                &state.offspring[i * dim..(i + 1) * dim],
-                &objectives[i * m..(i + 1) * m],
-                v,
-            );
-        }
+        merged.push_rows(&state.offspring, objectives, violations);
         let offspring = std::mem::take(&mut state.offspring);
         *state = self.settle(&merged);
         state.offspring = offspring;
@@ -345,13 +338,11 @@ impl FrontEngine for Nsga2 {
     /// the best `population` of both by rank and truncation.
     fn immigrate(&self, state: &mut Nsga2State, _: &mut FrontContext<'_>, migrants: &Scored) {
         let mut merged = state.members.clone();
-        for i in 0..migrants.len() {
-            merged.push(
-                migrants.point(i),
-                migrants.objectives_of(i),
-                migrants.violations()[i],
-            );
-        }
+        merged.push_rows(
+            migrants.points(),
+            migrants.objectives(),
+            migrants.violations(),
+        );
         let offspring = std::mem::take(&mut state.offspring);
         *state = self.settle(&merged);
         state.offspring = offspring;

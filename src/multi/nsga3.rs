@@ -511,14 +511,7 @@ impl FrontEngine for Nsga3 {
         violations: &[f64],
     ) {
         let mut merged = state.members.clone();
-        let (dim, m) = (merged.dimension(), merged.objective_count());
-        for (i, &v) in violations.iter().enumerate() {
-            merged.push(
-                &state.offspring[i * dim..(i + 1) * dim],
-                &objectives[i * m..(i + 1) * m],
-                v,
-            );
-        }
+        merged.push_rows(&state.offspring, objectives, violations);
         state.members = self.survive(state, &merged, context.rng);
     }
 
@@ -530,13 +523,11 @@ impl FrontEngine for Nsga3 {
     /// keeps `population` of both.
     fn immigrate(&self, state: &mut Nsga3State, context: &mut FrontContext<'_>, migrants: &Scored) {
         let mut merged = state.members.clone();
-        for i in 0..migrants.len() {
-            merged.push(
-                migrants.point(i),
-                migrants.objectives_of(i),
-                migrants.violations()[i],
-            );
-        }
+        merged.push_rows(
+            migrants.points(),
+            migrants.objectives(),
+            migrants.violations(),
+        );
         state.members = self.survive(state, &merged, context.rng);
     }
 

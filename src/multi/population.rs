@@ -100,6 +100,19 @@ impl Scored {
         self.violations.push(violation);
     }
 
+    /// Appends rows laid out as in [`from_parts`](Self::from_parts): one
+    /// violation a row, `points` and `objectives` of the same rows.
+    pub(crate) fn push_rows(&mut self, points: &[f64], objectives: &[f64], violations: &[f64]) {
+        let (d, m) = (self.dimension, self.objective_count);
+        for (i, &v) in violations.iter().enumerate() {
+            self.push(
+                &points[i * d..(i + 1) * d],
+                &objectives[i * m..(i + 1) * m],
+                v,
+            );
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.violations.len()
