@@ -1,8 +1,10 @@
 //! Multi-objective optimisation: problems with several objectives
-//! ([`MultiProblem`]), Pareto dominance with constraints, the NSGA-II
-//! engine ([`Nsga2`]) on its run loop ([`FrontRun`]), an archive of the
-//! non-dominated points of a run, and the indicators that measure a front
-//! ([`Hypervolume`], [`igd`], [`igd_plus`]).
+//! ([`MultiProblem`]), Pareto dominance with constraints, the engines
+//! NSGA-II ([`Nsga2`], two objectives) and NSGA-III ([`Nsga3`], three and
+//! more) on their run loop ([`FrontRun`]) or on islands
+//! ([`FrontIslands`]), an archive of the non-dominated points of a run,
+//! and the indicators that measure a front ([`Hypervolume`], [`igd`],
+//! [`igd_plus`]). `docs/multi-objective.md` is the guide.
 //!
 //! A run returns fronts, not one best point: every feasible point that no
 //! other dominates is kept, so that a user chooses among trade-offs (the
@@ -27,8 +29,10 @@
 //!
 //! The files, one job each: `problem` (the trait), `dominance` (dominance,
 //! sorting, crowding), `population` ([`Scored`] points), `indicators`,
-//! `engine` (the [`FrontEngine`] trait), `nsga2`, `run` (the loop, its
-//! options, observer and report), `evaluate` (batches on threads) and
+//! `simplex` (the Das-Dennis lattice), `engine` (the [`FrontEngine`]
+//! trait), `breed` (children of a population), `truncation` (cutting a
+//! front), `nsga2`, `nsga3`, `run` (the loop), `report` (its options,
+//! observer and report), `evaluate` (batches on threads), `islands` and
 //! `checkpoint` (feature `serde`).
 
 mod breed;

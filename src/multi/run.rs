@@ -439,7 +439,7 @@ impl<E: FrontEngine> FrontRun<E> {
 
     /// Evaluates with `problem` until the run ends, calling `observer`
     /// after every iteration, and returns the report. Evaluation runs where
-    /// the options' [`Parallelism`] says; the results do not depend on it.
+    /// the options' [`Parallelism`](crate::Parallelism) says; the results do not depend on it.
     ///
     /// # Errors
     /// [`Error::InvalidSetting`] or [`Error::LengthMismatch`] when the
