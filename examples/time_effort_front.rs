@@ -88,6 +88,9 @@ struct Point {
     rms_slot_error_m: f64,
     /// The model's own violation (0: a solution under the RK4 nodes).
     violation: f64,
+    /// The assessment on the RK4 nodes.
+    assessment: hpsoga::formation::Assessment,
+    /// The independent re-simulation.
     recheck: hpsoga::formation::Recheck,
     decision: Vec<f64>,
 }
@@ -102,6 +105,7 @@ fn measure(
         .evaluate(x, &mut f)
         .map_err(|e| Error::setting("decision", e.to_string(), "a decision that can be flown"))?;
     let check = front.problem().recheck(x, &RecheckSettings::default())?;
+    let assessment = front.problem().assess(x)?;
     Ok(Point {
         label,
         bound_s: f[0],
@@ -110,6 +114,7 @@ fn measure(
         verified: violation == 0.0 && check.is_solution,
         rms_slot_error_m: check.rms_slot_error_m,
         violation,
+        assessment,
         recheck: check,
         decision: x.to_vec(),
     })
