@@ -355,7 +355,8 @@ impl Nsga3 {
         let plane = shifted.clone().lu().solve(&DVector::from_element(m, 1.0));
         let mut nadir = match plane {
             Some(plane)
-                if (&shifted * &plane - DVector::from_element(m, 1.0)).amax() < 1e-8
+                // numpy's allclose, as pymoo tests it: |Mx - 1| <= 1e-8 + 1e-5.
+                if (&shifted * &plane - DVector::from_element(m, 1.0)).amax() <= 1e-8 + 1e-5
                     && plane.iter().all(|&p| 1.0 / p > 1e-6) =>
             {
                 (0..m)
