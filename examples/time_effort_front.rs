@@ -171,7 +171,7 @@ fn run() -> Result<(), Error> {
         ));
     }
     let mut x = fastest.best_point.clone();
-    let t_min = front.terminal_time(&x);
+    let t_min = front.terminal_time(&x)?;
     let mut points = vec![measure(&front, "minimum time".into(), &x)?];
 
     // Least effort with T <= bound, by the local stage from `start`.

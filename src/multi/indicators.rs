@@ -96,7 +96,8 @@ impl Hypervolume {
 
     /// The hypervolume of the rows of `front` that the reference point
     /// bounds, leaving out the others (pymoo's convention); rows with a
-    /// value that is not finite are left out too.
+    /// value that is not finite are left out too, and so is a last row
+    /// cut short. [`compute`](Self::compute) refuses all three.
     pub fn compute_bounded(&self, front: &[f64]) -> f64 {
         let m = self.reference.len();
         let inside: Vec<f64> = front

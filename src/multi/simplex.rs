@@ -4,7 +4,10 @@
 /// `m` non-negative coordinates that are multiples of `1 / partitions`
 /// and sum to 1, row after row; `C(partitions + m - 1, m - 1)` of them.
 /// The reference directions of NSGA-III and MOEA/D, and (scaled) the
-/// reference fronts of DTLZ1 and DTLZ2.
+/// reference fronts of DTLZ1 and DTLZ2. The count grows fast (12
+/// partitions: 91 points in 3 objectives, 1,820 in 5):
+/// [`Nsga3::new`](super::Nsga3::new) refuses more than 100,000 before it
+/// builds them.
 ///
 /// ```
 /// use hpsoga::multi::simplex_lattice;

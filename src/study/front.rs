@@ -56,15 +56,32 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> TimeEffortFront<V, S, C> 
         &self.problem
     }
 
-    /// The terminal time of decision `x`, s.
-    pub fn terminal_time(&self, x: &[f64]) -> f64 {
+    /// The terminal time of decision `x`, s: `n_p` times its interval
+    /// length (eq. 17).
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`](crate::Error::LengthMismatch) for a
+    /// decision of another length than the problem's.
+    pub fn terminal_time(&self, x: &[f64]) -> Result<f64> {
+        if x.len() != self.problem.dimension() {
+            return Err(crate::Error::LengthMismatch {
+                what: "decision",
+                actual: x.len(),
+                expected: self.problem.dimension(),
+            });
+        }
+        Ok(self.time_of(x))
+    }
+
+    /// `x`'s time, `x` of the problem's length.
+    fn time_of(&self, x: &[f64]) -> f64 {
         let layout = self.problem.layout();
         x[layout.interval_length_index()] * layout.intervals() as f64
     }
 
     fn objectives(&self, x: &[f64], result: EvaluationResult, f: &mut [f64]) -> MultiResult {
         let e = result?;
-        f[0] = self.terminal_time(x);
+        f[0] = self.time_of(x);
         f[1] = e.objective;
         Ok(e.violation)
     }

@@ -922,3 +922,15 @@ fn a_bounded_archive_stays_within_twice_its_capacity_and_non_dominated() {
     assert!(e.to_string().contains("archive capacities"), "{e}");
     assert!(FrontRun::new(Nsga2::new(), dtlz2.bounds(), 3, options.archive_capacity(0)).is_err());
 }
+
+#[test]
+fn the_time_of_a_decision_of_another_length_is_refused() {
+    use hpsoga::formation::{FormationProblem, Scenario};
+    use hpsoga::study::TimeEffortFront;
+    let front = TimeEffortFront::new(FormationProblem::new(Scenario::duan2013()).unwrap()).unwrap();
+    let e = front.terminal_time(&[1.0; 3]).unwrap_err().to_string();
+    assert!(e.contains("decision") && e.contains("151"), "{e}");
+    let mut x = vec![0.0; 151];
+    x[150] = 12.5;
+    assert_eq!(front.terminal_time(&x).unwrap(), 125.0);
+}
