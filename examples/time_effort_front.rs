@@ -18,7 +18,7 @@
 //! narrower box, minimising `MinimumEffort` with the default preset's local
 //! stage (SLSQP) from the previous manoeuvre.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -200,7 +200,8 @@ fn run() -> Result<(), Error> {
     // The weighted sums, each a full solve of the default preset, and each
     // refined with its own time as the bound.
     let mut weighted = Vec::new();
-    let mut basins: Vec<(f64, Vec<f64>)> = Vec::new();
+    // Each refined sum's bound, manoeuvre and effort.
+    let mut basins: Vec<(f64, Vec<f64>, f64)> = Vec::new();
     for &w in &args.weights {
         let problem = preset
             .problem(scenario(args.fleet)?)?
@@ -212,12 +213,13 @@ fn run() -> Result<(), Error> {
         weighted.push(point);
         // Its own interval length as the bound: no refined time above its.
         if let Some(refined) = least_effort(start[start.len() - 1], &start)? {
-            points.push(measure(
+            let point = measure(
                 &front,
                 format!("T <= {bound:.2} s, from T + {w} effort"),
                 &refined,
-            )?);
-            basins.push((bound, refined));
+            )?;
+            basins.push((bound, refined, point.control_effort_s));
+            points.push(point);
         }
     }
 
@@ -228,14 +230,15 @@ fn run() -> Result<(), Error> {
         let bound = t_min * (1.0 + (args.last - 1.0) * k as f64 / (args.points - 1) as f64);
         let longest = bound / intervals;
         let mut best = least_effort(longest, &x)?;
+        let best_effort = best.as_deref().map(effort);
         let basin = basins
             .iter()
-            .filter(|(t, _)| *t <= bound)
-            .min_by(|a, b| effort(&a.1).total_cmp(&effort(&b.1)));
-        if let Some((_, start)) = basin
-            && effort(start) < best.as_deref().map_or(effort(&x), effort)
+            .filter(|(t, ..)| *t <= bound)
+            .min_by(|a, b| a.2.total_cmp(&b.2));
+        if let Some((_, start, start_effort)) = basin
+            && *start_effort < best_effort.unwrap_or_else(|| effort(&x))
             && let Some(other) = least_effort(longest, start)?
-            && effort(&other) < best.as_deref().map_or(f64::INFINITY, effort)
+            && effort(&other) < best_effort.unwrap_or(f64::INFINITY)
         {
             best = Some(other);
         }
@@ -328,19 +331,13 @@ fn run() -> Result<(), Error> {
     Ok(())
 }
 
-fn write(path: &PathBuf, text: &str) -> Result<(), Error> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            Error::setting("output folder", e.to_string(), "a folder that can be made")
-        })?;
+/// `text` to `path` atomically (the crate's `files::write_atomic`), its
+/// folder made first.
+fn write(path: &Path, text: &str) -> Result<(), Error> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::file(dir, "create", e))?;
     }
-    std::fs::write(path, text).map_err(|e| {
-        Error::setting(
-            "output file",
-            format!("{}: {e}", path.display()),
-            "a file that can be written",
-        )
-    })
+    hpsoga::files::write_atomic(path, text.as_bytes())
 }
 
 /// The front (line and points) and the weighted-sum points, as SVG.

@@ -142,6 +142,21 @@ pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
+/// What differs between the fingerprint of a run's problem (`known`) and
+/// that of the problem it is asked to go on with (`seen`), either possibly
+/// absent; `None` when they agree.
+pub(crate) fn difference(
+    known: &Option<Fingerprint>,
+    seen: &Option<Fingerprint>,
+) -> Option<String> {
+    match (known, seen) {
+        (None, None) => None,
+        (Some(a), Some(b)) => a.first_difference(b),
+        (Some(_), None) => Some("fingerprint: none, the run's problem had one".into()),
+        (None, Some(_)) => Some("fingerprint: one, the run's problem had none".into()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

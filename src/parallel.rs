@@ -32,6 +32,18 @@ pub enum Parallelism {
     Auto,
 }
 
+impl Parallelism {
+    /// Whether to evaluate on threads, when the choice is made already;
+    /// `None` for [`Parallelism::Auto`], which times the first batch.
+    pub(crate) fn threads_chosen(self) -> Option<bool> {
+        match self {
+            Parallelism::Serial => Some(false),
+            Parallelism::Parallel => Some(true),
+            Parallelism::Auto => None,
+        }
+    }
+}
+
 impl Default for Parallelism {
     fn default() -> Self {
         if cfg!(feature = "parallel") {
@@ -52,11 +64,7 @@ pub(crate) struct Evaluator {
 impl Evaluator {
     pub(crate) fn new(parallelism: Parallelism) -> Self {
         Evaluator {
-            use_threads: match parallelism {
-                Parallelism::Serial => Some(false),
-                Parallelism::Parallel => Some(true),
-                Parallelism::Auto => None,
-            },
+            use_threads: parallelism.threads_chosen(),
             results: Vec::new(),
         }
     }

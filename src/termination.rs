@@ -126,3 +126,25 @@ pub enum StopReason {
     /// and the evaluations left stay unspent.
     StageEnded,
 }
+
+/// How far a run has gone, in `[0, 1]`: the larger of its share of the
+/// iteration limit and of the evaluation limit (a limit of 0 iterations
+/// counts as done); `None` when it has neither.
+pub(crate) fn progress(
+    (max_iterations, iterations): (Option<usize>, usize),
+    (max_evaluations, evaluations): (Option<u64>, u64),
+) -> Option<f64> {
+    let by_iterations = max_iterations.map(|n| {
+        if n == 0 {
+            1.0
+        } else {
+            iterations as f64 / n as f64
+        }
+    });
+    let by_evaluations = max_evaluations.map(|n| evaluations as f64 / n.max(1) as f64);
+    match (by_iterations, by_evaluations) {
+        (Some(a), Some(b)) => Some(a.max(b).min(1.0)),
+        (Some(a), None) | (None, Some(a)) => Some(a.min(1.0)),
+        (None, None) => None,
+    }
+}

@@ -133,11 +133,7 @@ impl<'a> Tracker<'a> {
             problem,
             settings,
             ranking,
-            use_threads: match parallelism {
-                Parallelism::Serial => Some(false),
-                Parallelism::Parallel => Some(true),
-                Parallelism::Auto => None,
-            },
+            use_threads: parallelism.threads_chosen(),
             gradients,
             exact: settings
                 .exact_derivatives

@@ -8,6 +8,7 @@ use rand::RngExt;
 use rand::seq::SliceRandom;
 
 use crate::engine::SearchRng;
+use crate::error::{Error, Result};
 use crate::operators::{polynomial_mutation, simulated_binary_crossover};
 use crate::problem::Bounds;
 
@@ -25,6 +26,34 @@ pub(super) struct Variation {
     pub(super) mutation_eta: f64,
     /// Per coordinate; `None`: 1 / dimension.
     pub(super) mutation_rate: Option<f64>,
+}
+
+impl Variation {
+    /// Checks every setting, naming the first bad one.
+    pub(super) fn validate(&self) -> Result<()> {
+        let rate = self.mutation_rate.map(|r| ("mutation_rate", r));
+        for (name, p) in [("crossover_probability", self.crossover_probability)]
+            .into_iter()
+            .chain(rate)
+        {
+            if !(0.0..=1.0).contains(&p) {
+                return Err(Error::setting(name, p, "a probability in [0, 1]"));
+            }
+        }
+        for (name, eta) in [
+            ("crossover_eta", self.crossover_eta),
+            ("mutation_eta", self.mutation_eta),
+        ] {
+            if !(eta >= 0.0 && eta.is_finite()) {
+                return Err(Error::setting(
+                    name,
+                    eta,
+                    "a finite distribution index >= 0",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Contestants in pairs from shuffled decks of the members, so that every

@@ -11,7 +11,8 @@ use serde::de::DeserializeOwned;
 use crate::error::Result;
 use crate::problem::Bounds;
 use crate::run::checkpoint::{
-    CRATE_VERSION, frame, read_checkpoint, refuse, unframe, write_checkpoint,
+    CRATE_VERSION, PayloadOut, corrupt, differ, frame, read_checkpoint, refuse, run_bytes,
+    write_checkpoint,
 };
 
 use super::engine::FrontEngine;
@@ -19,20 +20,6 @@ use super::report::FrontOptions;
 use super::run::FrontRun;
 
 const MAGIC: &[u8; 8] = b"HPSOGA-F";
-
-#[derive(Serialize)]
-#[serde(bound(serialize = "E: Serialize, E::State: Serialize"))]
-struct PayloadOut<'a, E: FrontEngine> {
-    crate_version: &'a str,
-    engine_name: &'a str,
-    run: &'a FrontRun<E>,
-}
-
-#[derive(serde::Deserialize)]
-struct PayloadHead {
-    crate_version: String,
-    engine_name: String,
-}
 
 impl<E> FrontRun<E>
 where
@@ -138,32 +125,10 @@ where
     ) -> Result<Self> {
         engine.validate(&options.termination)?;
         engine.check_objectives(objective_count)?;
-        let payload = unframe(MAGIC, bytes, path)?;
-        let corrupt =
-            |e: postcard::Error| refuse(path, format!("corrupt or of another engine: {e}"));
-        let (head, state) = postcard::take_from_bytes::<PayloadHead>(payload).map_err(corrupt)?;
-        if head.crate_version != CRATE_VERSION {
-            return Err(refuse(
-                path,
-                format!(
-                    "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
-                    head.crate_version
-                ),
-            ));
-        }
-        if head.engine_name != engine.name() {
-            return Err(refuse(
-                path,
-                format!("made by engine {}, not {}", head.engine_name, engine.name()),
-            ));
-        }
-        let mut run: FrontRun<E> = postcard::from_bytes(state).map_err(corrupt)?;
-        let mismatch = |what: &str, stored: String, given: String| {
-            refuse(
-                path,
-                format!("{what} differ: the checkpoint has {stored}, the run asks for {given}"),
-            )
-        };
+        let state = run_bytes(MAGIC, bytes, path, engine.name())?;
+        let mut run: FrontRun<E> = postcard::from_bytes(state).map_err(|e| corrupt(path, e))?;
+        let mismatch =
+            |what: &str, stored: String, given: String| differ(path, what, stored, given);
         if run.engine != engine {
             return Err(mismatch(
                 "engine settings",

@@ -19,11 +19,7 @@ pub(super) struct Evaluator {
 impl Evaluator {
     pub(super) fn new(parallelism: Parallelism) -> Self {
         Evaluator {
-            use_threads: match parallelism {
-                Parallelism::Serial => Some(false),
-                Parallelism::Parallel => Some(true),
-                Parallelism::Auto => None,
-            },
+            use_threads: parallelism.threads_chosen(),
             objectives: Vec::new(),
             results: Vec::new(),
         }

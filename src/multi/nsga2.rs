@@ -82,6 +82,16 @@ impl Default for Nsga2 {
 }
 
 impl Nsga2 {
+    /// The variation settings, as the breeding takes them.
+    fn variation(&self) -> Variation {
+        Variation {
+            crossover_probability: self.crossover_probability,
+            crossover_eta: self.crossover_eta,
+            mutation_eta: self.mutation_eta,
+            mutation_rate: self.mutation_rate,
+        }
+    }
+
     /// The paper's settings (see the type).
     pub fn new() -> Self {
         Nsga2::default()
@@ -235,26 +245,6 @@ impl Nsga2State {
     }
 }
 
-fn in_unit(name: &'static str, p: f64) -> Result<()> {
-    if (0.0..=1.0).contains(&p) {
-        Ok(())
-    } else {
-        Err(Error::setting(name, p, "a probability in [0, 1]"))
-    }
-}
-
-fn index(name: &'static str, eta: f64) -> Result<()> {
-    if eta >= 0.0 && eta.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::setting(
-            name,
-            eta,
-            "a finite distribution index >= 0",
-        ))
-    }
-}
-
 impl FrontEngine for Nsga2 {
     type State = Nsga2State;
 
@@ -270,12 +260,7 @@ impl FrontEngine for Nsga2 {
                 "at least 4 members",
             ));
         }
-        in_unit("crossover_probability", self.crossover_probability)?;
-        index("crossover_eta", self.crossover_eta)?;
-        index("mutation_eta", self.mutation_eta)?;
-        if let Some(rate) = self.mutation_rate {
-            in_unit("mutation_rate", rate)?;
-        }
+        self.variation().validate()?;
         Ok(())
     }
 
@@ -296,12 +281,7 @@ impl FrontEngine for Nsga2 {
             let better = ranks[b] < ranks[a] || (ranks[b] == ranks[a] && crowding[b] > crowding[a]);
             if better { b } else { a }
         };
-        let variation = Variation {
-            crossover_probability: self.crossover_probability,
-            crossover_eta: self.crossover_eta,
-            mutation_eta: self.mutation_eta,
-            mutation_rate: self.mutation_rate,
-        };
+        let variation = self.variation();
         breed(
             &state.members,
             context.bounds,

@@ -77,6 +77,16 @@ pub struct Nsga3 {
 }
 
 impl Nsga3 {
+    /// The variation settings, as the breeding takes them.
+    fn variation(&self) -> Variation {
+        Variation {
+            crossover_probability: self.crossover_probability,
+            crossover_eta: self.crossover_eta,
+            mutation_eta: self.mutation_eta,
+            mutation_rate: self.mutation_rate,
+        }
+    }
+
     /// With the [`simplex_lattice`] of `partitions` as directions, in
     /// `objective_count` objectives.
     ///
@@ -418,27 +428,7 @@ impl FrontEngine for Nsga3 {
                 "at least 4 members",
             ));
         }
-        for (name, p) in [("crossover_probability", self.crossover_probability)]
-            .into_iter()
-            .chain(self.mutation_rate.map(|r| ("mutation_rate", r)))
-        {
-            if !(0.0..=1.0).contains(&p) {
-                return Err(Error::setting(name, p, "a probability in [0, 1]"));
-            }
-        }
-        for (name, eta) in [
-            ("crossover_eta", self.crossover_eta),
-            ("mutation_eta", self.mutation_eta),
-        ] {
-            if !(eta >= 0.0 && eta.is_finite()) {
-                return Err(Error::setting(
-                    name,
-                    eta,
-                    "a finite distribution index >= 0",
-                ));
-            }
-        }
-        Ok(())
+        self.variation().validate()
     }
 
     fn check_objectives(&self, objective_count: usize) -> Result<()> {
@@ -483,15 +473,9 @@ impl FrontEngine for Nsga3 {
                 b
             }
         };
-        let variation = Variation {
-            crossover_probability: self.crossover_probability,
-            crossover_eta: self.crossover_eta,
-            mutation_eta: self.mutation_eta,
-            mutation_rate: self.mutation_rate,
-        };
-        let members = state.members.clone();
+        let variation = self.variation();
         breed(
-            &members,
+            &state.members,
             context.bounds,
             variation,
             context.rng,

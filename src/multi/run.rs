@@ -228,21 +228,10 @@ impl<E: FrontEngine> FrontRun<E> {
 
     fn progress(&self) -> Option<f64> {
         let t = &self.options.termination;
-        let by_iterations = t.get_max_iterations().map(|n| {
-            if n == 0 {
-                1.0
-            } else {
-                self.iterations as f64 / n as f64
-            }
-        });
-        let by_evaluations = t
-            .get_max_evaluations()
-            .map(|n| self.evaluations as f64 / n.max(1) as f64);
-        match (by_iterations, by_evaluations) {
-            (Some(a), Some(b)) => Some(a.max(b).min(1.0)),
-            (Some(a), None) | (None, Some(a)) => Some(a.min(1.0)),
-            (None, None) => None,
-        }
+        crate::termination::progress(
+            (t.get_max_iterations(), self.iterations),
+            (t.get_max_evaluations(), self.evaluations),
+        )
     }
 
     fn all_candidates(&self) -> &[f64] {
@@ -423,13 +412,7 @@ impl<E: FrontEngine> FrontRun<E> {
         match &self.problem {
             None => self.problem = Some(seen),
             Some(known) => {
-                let part = match (known, &seen) {
-                    (None, None) => None,
-                    (Some(a), Some(b)) => a.first_difference(b),
-                    (Some(_), None) => Some("fingerprint: none, the run's problem had one".into()),
-                    (None, Some(_)) => Some("fingerprint: one, the run's problem had none".into()),
-                };
-                if let Some(part) = part {
+                if let Some(part) = crate::fingerprint::difference(known, &seen) {
                     return Err(Error::OtherProblem { part });
                 }
             }

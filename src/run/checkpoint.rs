@@ -77,12 +77,13 @@ impl Checkpointing {
     }
 }
 
+/// A payload: the crate version and the engine's name, then the run (a
+/// [`Run`], or any other run loop that checkpoints the same way).
 #[derive(Serialize)]
-#[serde(bound(serialize = "E: Serialize, E::State: Serialize"))]
-struct PayloadOut<'a, E: Engine> {
-    crate_version: &'a str,
-    engine_name: &'a str,
-    run: &'a Run<E>,
+pub(crate) struct PayloadOut<'a, R> {
+    pub(crate) crate_version: &'a str,
+    pub(crate) engine_name: &'a str,
+    pub(crate) run: &'a R,
 }
 
 /// The first two fields of a payload ([`PayloadOut`]'s), read before
@@ -91,6 +92,51 @@ struct PayloadOut<'a, E: Engine> {
 struct PayloadHead {
     crate_version: String,
     engine_name: String,
+}
+
+/// The run's bytes in framed checkpoint `bytes` (`magic`), once the
+/// frame, the crate version and the engine's name (`engine`) are checked.
+/// The version and the name come first: read alone, another engine's
+/// checkpoint is refused by name rather than by whatever its state looks
+/// like read as this one's.
+pub(crate) fn run_bytes<'b>(
+    magic: &[u8; 8],
+    bytes: &'b [u8],
+    path: &str,
+    engine: &str,
+) -> Result<&'b [u8]> {
+    let payload = unframe(magic, bytes, path)?;
+    let (head, state) =
+        postcard::take_from_bytes::<PayloadHead>(payload).map_err(|e| corrupt(path, e))?;
+    if head.crate_version != CRATE_VERSION {
+        return Err(refuse(
+            path,
+            format!(
+                "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
+                head.crate_version
+            ),
+        ));
+    }
+    if head.engine_name != engine {
+        return Err(refuse(
+            path,
+            format!("made by engine {}, not {engine}", head.engine_name),
+        ));
+    }
+    Ok(state)
+}
+
+/// A setting the checkpoint was made with and the resume asks otherwise.
+pub(crate) fn differ(path: &str, what: &str, stored: String, given: String) -> Error {
+    refuse(
+        path,
+        format!("{what} differ: the checkpoint has {stored}, the run asks for {given}"),
+    )
+}
+
+/// A payload postcard could not read.
+pub(crate) fn corrupt(path: &str, e: postcard::Error) -> Error {
+    refuse(path, format!("corrupt or of another engine: {e}"))
 }
 
 pub(crate) fn refuse(path: &str, reason: impl Into<String>) -> Error {
@@ -316,35 +362,10 @@ where
         // The engine indexes its state by its settings: settings it would
         // refuse cannot be trusted to read one.
         engine.validate(options.get_termination())?;
-        let payload = unframe(MAGIC, bytes, path)?;
-        // The crate version and the engine's name come first: read them
-        // alone, so that another engine's checkpoint is refused by name
-        // rather than by whatever its state looks like read as this one's.
-        let corrupt =
-            |e: postcard::Error| refuse(path, format!("corrupt or of another engine: {e}"));
-        let (head, state) = postcard::take_from_bytes::<PayloadHead>(payload).map_err(corrupt)?;
-        if head.crate_version != CRATE_VERSION {
-            return Err(refuse(
-                path,
-                format!(
-                    "made by hpsoga {}, this is hpsoga {CRATE_VERSION}",
-                    head.crate_version
-                ),
-            ));
-        }
-        if head.engine_name != engine.name() {
-            return Err(refuse(
-                path,
-                format!("made by engine {}, not {}", head.engine_name, engine.name()),
-            ));
-        }
-        let mut run: Run<E> = postcard::from_bytes(state).map_err(corrupt)?;
-        let mismatch = |what: &str, stored: String, given: String| {
-            refuse(
-                path,
-                format!("{what} differ: the checkpoint has {stored}, the run asks for {given}"),
-            )
-        };
+        let state = run_bytes(MAGIC, bytes, path, engine.name())?;
+        let mut run: Run<E> = postcard::from_bytes(state).map_err(|e| corrupt(path, e))?;
+        let mismatch =
+            |what: &str, stored: String, given: String| differ(path, what, stored, given);
         if run.engine != engine {
             return Err(mismatch(
                 "engine settings",

@@ -147,12 +147,7 @@ impl ProblemIdentity {
                 c(&self.counts)
             ));
         }
-        match (&self.fingerprint, &other.fingerprint) {
-            (None, None) => None,
-            (Some(a), Some(b)) => a.first_difference(b),
-            (Some(_), None) => Some("fingerprint: none, the run's problem had one".into()),
-            (None, Some(_)) => Some("fingerprint: one, the run's problem had none".into()),
-        }
+        crate::fingerprint::difference(&self.fingerprint, &other.fingerprint)
     }
 }
 

@@ -152,18 +152,8 @@ pub(crate) fn progress_of(
     iterations: usize,
     evaluations: u64,
 ) -> Option<f64> {
-    let termination = &options.termination;
-    let by_iter = termination.get_max_iterations().map(|n| {
-        if n == 0 {
-            1.0
-        } else {
-            iterations as f64 / n as f64
-        }
-    });
-    let by_eval = engine_limit(options).map(|n| evaluations as f64 / n.max(1) as f64);
-    match (by_iter, by_eval) {
-        (Some(a), Some(b)) => Some(a.max(b).min(1.0)),
-        (Some(a), None) | (None, Some(a)) => Some(a.min(1.0)),
-        (None, None) => None,
-    }
+    crate::termination::progress(
+        (options.termination.get_max_iterations(), iterations),
+        (engine_limit(options), evaluations),
+    )
 }
