@@ -5,12 +5,14 @@
 use hpsoga::Problem;
 use hpsoga::formation::{
     Alignment, FormationProblem, MinimumEffort, MinimumEnergy, PointMassAircraft, Scenario,
-    TimeAndEffort,
+    TimeAndEffort, Vehicle,
 };
+use hpsoga::lanes::Real;
+use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
-use crate::common::assert_exact;
+use crate::common::{Drifter, assert_exact};
 
 /// A decision near level flight: each control near its trim (thrust
 /// equal to drag at 200 m/s, load factor 1, wings level) by a wobble per
@@ -148,4 +150,153 @@ fn aligned_reference() -> Scenario<PointMassAircraft, 6, 3> {
         );
     }
     b.build().unwrap()
+}
+
+/// A decision at fractions of the box in (0.2, 0.8), from Weyl's sequence.
+fn inside(problem: &dyn Problem, seed: u64) -> Vec<f64> {
+    let b = problem.bounds();
+    let w = wobble(seed);
+    (0..b.dimension())
+        .map(|j| {
+            let u = 0.5 + 0.3 * w[j % w.len()];
+            b.lower()[j] + u * (b.upper()[j] - b.lower()[j])
+        })
+        .collect()
+}
+
+/// Three vehicles of `vehicle`, starting on a line 30 apart, for a V.
+fn three<V: Vehicle<S, C> + Copy, const S: usize, const C: usize>(
+    vehicle: V,
+    start: impl Fn(f64) -> SVector<f64, S>,
+    intervals: usize,
+) -> Scenario<V, S, C> {
+    Scenario::builder()
+        .vehicle(vehicle, start(0.0), Vector3::zeros())
+        .vehicle(vehicle, start(30.0), Vector3::new(-20.0, 20.0, 0.0))
+        .vehicle(vehicle, start(60.0), Vector3::new(-20.0, -20.0, 0.0))
+        .safety_distance(5.0)
+        .communication_distance(200.0)
+        .intervals(intervals)
+        .substeps(6)
+        .interval_length(0.5, 3.0)
+        .solution_tolerance(1.0)
+        .build()
+        .unwrap()
+}
+
+/// Dynamics that read the time (a wind growing with it, so the interval
+/// length moves the flight through the clock as well), over 15 intervals:
+/// 46 directions per vehicle, more than one dual carries at once, and the
+/// flight is carried from interval to interval.
+#[test]
+fn time_varying_dynamics_over_many_intervals_have_exact_derivatives() {
+    let scenario = three(Drifter, |x| SVector::from([x, 0.0, 0.0]), 15);
+    let problem = FormationProblem::new(scenario).unwrap();
+    assert_eq!(problem.bounds().dimension(), 3 * 15 * 3 + 1);
+    for seed in 0..3 {
+        assert_exact(&problem, &inside(&problem, seed));
+    }
+}
+
+/// A vehicle of 13 states and 3 controls (17 local directions, the wide
+/// dual): a point whose acceleration lags its command through a chain of
+/// first-order filters, one of them nonlinear, the position read off
+/// several states.
+#[derive(Debug, Clone, Copy)]
+struct Lagged;
+
+impl Vehicle<13, 3> for Lagged {
+    type Control<T: Real> = SVector<T, 3>;
+    fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        ([-4.0; 3], [4.0; 3])
+    }
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+        *u
+    }
+    fn derivative<T: Real>(&self, _t: T, s: &SVector<T, 13>, u: &SVector<T, 3>) -> SVector<T, 13> {
+        let mut d = SVector::<T, 13>::from_element(T::splat(0.0));
+        for a in 0..3 {
+            d[a] = s[3 + a];
+            d[3 + a] = s[6 + a] - s[3 + a] * 0.1;
+            d[6 + a] = (u[a] - s[6 + a]) * 2.0;
+        }
+        let (sin, cos) = s[9].sin_cos();
+        d[9] = s[10] * 0.5 + u[0] * 0.2;
+        d[10] = -sin * 0.3 - s[10] * 0.05;
+        d[11] = cos * s[3] * 0.3 - s[11];
+        d[12] = (s[11] * s[11] + T::splat(1.0)).sqrt() * s[11] - s[12] * 0.5;
+        d
+    }
+    fn envelope_violation<T: Real>(&self, s: &SVector<T, 13>) -> T {
+        (s[3] * s[3] + s[4] * s[4] - T::splat(400.0)).max(T::splat(0.0))
+    }
+    fn position<T: Real>(&self, s: &SVector<T, 13>) -> Vector3<T> {
+        Vector3::new(s[0] + s[11] * 0.5, s[1] + s[12] * 0.5, s[2])
+    }
+    fn velocity(&self, s: &SVector<f64, 13>, _u: &SVector<f64, 3>) -> Vector3<f64> {
+        Vector3::new(s[3], s[4], s[5])
+    }
+}
+
+#[test]
+fn a_vehicle_of_many_states_has_exact_derivatives() {
+    let start = |x: f64| {
+        let mut s = SVector::<f64, 13>::zeros();
+        s[0] = x;
+        s[9] = 0.3;
+        s
+    };
+    let problem = FormationProblem::new(three(Lagged, start, 4)).unwrap();
+    assert!(problem.derivative_pattern().is_some());
+    for seed in 0..3 {
+        assert_exact(&problem, &inside(&problem, seed));
+    }
+}
+
+/// A vehicle whose states and controls need more directions than a dual
+/// carries is offered none, and says why; its local stage takes forward
+/// differences.
+#[derive(Debug, Clone, Copy)]
+struct Wide;
+
+impl Vehicle<40, 3> for Wide {
+    type Control<T: Real> = SVector<T, 3>;
+    fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
+        ([-1.0; 3], [1.0; 3])
+    }
+    fn prepare<T: Real>(&self, u: &SVector<T, 3>) -> SVector<T, 3> {
+        *u
+    }
+    fn derivative<T: Real>(&self, _t: T, s: &SVector<T, 40>, u: &SVector<T, 3>) -> SVector<T, 40> {
+        let mut d = -*s;
+        d[0] = u[0];
+        d[1] = u[1];
+        d[2] = u[2];
+        d
+    }
+    fn envelope_violation<T: Real>(&self, _s: &SVector<T, 40>) -> T {
+        T::splat(0.0)
+    }
+    fn position<T: Real>(&self, s: &SVector<T, 40>) -> Vector3<T> {
+        Vector3::new(s[0], s[1], s[2])
+    }
+    fn velocity(&self, _s: &SVector<f64, 40>, u: &SVector<f64, 3>) -> Vector3<f64> {
+        *u
+    }
+}
+
+#[test]
+fn a_vehicle_wider_than_a_dual_is_offered_no_derivatives() {
+    let start = |x: f64| {
+        let mut s = SVector::<f64, 40>::zeros();
+        s[0] = x;
+        s
+    };
+    let problem = FormationProblem::new(three(Wide, start, 2)).unwrap();
+    assert!(problem.derivative_pattern().is_none());
+    let x = inside(&problem, 0);
+    let e = problem
+        .derivatives(&x, &mut vec![0.0; x.len()], &mut [])
+        .unwrap_err();
+    assert!(e.reason().contains("more than 31"), "{}", e.reason());
 }
