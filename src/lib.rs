@@ -137,7 +137,7 @@ pub use engines::{
 };
 pub use error::{Error, IoError, Result};
 pub use fingerprint::Fingerprint;
-pub use local::{BasinHopping, LocalSearch, LocalSolver};
+pub use local::{BasinHopping, LocalSearch, LocalSolver, Reflection, ReflectionDescent};
 pub use optimizer::Optimizer;
 pub use parallel::Parallelism;
 pub use population::{Population, PopulationView};

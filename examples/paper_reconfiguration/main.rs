@@ -39,8 +39,10 @@ struct Args {
     #[arg(long, default_value = "results")]
     out: PathBuf,
     /// `memetic` (tuned engines, then a local solver: the settings that
-    /// solve best), `tuned` (without the local solver) or `paper`
-    /// (Section VI's settings, literally).
+    /// solve best in seconds), `basins` (the local stage on exact
+    /// derivatives, carried across the aircraft's turn reflections: within
+    /// 1 % of the optimum in most seeds, in a minute), `tuned` (without the
+    /// local solver) or `paper` (Section VI's settings, literally).
     #[arg(long, default_value = "memetic")]
     preset: String,
     /// How evaluations compare: `penalty` (eq. 22) or `feasibility` (Deb's
@@ -59,10 +61,14 @@ struct Args {
     #[arg(long)]
     screen: Option<f64>,
     /// SLSQP's gradients from the problem's exact derivatives, each call
-    /// counted as this many evaluations (about 40 measured); without it,
+    /// counted as this many evaluations (about 5 measured); without it,
     /// forward differences.
     #[arg(long, value_name = "COST")]
     exact_derivatives: Option<u64>,
+    /// Carry the local stage across the aircraft's turn reflections
+    /// (`Preset::turn_reflections`): on or off (the preset's otherwise).
+    #[arg(long, value_parser = ["on", "off"])]
+    turn_reflections: Option<String>,
     /// The local stage's margin: it asks the solver for `g + margin <= 0`
     /// on each (scaled) constraint row (the preset's: 1e-3).
     #[arg(long)]
@@ -123,7 +129,7 @@ fn main() -> ExitCode {
     for line in set.ignored() {
         eprintln!("paper_reconfiguration: warning: {line}");
     }
-    println!("{} (--preset paper|tuned|memetic)", setup.preset);
+    println!("{} (--preset paper|tuned|memetic|basins)", setup.preset);
     let done = match args.seeds {
         Some(k) => seeds(&args, &setup, k, &mut set),
         None => single(&args, &setup, &mut set),
@@ -207,6 +213,9 @@ fn setup(args: &Args) -> Result<Setup, Error> {
     if let Some(cost) = args.exact_derivatives {
         preset.local = preset.local.map(|l| l.exact_derivatives(Some(cost)));
         preset.local.as_ref().map_or(Ok(()), |l| l.validate())?;
+    }
+    if let Some(on) = args.turn_reflections.as_deref() {
+        preset.turn_reflections = on == "on";
     }
     if let Some(margin) = args.margin {
         preset.local = preset.local.map(|l| l.margin(margin));

@@ -239,8 +239,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         for interval in 0..k {
             // The state at the interval's start, as the interval's own
             // directions 0..S: its values are the flight's, bit for bit.
-            let mut state =
-                [SVector::<Dual<N>, S>::from_fn(|s, _| Dual::variable(values_at_start[s], s))];
+            let mut state = [SVector::<Dual<N>, S>::from_fn(|s, _| {
+                Dual::variable(values_at_start[s], s)
+            })];
             if interval == 0 {
                 note(&state[0], &mut flight);
             }
@@ -487,10 +488,9 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
         }
 
         // Envelopes: the largest value of each limit over each interval.
-        for i in 0..n {
+        for (i, f) in flights.iter().enumerate() {
             for interval in 0..k {
                 for l in 0..limits {
-                    let f = &flights[i];
                     let mut best: Option<(usize, f64)> = None;
                     for node in interval_nodes(interval) {
                         let v = f.limits[node * limits + l].value;
@@ -539,14 +539,17 @@ impl<V: Vehicle<S, C>, const S: usize, const C: usize> FormationProblem<V, S, C>
                 };
                 let at = &flights[i].positions[last];
                 let coef = |axis: usize| dg * 2.0 * weight[axis];
-                let local = combine(&[
-                    (coef(0), &at[0]),
-                    (coef(1), &at[1]),
-                    (coef(2), &at[2]),
-                ]);
+                let local = combine(&[(coef(0), &at[0]), (coef(1), &at[1]), (coef(2), &at[2])]);
                 // The terminal row holds every column, in the decision's order.
                 let dim = self.layout.len();
-                add(layout.terminal(), i, last, &local, self.column(i, 0), dim - 1);
+                add(
+                    layout.terminal(),
+                    i,
+                    last,
+                    &local,
+                    self.column(i, 0),
+                    dim - 1,
+                );
             }
         }
         Ok(())

@@ -55,6 +55,7 @@ mod neighbours;
 mod objective;
 mod problem;
 mod recheck;
+mod reflections;
 mod scenario;
 mod scenario_builder;
 #[cfg(feature = "serde")]

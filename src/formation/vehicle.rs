@@ -103,6 +103,13 @@ pub trait Vehicle<const S: usize, const C: usize>: Sync {
     /// writes (1 by default).
     const ENVELOPE_LIMITS: usize = 1;
 
+    /// The controls whose reflection mirrors the vehicle's motion left for
+    /// right about its heading, each with the value it is reflected about
+    /// (the aircraft's bank angle, about 0): what
+    /// [`FormationProblem::turn_reflections`](super::FormationProblem::turn_reflections)
+    /// reflects to turn one vehicle the other way. None by default.
+    const MIRRORED_CONTROLS: &'static [(usize, f64)] = &[];
+
     /// The envelope as signed limits `l_k(state) <= 0`, one per limit, in
     /// a normalised measure (negative inside, telling how far inside), for
     /// the constraint vector a gradient-based solver reads
@@ -376,6 +383,10 @@ pub struct AircraftControl<T> {
 
 impl Vehicle<6, 3> for PointMassAircraft {
     type Control<T: Real> = AircraftControl<T>;
+
+    /// The bank angle, about wings level: banked the other way, the
+    /// aircraft turns the other way (eqs. 32-33).
+    const MIRRORED_CONTROLS: &'static [(usize, f64)] = &[(2, 0.0)];
 
     fn control_bounds(&self) -> ([f64; 3], [f64; 3]) {
         let p = &self.params;

@@ -1,6 +1,7 @@
 //! Stages after an engine: a local, constraint-aware refinement (the
 //! memetic stage, [`LocalSearch`]) and monotonic basin hopping around any
-//! stage ([`BasinHopping`]), each a [`Stage`](crate::Stage).
+//! stage ([`BasinHopping`]), and descent over mirrored basins
+//! ([`ReflectionDescent`]), each a [`Stage`](crate::Stage).
 //!
 //! Population-based engines find the basin; inside it they move by random,
 //! coordinate-wise steps that rarely keep dozens of coupled variables
@@ -18,6 +19,7 @@ mod ipopt;
 #[allow(clippy::undocumented_unsafe_blocks)]
 mod kraft;
 mod memory;
+mod reflections;
 mod settings;
 mod solve;
 mod stage;
@@ -26,4 +28,5 @@ mod tracker;
 mod unit_box;
 
 pub use basin_hopping::BasinHopping;
+pub use reflections::{Reflection, ReflectionDescent};
 pub use settings::{LocalSearch, LocalSolver};

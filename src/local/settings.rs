@@ -141,6 +141,15 @@ pub struct LocalSearch {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub(crate) exact_derivatives: Option<u64>,
+    /// Whether a start that settled is followed by restarts at smaller
+    /// margins.
+    #[cfg_attr(feature = "serde", serde(default = "polish_by_default"))]
+    pub(crate) polish: bool,
+}
+
+#[cfg(feature = "serde")]
+fn polish_by_default() -> bool {
+    true
 }
 
 impl Default for LocalSearch {
@@ -188,6 +197,7 @@ impl LocalSearch {
             tolerance: 1e-6,
             screen: None,
             exact_derivatives: None,
+            polish: true,
         }
     }
 
@@ -226,6 +236,30 @@ impl LocalSearch {
     pub fn margin(mut self, margin: f64) -> Self {
         self.margin = margin;
         self
+    }
+
+    /// Whether a start that settled on the constraints is polished:
+    /// followed by restarts at a thousandth of the margin, down to a
+    /// millionth, so that it ends on the constraints rather than a margin
+    /// inside them (the default). A problem whose constraints are checked
+    /// at sampled points only, as the formation problem's are at its RK4
+    /// nodes, keeps its margin with `polish(false)`, which keeps the
+    /// manoeuvre inside its envelope between the nodes too.
+    ///
+    /// ```
+    /// use hpsoga::LocalSearch;
+    ///
+    /// assert!(LocalSearch::new().get_polish());
+    /// assert!(!LocalSearch::new().polish(false).get_polish());
+    /// ```
+    pub fn polish(mut self, polish: bool) -> Self {
+        self.polish = polish;
+        self
+    }
+
+    /// Whether a settled start is polished ([`polish`](LocalSearch::polish)).
+    pub fn get_polish(&self) -> bool {
+        self.polish
     }
 
     /// Tolerance of equality constraints, `|h| <= tolerance`.

@@ -182,7 +182,7 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             break;
         }
         let Some((x0, e0)) = best.clone() else { break };
-        let polish = settled_at_best && margin > floor;
+        let polish = s.polish && settled_at_best && margin > floor;
         if polish {
             margin = (margin * MARGIN_SHRINK).max(floor);
         }

@@ -7,7 +7,7 @@ use crate::engines::{
 };
 use crate::error::{Error, Result};
 use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
-use crate::local::{LocalSearch, LocalSolver};
+use crate::local::{LocalSearch, LocalSolver, ReflectionDescent};
 use crate::operators::{AccelerationMutation, Selection};
 use crate::optimizer::Optimizer;
 use crate::parallel::Parallelism;
@@ -87,6 +87,8 @@ pub enum PresetName {
     Tuned,
     /// [`Preset::memetic`].
     Memetic,
+    /// [`Preset::basins`].
+    Basins,
 }
 
 /// Most iterations a preset may run, and most particles or individuals:
@@ -143,6 +145,14 @@ pub struct Preset {
     pub terminal_tolerance_fraction: f64,
     /// The local stage that follows each engine, if any.
     pub local: Option<LocalSearch>,
+    /// Whether the local stage goes on across the aircraft's turn
+    /// reflections ([`ReflectionDescent`](crate::ReflectionDescent) over
+    /// [`FormationProblem::turn_reflections`]): from its best point, each
+    /// aircraft in turn is made to turn the other way and refined again,
+    /// while that improves. Taken by [`options_for`](Self::options_for),
+    /// which has the problem.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub turn_reflections: bool,
     /// How evaluations compare.
     pub ranking: Ranking,
     /// Run the library's default hybrid (`Hpsoga::new()` with the
@@ -175,6 +185,7 @@ impl Preset {
             penalties: Penalties::default(),
             terminal_tolerance_fraction: 1.0,
             local: None,
+            turn_reflections: false,
             ranking: Ranking::Penalty,
             library_hybrid: false,
         }
@@ -205,6 +216,7 @@ impl Preset {
             },
             terminal_tolerance_fraction: 0.5,
             local: None,
+            turn_reflections: false,
             ranking: Ranking::Penalty,
             library_hybrid: false,
         }
@@ -226,7 +238,30 @@ impl Preset {
         }
     }
 
-    /// The preset of a name: `paper`, `tuned` or `memetic`.
+    /// The memetic preset carried to the optimum: the local stage on exact
+    /// derivatives (each Jacobian counted as 5 evaluations, what it costs),
+    /// on 60 % of the budget, keeping its margin (no polishing: the
+    /// envelope holds between the RK4 nodes too), and going on across the
+    /// aircraft's turn reflections
+    /// ([`turn_reflections`](Self::turn_reflections)). On the reference
+    /// scenario over seeds 5001 to 5020 it ends within 1 % of the
+    /// discretisation's optimum in 18 of 20 runs, where the memetic preset
+    /// does in 4; a run takes ten to twenty times the memetic preset's wall
+    /// time (`docs/local-search.md`, "Basins").
+    pub fn basins() -> Self {
+        let local = LocalSearch::new()
+            .exact_derivatives(Some(5))
+            .budget_share(0.6)
+            .polish(false);
+        Preset {
+            name: PresetName::Basins,
+            local: Some(local),
+            turn_reflections: true,
+            ..Preset::memetic()
+        }
+    }
+
+    /// The preset of a name: `paper`, `tuned`, `memetic` or `basins`.
     ///
     /// # Errors
     /// [`Error::InvalidSetting`] naming any other.
@@ -235,7 +270,12 @@ impl Preset {
             "paper" => Ok(Preset::paper()),
             "tuned" => Ok(Preset::tuned()),
             "memetic" => Ok(Preset::memetic()),
-            _ => Err(Error::setting("preset", name, "paper, tuned or memetic")),
+            "basins" => Ok(Preset::basins()),
+            _ => Err(Error::setting(
+                "preset",
+                name,
+                "paper, tuned, memetic or basins",
+            )),
         }
     }
 
@@ -245,6 +285,7 @@ impl Preset {
             PresetName::Paper => "paper",
             PresetName::Tuned => "tuned",
             PresetName::Memetic => "memetic",
+            PresetName::Basins => "basins",
         }
     }
 
@@ -367,6 +408,28 @@ impl Preset {
         De::new().population(self.population)
     }
 
+    /// A run's options on `problem`: [`options`](Self::options), with the
+    /// local stage carried across the problem's turn reflections when
+    /// [`turn_reflections`](Self::turn_reflections) asks for it and the
+    /// problem's vehicles have some.
+    ///
+    /// # Errors
+    /// As [`options`](Self::options).
+    pub fn options_for<V: Vehicle<S, C>, const S: usize, const C: usize>(
+        &self,
+        problem: &FormationProblem<V, S, C>,
+        seed: u64,
+    ) -> Result<RunOptions> {
+        let options = self.options(seed)?;
+        let reflections = problem.turn_reflections();
+        Ok(match &self.local {
+            Some(local) if self.turn_reflections && !reflections.is_empty() => {
+                options.stage(ReflectionDescent::new(local.clone(), reflections))
+            }
+            _ => options,
+        })
+    }
+
     /// Runs one engine on `problem` from `seed`, calling `observer` after
     /// every iteration.
     ///
@@ -381,7 +444,7 @@ impl Preset {
         observer: &mut dyn Observer,
     ) -> Result<Report> {
         self.engine(algorithm)
-            .minimize_with(problem, &self.options(seed)?, observer)
+            .minimize_with(problem, &self.options_for(problem, seed)?, observer)
     }
 
     /// As [`solve`](Self::solve), continued from the checkpoint at
@@ -404,7 +467,7 @@ impl Preset {
         checkpoints: Option<&crate::checkpoint::Checkpointing>,
         resume_from: Option<&std::path::Path>,
     ) -> Result<Report> {
-        let options = self.options(seed)?;
+        let options = self.options_for(problem, seed)?;
         let go = Checkpointed {
             problem,
             options: &options,

@@ -192,7 +192,9 @@ impl SeedStudy {
             .flat_map(|&a| (0..seeds).map(move |i| (a, first_seed + i)))
             .collect();
         let one = |&(algorithm, seed): &(Algorithm, u64)| -> Result<SeedRun> {
-            let options = preset.options(seed)?.parallelism(Parallelism::Serial);
+            let options = preset
+                .options_for(problem, seed)?
+                .parallelism(Parallelism::Serial);
             let report =
                 preset
                     .engine(algorithm)

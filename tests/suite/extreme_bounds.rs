@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use hpsoga::Cmaes;
 use hpsoga::{
     AnyEngine, BasinHopping, Bounds, De, Evaluation, EvaluationResult, Ga, Hpsoga, LocalSearch,
-    Lshade, NoObserver, Problem, Pso, Run, RunOptions, Termination,
+    Lshade, NoObserver, Problem, Pso, Reflection, ReflectionDescent, Run, RunOptions, Termination,
 };
 
 /// A smooth bowl centred at 70 % of the box, in units of its width, and a
@@ -64,16 +64,25 @@ fn engines() -> Vec<AnyEngine> {
 }
 
 /// The stages tried after each engine: none, the local stage, basin
-/// hopping around it.
-fn with_stage(k: usize, options: RunOptions) -> RunOptions {
+/// hopping around it, and descent over the reflection of the first
+/// coordinate about the middle of the box `[lo, hi]`.
+fn with_stage(k: usize, options: RunOptions, lo: f64, hi: f64) -> RunOptions {
     match k {
         0 => options,
         1 => options.stage(LocalSearch::new().budget_share(0.5)),
-        _ => options.stage(
+        2 => options.stage(
             BasinHopping::new(LocalSearch::new())
                 .first_share(0.3)
                 .hop_share(0.2),
         ),
+        _ => {
+            let middle = Reflection::new(vec![(0, lo / 2.0 + hi / 2.0)]).unwrap();
+            options.stage(
+                ReflectionDescent::new(LocalSearch::new(), vec![middle])
+                    .first_share(0.3)
+                    .hop_share(0.2),
+            )
+        }
     }
 }
 
@@ -87,10 +96,12 @@ fn every_engine_and_stage_keeps_to_boxes_near_the_limits_of_f64() {
                 bad: AtomicUsize::new(0),
             };
             for engine in engines() {
-                for k in 0..3 {
+                for k in 0..4 {
                     let options = with_stage(
                         k,
                         RunOptions::new(Termination::new().max_evaluations(600), 7),
+                        lo,
+                        hi,
                     );
                     let label = format!("{} on {name}, dimension {dim}, stage {k}", engine.name());
                     let mut run =

@@ -29,6 +29,7 @@ mod no_fly_zones;
 mod operators;
 mod problem_identity;
 mod recheck;
+mod reflections;
 mod run;
 mod scenario_file;
 mod shade;

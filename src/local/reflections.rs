@@ -1,0 +1,295 @@
+//! Descent over basins by reflections: where a problem has a known
+//! near-symmetry (an aircraft that may turn left or right round the same
+//! obstacle), the basins of its local minima come in mirror pairs, and a
+//! local solver never crosses from one to the other. This stage refines
+//! the run's best point, then refines from each reflection of the best
+//! point so far, moving to the best of them while that improves.
+
+use crate::error::{Error, Result};
+use crate::problem::Bounds;
+use crate::run::{Control, LocalStart, LocalStop, Stage, StageInput, StageSink};
+
+use super::LocalSearch;
+
+/// A reflection of some coordinates, each about its own centre:
+/// `x_c -> 2 m_c - x_c`, the image kept inside the bounds.
+///
+/// ```
+/// use hpsoga::{Bounds, Reflection};
+///
+/// // Mirror the second coordinate about 0 and the third about 1.
+/// let r = Reflection::new(vec![(1, 0.0), (2, 1.0)])?;
+/// let b = Bounds::uniform(3, -2.0, 2.0)?;
+/// assert_eq!(r.apply(&[0.5, 0.3, 1.5], &b), vec![0.5, -0.3, 0.5]);
+/// // An image outside the box stops at its wall.
+/// assert_eq!(r.apply(&[0.5, 0.3, -1.5], &b), vec![0.5, -0.3, 2.0]);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reflection {
+    coordinates: Vec<(usize, f64)>,
+}
+
+impl Reflection {
+    /// The reflection of each `(coordinate, centre)`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSetting`] for no coordinate, a coordinate named
+    /// twice or a centre that is not finite.
+    pub fn new(coordinates: Vec<(usize, f64)>) -> Result<Self> {
+        if coordinates.is_empty() {
+            return Err(Error::setting(
+                "reflection",
+                "no coordinate",
+                "at least one coordinate",
+            ));
+        }
+        for (k, &(c, m)) in coordinates.iter().enumerate() {
+            if !m.is_finite() {
+                return Err(Error::setting(
+                    "reflection centre",
+                    m,
+                    "a finite centre for each coordinate",
+                ));
+            }
+            if coordinates[..k].iter().any(|&(d, _)| d == c) {
+                return Err(Error::setting(
+                    "reflection coordinate",
+                    c,
+                    "each coordinate once",
+                ));
+            }
+        }
+        Ok(Reflection { coordinates })
+    }
+
+    /// The coordinates reflected and their centres.
+    pub fn coordinates(&self) -> &[(usize, f64)] {
+        &self.coordinates
+    }
+
+    /// Whether every coordinate lies inside a decision of `dimension`.
+    pub fn fits(&self, dimension: usize) -> bool {
+        self.coordinates.iter().all(|&(c, _)| c < dimension)
+    }
+
+    /// The image of `x`, each reflected coordinate kept inside `bounds`.
+    /// A coordinate beyond `x` is left out.
+    pub fn apply(&self, x: &[f64], bounds: &Bounds) -> Vec<f64> {
+        let mut y = x.to_vec();
+        for &(c, m) in &self.coordinates {
+            if let Some(v) = y.get_mut(c) {
+                // m - (x - m), in that order: no overflow for centres and
+                // points inside a box that f64 can hold.
+                let image = m - (*v - m);
+                *v = image.clamp(bounds.lower()[c], bounds.upper()[c]);
+            }
+        }
+        y
+    }
+}
+
+/// Descent over mirrored basins: a [`Stage`] that runs an inner stage (a
+/// [`LocalSearch`] by default) from the run's best point, then from each
+/// [`Reflection`] of the best point found so far, one after another, each
+/// on [`hop_share`](ReflectionDescent::hop_share) of the stage's budget;
+/// it moves to the best of their ends when that is strictly better and
+/// sweeps again from there, until a sweep improves nothing or the budget
+/// is spent. Deterministic: the same seed gives the same hops on any
+/// number of threads.
+///
+/// The formation problem gives its reflections with
+/// [`FormationProblem::turn_reflections`](crate::formation::FormationProblem::turn_reflections):
+/// one aircraft turning the other way.
+///
+/// ```
+/// use hpsoga::{Bounds, Control, Evaluation, EvaluationResult, LocalSearch, Problem,
+///              Reflection, ReflectionDescent, Stage, StageInput, StageSink};
+///
+/// // Two mirrored wells, at x = -1 (f = 0.6) and x = +1 (f = 0): a local
+/// // solver started on the left stays there; the reflection about 0 finds
+/// // the right one.
+/// struct TwoWells(Bounds);
+/// impl Problem for TwoWells {
+///     fn bounds(&self) -> &Bounds { &self.0 }
+///     fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+///         Ok(Evaluation::feasible((x[0] * x[0] - 1.0).powi(2) + 0.3 * (1.0 - x[0])))
+///     }
+/// }
+/// struct Quiet;
+/// impl StageSink for Quiet {
+///     fn record(&mut self, _: &[f64], _: &EvaluationResult) {}
+///     fn count(&mut self, _: &EvaluationResult) {}
+///     fn step(&mut self) -> Control { Control::Continue }
+/// }
+///
+/// let wells = TwoWells(Bounds::uniform(1, -2.0, 2.0)?);
+/// let x0 = [-1.3];
+/// let e0 = wells.evaluate(&x0).expect("never fails");
+/// let input = StageInput::new(&wells, &x0, e0, 4_000);
+/// let alone = LocalSearch::new().run(input, &mut Quiet)?;
+/// assert!(alone.iter().all(|s| s.point[0] < 0.0));
+///
+/// let mirror = Reflection::new(vec![(0, 0.0)])?;
+/// let descent = ReflectionDescent::new(LocalSearch::new(), vec![mirror]);
+/// let ends = descent.run(input, &mut Quiet)?;
+/// let best = ends.iter().min_by(|a, b| a.to.objective.total_cmp(&b.to.objective)).unwrap();
+/// assert!((best.point[0] - 1.0).abs() < 0.1 && best.to.objective < 0.01);
+/// # Ok::<(), hpsoga::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[must_use]
+pub struct ReflectionDescent<S = LocalSearch> {
+    inner: S,
+    reflections: Vec<Reflection>,
+    first_share: f64,
+    hop_share: f64,
+}
+
+impl<S: Stage> ReflectionDescent<S> {
+    /// Descends over the images of `reflections` with `inner`, which also
+    /// sets the stage's share of the run's budget: half the stage's budget
+    /// for the first refinement and a tenth for each hop.
+    pub fn new(inner: S, reflections: Vec<Reflection>) -> Self {
+        ReflectionDescent {
+            inner,
+            reflections,
+            first_share: 0.5,
+            hop_share: 0.1,
+        }
+    }
+
+    /// The share of the stage's budget the first refinement gets, in
+    /// `(0, 1]`.
+    pub fn first_share(mut self, share: f64) -> Self {
+        self.first_share = share;
+        self
+    }
+
+    /// The share of the stage's budget each hop gets, in `(0, 1]`.
+    pub fn hop_share(mut self, share: f64) -> Self {
+        self.hop_share = share;
+        self
+    }
+
+    /// The stage it refines with.
+    pub fn inner(&self) -> &S {
+        &self.inner
+    }
+
+    /// The reflections it hops by.
+    pub fn reflections(&self) -> &[Reflection] {
+        &self.reflections
+    }
+}
+
+impl<S: Stage> Stage for ReflectionDescent<S> {
+    fn name(&self) -> &str {
+        "reflection descent"
+    }
+
+    fn budget_share(&self) -> f64 {
+        self.inner.budget_share()
+    }
+
+    fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("first_share", self.first_share),
+            ("hop_share", self.hop_share),
+        ] {
+            if !(v > 0.0 && v <= 1.0) {
+                return Err(Error::setting(name, v, "a share in (0, 1]"));
+            }
+        }
+        self.inner.validate()
+    }
+
+    fn check_problem(&self, problem: &dyn crate::Problem) -> Result<()> {
+        let dimension = problem.dimension();
+        if let Some(r) = self.reflections.iter().find(|r| !r.fits(dimension)) {
+            let largest = r.coordinates.iter().map(|&(c, _)| c).max().unwrap_or(0);
+            return Err(Error::setting(
+                "reflection coordinate",
+                format!("{largest} (the decision has {dimension})"),
+                "coordinates of the problem's decision",
+            ));
+        }
+        self.inner.check_problem(problem)
+    }
+
+    fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
+        let budget = input.budget;
+        let part = |share: f64| (budget as f64 * share) as u64;
+        let mut left = budget;
+        let first = self.inner.run(
+            StageInput {
+                budget: part(self.first_share).min(left),
+                ..input
+            },
+            sink,
+        )?;
+        let mut best = (input.best_point.to_vec(), input.best);
+        let mut out = Vec::new();
+        let mut stopped = first.iter().any(|s| s.stop == LocalStop::ObserverStop);
+        for start in first {
+            left = left.saturating_sub(start.evaluations);
+            if input.ranking.is_better(&start.to, &best.1) {
+                best = (start.point.clone(), start.to);
+            }
+            out.push(start);
+        }
+        let hop = part(self.hop_share).max(1);
+        let bounds = input.problem.bounds();
+        let mut sweep = 0u64;
+        while !stopped && !best.0.is_empty() {
+            let from = best.clone();
+            let mut moved = false;
+            for (k, reflection) in self.reflections.iter().enumerate() {
+                if left <= 1 {
+                    break;
+                }
+                let x = reflection.apply(&from.0, bounds);
+                let result = input.problem.evaluate(&x);
+                sink.record(&x, &result);
+                left -= 1;
+                if sink.step() == Control::Stop {
+                    stopped = true;
+                    break;
+                }
+                let e = crate::ranking::admit(&result, &mut 0);
+                // Each hop its own seed, from the run's: the same on any
+                // number of threads.
+                let seed = input
+                    .seed
+                    .wrapping_add(sweep.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+                    .wrapping_add(k as u64 + 1);
+                let starts = self.inner.run(
+                    StageInput {
+                        budget: hop.min(left),
+                        seed,
+                        ..input
+                    }
+                    .with_start(&x, e),
+                    sink,
+                )?;
+                for start in starts {
+                    left = left.saturating_sub(start.evaluations);
+                    stopped |= start.stop == LocalStop::ObserverStop;
+                    if input.ranking.is_better(&start.to, &best.1) {
+                        best = (start.point.clone(), start.to);
+                        moved = true;
+                    }
+                    out.push(start);
+                }
+                if stopped {
+                    break;
+                }
+            }
+            sweep += 1;
+            if !moved || left <= 1 {
+                break;
+            }
+        }
+        Ok(out)
+    }
+}
