@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::run::{Control, LocalStart, LocalStop, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
+use super::refinements::{Refinements, share_of};
 
 /// Monotonic basin hopping: a [`Stage`] that runs an inner stage (a
 /// [`LocalSearch`] by default) from the run's best point, then again and
@@ -144,37 +145,19 @@ impl<S: Stage> Stage for BasinHopping<S> {
     }
 
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
-        let budget = input.budget;
-        let part = |share: f64| (budget as f64 * share) as u64;
         let mut rng = SearchRng::seed_from_u64(input.seed);
-        let mut left = budget;
-        let first = self.inner.run(
-            StageInput {
-                budget: part(self.first_share).min(left),
-                ..input
-            },
-            sink,
-        )?;
-        let mut best = (input.best_point.to_vec(), input.best);
-        let mut out = Vec::new();
-        let stopped = first.iter().any(|s| s.stop == LocalStop::ObserverStop);
-        for start in first {
-            left = left.saturating_sub(start.evaluations);
-            if input.ranking.is_better(&start.to, &best.1) {
-                best = (start.point.clone(), start.to);
-            }
-            out.push(start);
-        }
-        let hop = part(self.hop_share).max(1);
+        let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
+        let stopped = r.stopped;
+        let hop = share_of(input.budget, self.hop_share).max(1);
         let mut failures = 0;
-        while !stopped && failures < self.failures && left > 1 && !best.0.is_empty() {
-            let x = self.perturb(&input, &best.0, &mut rng);
+        while !stopped && failures < self.failures && r.left > 1 && !r.best.0.is_empty() {
+            let x = self.perturb(&input, &r.best.0, &mut rng);
             let result = input.problem.evaluate(&x);
             sink.record(&x, &result);
             let stop = sink.step() == Control::Stop;
-            left -= 1;
+            r.left -= 1;
             let e = crate::ranking::admit(&result, &mut 0);
-            let budget = hop.min(left);
+            let budget = hop.min(r.left);
             let starts = self.inner.run(
                 StageInput {
                     budget,
@@ -184,24 +167,16 @@ impl<S: Stage> Stage for BasinHopping<S> {
                 .with_start(&x, e),
                 sink,
             )?;
-            let mut improved = false;
-            for start in starts {
-                left = left.saturating_sub(start.evaluations);
-                if input.ranking.is_better(&start.to, &best.1) {
-                    best = (start.point.clone(), start.to);
-                    improved = true;
-                }
-                out.push(start);
-            }
+            let improved = r.take(starts);
             failures = if improved { 0 } else { failures + 1 };
             if stop
-                || out
+                || r.starts
                     .last()
                     .is_some_and(|s| s.stop == LocalStop::ObserverStop)
             {
                 break;
             }
         }
-        Ok(out)
+        Ok(r.starts)
     }
 }

@@ -19,6 +19,7 @@ mod ipopt;
 #[allow(clippy::undocumented_unsafe_blocks)]
 mod kraft;
 mod memory;
+mod refinements;
 mod reflections;
 mod settings;
 mod solve;

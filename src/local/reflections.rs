@@ -7,9 +7,10 @@
 
 use crate::error::{Error, Result};
 use crate::problem::Bounds;
-use crate::run::{Control, LocalStart, LocalStop, Stage, StageInput, StageSink};
+use crate::run::{Control, LocalStart, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
+use super::refinements::{Refinements, share_of};
 
 /// A reflection of some coordinates, each about its own centre:
 /// `x_c -> 2 m_c - x_c`, the image kept inside the bounds.
@@ -218,42 +219,23 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
     }
 
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
-        let budget = input.budget;
-        let part = |share: f64| (budget as f64 * share) as u64;
-        let mut left = budget;
-        let first = self.inner.run(
-            StageInput {
-                budget: part(self.first_share).min(left),
-                ..input
-            },
-            sink,
-        )?;
-        let mut best = (input.best_point.to_vec(), input.best);
-        let mut out = Vec::new();
-        let mut stopped = first.iter().any(|s| s.stop == LocalStop::ObserverStop);
-        for start in first {
-            left = left.saturating_sub(start.evaluations);
-            if input.ranking.is_better(&start.to, &best.1) {
-                best = (start.point.clone(), start.to);
-            }
-            out.push(start);
-        }
-        let hop = part(self.hop_share).max(1);
+        let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
+        let hop = share_of(input.budget, self.hop_share).max(1);
         let bounds = input.problem.bounds();
         let mut sweep = 0u64;
-        while !stopped && !best.0.is_empty() {
-            let from = best.clone();
+        while !r.stopped && !r.best.0.is_empty() {
+            let from = r.best.0.clone();
             let mut moved = false;
             for (k, reflection) in self.reflections.iter().enumerate() {
-                if left <= 1 {
+                if r.left <= 1 {
                     break;
                 }
-                let x = reflection.apply(&from.0, bounds);
+                let x = reflection.apply(&from, bounds);
                 let result = input.problem.evaluate(&x);
                 sink.record(&x, &result);
-                left -= 1;
+                r.left -= 1;
                 if sink.step() == Control::Stop {
-                    stopped = true;
+                    r.stopped = true;
                     break;
                 }
                 let e = crate::ranking::admit(&result, &mut 0);
@@ -265,31 +247,23 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                     .wrapping_add(k as u64 + 1);
                 let starts = self.inner.run(
                     StageInput {
-                        budget: hop.min(left),
+                        budget: hop.min(r.left),
                         seed,
                         ..input
                     }
                     .with_start(&x, e),
                     sink,
                 )?;
-                for start in starts {
-                    left = left.saturating_sub(start.evaluations);
-                    stopped |= start.stop == LocalStop::ObserverStop;
-                    if input.ranking.is_better(&start.to, &best.1) {
-                        best = (start.point.clone(), start.to);
-                        moved = true;
-                    }
-                    out.push(start);
-                }
-                if stopped {
+                moved |= r.take(starts);
+                if r.stopped {
                     break;
                 }
             }
             sweep += 1;
-            if !moved || left <= 1 {
+            if !moved || r.left <= 1 {
                 break;
             }
         }
-        Ok(out)
+        Ok(r.starts)
     }
 }
