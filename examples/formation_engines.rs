@@ -87,7 +87,11 @@ fn run(args: &Args) -> Result<(), Error> {
         let (mut times, mut walls) = (Vec::new(), Vec::new());
         for seed in args.seed..args.seed + args.seeds {
             let start = Instant::now();
-            let report = engine.minimize_with(&problem, &preset.options(seed)?, &mut NoObserver)?;
+            let report = engine.minimize_with(
+                &problem,
+                &preset.options_for(&problem, seed)?,
+                &mut NoObserver,
+            )?;
             walls.push(start.elapsed().as_secs_f64());
             let s = Solution::new(&problem, engine.name(), seed, &report)?;
             eprintln!(

@@ -163,7 +163,6 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
     if let Some(l) = &preset.local {
         l.validate()?;
     }
-    let options = preset.options(args.seed)?;
     let kinds: Vec<Algorithm> = args
         .engines
         .iter()
@@ -198,12 +197,13 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
         "each" => LocalPlacement::EachIsland,
         _ => LocalPlacement::Pooled,
     };
+    let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
+    let options = preset.options_for(&problem, args.seed)?;
     let islands = Archipelago::new(engines, topology(&args.topology)?, migration, options)?
         .local_placement(placement);
     let checkpointing = (args.checkpoint_every)
         .map(|e| Checkpointing::every(e, args.out.join("islands.ckpt")))
         .transpose()?;
-    let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
     let root = transport.rank() == 0;
     if root {
         eprintln!(

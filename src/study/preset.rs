@@ -248,6 +248,17 @@ impl Preset {
     /// discretisation's optimum in 18 of 20 runs, where the memetic preset
     /// does in 4; a run takes ten to twenty times the memetic preset's wall
     /// time (`docs/local-search.md`, "Basins").
+    ///
+    /// ```
+    /// use hpsoga::study::Preset;
+    ///
+    /// let basins = Preset::basins();
+    /// assert!(basins.turn_reflections);
+    /// assert_eq!(basins.local.as_ref().unwrap().get_exact_derivatives(), Some(5));
+    /// assert_eq!(basins.budget()?, Preset::memetic().budget()?);
+    /// assert_eq!(Preset::by_name("basins")?, basins);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
     pub fn basins() -> Self {
         let local = LocalSearch::new()
             .exact_derivatives(Some(5))
