@@ -317,12 +317,7 @@ impl FrontEngine for Nsga2 {
     /// Migrants join the members, and the population is settled again:
     /// the best `population` of both by rank and truncation.
     fn immigrate(&self, state: &mut Nsga2State, _: &mut FrontContext<'_>, migrants: &Scored) {
-        let mut merged = state.members.clone();
-        merged.push_rows(
-            migrants.points(),
-            migrants.objectives(),
-            migrants.violations(),
-        );
+        let merged = state.members.joined(migrants);
         let offspring = std::mem::take(&mut state.offspring);
         *state = self.settle(&merged);
         state.offspring = offspring;

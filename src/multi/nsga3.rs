@@ -507,12 +507,7 @@ impl FrontEngine for Nsga3 {
     /// Migrants join the members, and the reference-direction survival
     /// keeps `population` of both.
     fn immigrate(&self, state: &mut Nsga3State, context: &mut FrontContext<'_>, migrants: &Scored) {
-        let mut merged = state.members.clone();
-        merged.push_rows(
-            migrants.points(),
-            migrants.objectives(),
-            migrants.violations(),
-        );
+        let merged = state.members.joined(migrants);
         state.members = self.survive(state, &merged, context.rng);
     }
 

@@ -100,6 +100,13 @@ impl Scored {
         self.violations.push(violation);
     }
 
+    /// These rows followed by `other`'s (migrants joining a population).
+    pub(crate) fn joined(&self, other: &Scored) -> Scored {
+        let mut merged = self.clone();
+        merged.push_rows(other.points(), other.objectives(), other.violations());
+        merged
+    }
+
     /// Appends rows laid out as in [`from_parts`](Self::from_parts): one
     /// violation a row, `points` and `objectives` of the same rows.
     pub(crate) fn push_rows(&mut self, points: &[f64], objectives: &[f64], violations: &[f64]) {
