@@ -224,7 +224,7 @@ enum Entry {
 }
 
 impl Buffer {
-    fn new(ranking: Ranking) -> Self {
+    pub(crate) fn new(ranking: Ranking) -> Self {
         Buffer {
             ranking,
             best: Evaluation::WORST,
@@ -235,7 +235,7 @@ impl Buffer {
 
     /// Hands every entry to `sink`, in order (the evaluations were made:
     /// all count); whether the sink asked to stop at one of its steps.
-    fn replay(self, sink: &mut dyn StageSink) -> bool {
+    pub(crate) fn replay(self, sink: &mut dyn StageSink) -> bool {
         let mut stop = false;
         for entry in self.entries {
             match entry {
@@ -349,6 +349,7 @@ fn slsqp(tracker: &mut Tracker<'_>, x0: &[f64]) -> LocalStop {
         (),
         max_steps.saturating_add(2),
         Some(tols),
+        Some(&mut kraft::WorkingSet::default()),
     );
     slsqp_reason(outcome.map(|(s, _, _)| s).map_err(|(s, _, _)| s))
 }

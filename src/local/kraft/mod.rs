@@ -13,7 +13,12 @@
 //! and rotates its matrices along their columns instead of across them
 //! (`givens.rs`), each element still getting the same operations in the
 //! same order, so that every iterate has the same bits as the crate's
-//! (`tests.rs` here checks it against the crate itself).
+//! (`tests.rs` here checks it against the crate itself). Beyond that, a
+//! caller may ask for each step's subproblem on a working set of its rows
+//! (`working_set.rs`: the same step up to rounding, a fraction of the
+//! rows), through one hook before the two calls of the least-squares
+//! subproblem and its objective's construction moved into a function of
+//! its own; without it, the bits stay the crate's.
 //! Everything else is the crate's code, kept as translated so that the two
 //! can be compared line by line. That includes NLopt's timer, a
 //! process-global `static mut`: [`minimize`] always sets no time limit,
@@ -23,6 +28,9 @@ mod givens;
 mod side_by_side;
 #[rustfmt::skip]
 mod translated;
+mod working_set;
+
+pub(crate) use working_set::WorkingSet;
 
 pub(crate) use translated::Func;
 
@@ -84,6 +92,8 @@ pub(crate) struct StopTols {
 /// * `cons` - slice of constraint function intended to be negative at the end
 /// * `args` - user data pass to objective and constraint functions
 /// * `maxeval` - maximum number of objective function evaluation
+/// * `working` - solve each step's subproblem on a working set of its rows
+///   (`working_set.rs`); `None`: on every row, as the `slsqp` crate does
 ///     
 /// ## Returns
 ///
@@ -107,6 +117,7 @@ pub(crate) fn minimize<F: Func<U>, G: Func<U>, U: Clone>(
     args: U,
     maxeval: usize,
     stop_tol: Option<StopTols>,
+    working: Option<&mut WorkingSet>,
 ) -> Result<SuccessOutcome, FailOutcome> {
     let fn_cfg = NLoptFunctionCfg {
         objective_fn: func,
@@ -208,6 +219,7 @@ pub(crate) fn minimize<F: Func<U>, G: Func<U>, U: Clone>(
             x.as_mut_ptr(),
             &mut minf,
             &mut stop,
+            working.map_or(std::ptr::null_mut(), |w| w as *mut WorkingSet),
         )
     };
 

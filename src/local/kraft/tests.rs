@@ -143,6 +143,15 @@ fn trace(case: &Case, solve: impl FnOnce(Objective<'_>, &[Callback<'_>]) -> End)
 }
 
 fn copy_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
+    working_trace(case, evaluations, ftol_rel, None)
+}
+
+fn working_trace(
+    case: &Case,
+    evaluations: usize,
+    ftol_rel: f64,
+    working: Option<&mut WorkingSet>,
+) -> Trace {
     trace(case, |objective, constraints| {
         let tols = StopTols {
             ftol_rel,
@@ -156,6 +165,7 @@ fn copy_trace(case: &Case, evaluations: usize, ftol_rel: f64) -> Trace {
             (),
             evaluations,
             Some(tols),
+            working,
         ))
     })
 }
@@ -227,6 +237,24 @@ proptest! {
             }
         });
         result?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Along whole runs, feasible or not, each subproblem the working set
+    /// solves has the verdict of the same subproblem solved on every row,
+    /// and a step as good.
+    #[test]
+    fn the_working_set_takes_the_full_subproblems_steps(case in case_strategy()) {
+        let mut ws = WorkingSet::default();
+        ws.audit = Some(Default::default());
+        working_trace(&case, 300, 1e-10, Some(&mut ws));
+        let audit = ws.audit.as_ref().unwrap();
+        prop_assert!(audit.compared > 0);
+        prop_assert!(audit.failures.is_empty(), "{:?}", audit);
+        prop_assert!(ws.rows_carried <= ws.rows_offered);
     }
 }
 

@@ -29,6 +29,7 @@ use std::slice;
 
 // Changed: the side-by-side loops, and the rotations column by column.
 use super::givens::Givens;
+use super::working_set::WorkingSet;
 use super::side_by_side::{
     GROUP, dot_columns, householder_columns, indexed_columns, substitute_row_groups,
 };
@@ -226,6 +227,9 @@ struct slsqpb_state {
     pub ireset: ::core::ffi::c_int,
     pub itermx: ::core::ffi::c_int,
     pub x0: *mut ::core::ffi::c_double,
+    // Changed: the subproblem's working set, when the caller asks for one
+    // (working_set.rs); null: every row, as the translation has it.
+    pub working: *mut WorkingSet,
 }
 
 unsafe fn nlopt_time_seed() -> ::core::ffi::c_ulong {
@@ -2119,7 +2123,7 @@ unsafe fn hfti_(
     *krank = k;
 }
 
-unsafe fn lsei_(
+pub(super) unsafe fn lsei_(
     mut c__: *mut ::core::ffi::c_double,
     mut d__: *mut ::core::ffi::c_double,
     mut e: *mut ::core::ffi::c_double,
@@ -2473,68 +2477,36 @@ unsafe fn lsei_(
         }
     }
 }
-unsafe fn lsq_(
-    mut m: *mut ::core::ffi::c_int,
-    mut meq: *mut ::core::ffi::c_int,
+// Changed: the first part of `lsq_`, moved here unchanged: the rows
+// `[E f]` of the least-squares objective from the factors `l` of the
+// Hessian and the gradient `g`, into `w` (E at 1, f at n * n + 1, in the
+// one-based offsets of `lsq_`). Returns `n3`, the variables that are not
+// the augmented problem's extra one.
+pub(super) unsafe fn lsq_objective(
     mut n: *mut ::core::ffi::c_int,
     mut nl: *mut ::core::ffi::c_int,
-    mut la: *mut ::core::ffi::c_int,
     mut l: *mut ::core::ffi::c_double,
     mut g: *mut ::core::ffi::c_double,
-    mut a: *mut ::core::ffi::c_double,
-    mut b: *mut ::core::ffi::c_double,
-    mut xl: *const ::core::ffi::c_double,
-    mut xu: *const ::core::ffi::c_double,
-    mut x: *mut ::core::ffi::c_double,
-    mut y: *mut ::core::ffi::c_double,
     mut w: *mut ::core::ffi::c_double,
-    mut jw: *mut ::core::ffi::c_int,
-    mut mode: *mut ::core::ffi::c_int,
-) {
+) -> ::core::ffi::c_int {
     let one: ::core::ffi::c_double = 1.0f64;
-    let mut a_dim1: ::core::ffi::c_int = 0;
-    let mut a_offset: ::core::ffi::c_int = 0;
-    let mut i__1: ::core::ffi::c_int = 0;
     let mut i__2: ::core::ffi::c_int = 0;
     let mut d__1: ::core::ffi::c_double = 0.;
     let mut i__: ::core::ffi::c_int = 0;
+    let mut i__1: ::core::ffi::c_int = 0;
     let mut i1: ::core::ffi::c_int = 0;
     let mut i2: ::core::ffi::c_int = 0;
     let mut i3: ::core::ffi::c_int = 0;
     let mut i4: ::core::ffi::c_int = 0;
-    let mut m1: ::core::ffi::c_int = 0;
     let mut n1: ::core::ffi::c_int = 0;
     let mut n2: ::core::ffi::c_int = 0;
     let mut n3: ::core::ffi::c_int = 0;
-    let mut ic: ::core::ffi::c_int = 0;
-    let mut id: ::core::ffi::c_int = 0;
-    let mut ie: ::core::ffi::c_int = 0;
     let mut if__: ::core::ffi::c_int = 0;
-    let mut ig: ::core::ffi::c_int = 0;
-    let mut ih: ::core::ffi::c_int = 0;
-    let mut il: ::core::ffi::c_int = 0;
-    let mut im: ::core::ffi::c_int = 0;
-    let mut ip: ::core::ffi::c_int = 0;
-    let mut iu: ::core::ffi::c_int = 0;
-    let mut iw: ::core::ffi::c_int = 0;
     let mut diag: ::core::ffi::c_double = 0.;
-    let mut mineq: ::core::ffi::c_int = 0;
-    let mut xnorm: ::core::ffi::c_double = 0.0f64;
-    y = y.offset(-1);
-    x = x.offset(-1);
-    xu = xu.offset(-1);
-    xl = xl.offset(-1);
     g = g.offset(-1);
     l = l.offset(-1);
-    b = b.offset(-1);
-    a_dim1 = *la;
-    a_offset = 1 as ::core::ffi::c_int + a_dim1;
-    a = a.offset(-(a_offset as isize));
     w = w.offset(-1);
-    jw = jw.offset(-1);
     n1 = *n + 1 as ::core::ffi::c_int;
-    mineq = *m - *meq;
-    m1 = mineq + *n + *n;
     n2 = n1 * *n / 2 as ::core::ffi::c_int + 1 as ::core::ffi::c_int;
     if n2 == *nl {
         n2 = 0 as ::core::ffi::c_int;
@@ -2545,7 +2517,6 @@ unsafe fn lsq_(
     i2 = 1 as ::core::ffi::c_int;
     i3 = 1 as ::core::ffi::c_int;
     i4 = 1 as ::core::ffi::c_int;
-    ie = 1 as ::core::ffi::c_int;
     if__ = *n * *n + 1 as ::core::ffi::c_int;
     i__1 = n3;
     i__ = 1 as ::core::ffi::c_int;
@@ -2610,6 +2581,66 @@ unsafe fn lsq_(
         w.offset(if__ as isize) as *mut ::core::ffi::c_double,
         1 as ::core::ffi::c_int,
     );
+    n3
+}
+pub(super) unsafe fn lsq_(
+    mut m: *mut ::core::ffi::c_int,
+    mut meq: *mut ::core::ffi::c_int,
+    mut n: *mut ::core::ffi::c_int,
+    mut nl: *mut ::core::ffi::c_int,
+    mut la: *mut ::core::ffi::c_int,
+    mut l: *mut ::core::ffi::c_double,
+    mut g: *mut ::core::ffi::c_double,
+    mut a: *mut ::core::ffi::c_double,
+    mut b: *mut ::core::ffi::c_double,
+    mut xl: *const ::core::ffi::c_double,
+    mut xu: *const ::core::ffi::c_double,
+    mut x: *mut ::core::ffi::c_double,
+    mut y: *mut ::core::ffi::c_double,
+    mut w: *mut ::core::ffi::c_double,
+    mut jw: *mut ::core::ffi::c_int,
+    mut mode: *mut ::core::ffi::c_int,
+) {
+    let one: ::core::ffi::c_double = 1.0f64;
+    let mut a_dim1: ::core::ffi::c_int = 0;
+    let mut a_offset: ::core::ffi::c_int = 0;
+    let mut i__1: ::core::ffi::c_int = 0;
+    let mut d__1: ::core::ffi::c_double = 0.;
+    let mut i__: ::core::ffi::c_int = 0;
+    let mut m1: ::core::ffi::c_int = 0;
+    let mut n3: ::core::ffi::c_int = 0;
+    let mut ic: ::core::ffi::c_int = 0;
+    let mut id: ::core::ffi::c_int = 0;
+    let mut ie: ::core::ffi::c_int = 0;
+    let mut if__: ::core::ffi::c_int = 0;
+    let mut ig: ::core::ffi::c_int = 0;
+    let mut ih: ::core::ffi::c_int = 0;
+    let mut il: ::core::ffi::c_int = 0;
+    let mut im: ::core::ffi::c_int = 0;
+    let mut ip: ::core::ffi::c_int = 0;
+    let mut iu: ::core::ffi::c_int = 0;
+    let mut iw: ::core::ffi::c_int = 0;
+    let mut mineq: ::core::ffi::c_int = 0;
+    let mut xnorm: ::core::ffi::c_double = 0.0f64;
+    y = y.offset(-1);
+    x = x.offset(-1);
+    xu = xu.offset(-1);
+    xl = xl.offset(-1);
+    g = g.offset(-1);
+    l = l.offset(-1);
+    b = b.offset(-1);
+    a_dim1 = *la;
+    a_offset = 1 as ::core::ffi::c_int + a_dim1;
+    a = a.offset(-(a_offset as isize));
+    w = w.offset(-1);
+    jw = jw.offset(-1);
+    mineq = *m - *meq;
+    m1 = mineq + *n + *n;
+    // Changed: the objective's rows `[E f]` are built by their own
+    // function, which the working-set subproblem shares (working_set.rs).
+    n3 = lsq_objective(n, nl, l.offset(1), g.offset(1), w.offset(1));
+    ie = 1 as ::core::ffi::c_int;
+    if__ = *n * *n + 1 as ::core::ffi::c_int;
     ic = if__ + *n;
     id = ic + *meq * *n;
     if *meq > 0 as ::core::ffi::c_int {
@@ -2882,6 +2913,33 @@ unsafe fn ldl_(
             t = tp;
             i__ += 1;
         }
+    }
+}
+// Changed: `lsq_` on a working set of the rows when the caller asked for
+// one (working_set.rs), otherwise `lsq_` itself.
+unsafe fn lsq_or_working(
+    state: *mut slsqpb_state,
+    m: *mut ::core::ffi::c_int,
+    meq: *mut ::core::ffi::c_int,
+    n: *mut ::core::ffi::c_int,
+    nl: *mut ::core::ffi::c_int,
+    la: *mut ::core::ffi::c_int,
+    l: *mut ::core::ffi::c_double,
+    g: *mut ::core::ffi::c_double,
+    a: *mut ::core::ffi::c_double,
+    b: *mut ::core::ffi::c_double,
+    xl: *const ::core::ffi::c_double,
+    xu: *const ::core::ffi::c_double,
+    x: *mut ::core::ffi::c_double,
+    y: *mut ::core::ffi::c_double,
+    w: *mut ::core::ffi::c_double,
+    jw: *mut ::core::ffi::c_int,
+    mode: *mut ::core::ffi::c_int,
+) {
+    if (*state).working.is_null() {
+        lsq_(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
+    } else {
+        (*(*state).working).lsq(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
     }
 }
 unsafe fn slsqpb_(
@@ -3336,7 +3394,8 @@ unsafe fn slsqpb_(
                     1 as ::core::ffi::c_int,
                 );
                 h4 = one;
-                lsq_(
+                lsq_or_working(
+                    state,
                     m,
                     meq,
                     n,
@@ -3388,7 +3447,8 @@ unsafe fn slsqpb_(
                     *v.offset(n1 as isize) = one;
                     incons = 0 as ::core::ffi::c_int;
                     loop {
-                        lsq_(
+                        lsq_or_working(
+                    state,
                             m,
                             meq,
                             &raw mut n1,
@@ -3738,6 +3798,8 @@ pub(crate) unsafe fn nlopt_slsqp<U>(
     mut x: *mut ::core::ffi::c_double,
     mut minf: *mut ::core::ffi::c_double,
     mut stop: *mut nlopt_stopping,
+    // Changed: the subproblem's working set, or null.
+    working: *mut WorkingSet,
 ) -> nlopt_result {
     let mut current_block: u64;
     let mut state: slsqpb_state = slsqpb_state {
@@ -3760,6 +3822,7 @@ pub(crate) unsafe fn nlopt_slsqp<U>(
         ireset: 0 as ::core::ffi::c_int,
         itermx: 0 as ::core::ffi::c_int,
         x0: ::core::ptr::null_mut::<::core::ffi::c_double>(),
+        working,
     };
     let mut mtot: ::core::ffi::c_uint = nlopt_count_constraints(m, fc);
     let mut ptot: ::core::ffi::c_uint = nlopt_count_constraints(p, h);
