@@ -6,11 +6,13 @@
 //! point so far, moving to the best of them while that improves.
 
 use crate::error::{Error, Result};
+use crate::parallel::Parallelism;
 use crate::problem::Bounds;
-use crate::run::{Control, LocalStart, Stage, StageInput, StageSink};
+use crate::run::{LocalStart, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
 use super::refinements::{Refinements, share_of};
+use super::solve::Buffer;
 
 /// A reflection of some coordinates, each about its own centre:
 /// `x_c -> 2 m_c - x_c`, the image kept inside the bounds.
@@ -92,12 +94,13 @@ impl Reflection {
 
 /// Descent over mirrored basins: a [`Stage`] that runs an inner stage (a
 /// [`LocalSearch`] by default) from the run's best point, then from each
-/// [`Reflection`] of the best point found so far, one after another, each
-/// on [`hop_share`](ReflectionDescent::hop_share) of the stage's budget;
-/// it moves to the best of their ends when that is strictly better and
-/// sweeps again from there, until a sweep improves nothing or the budget
-/// is spent. Deterministic: the same seed gives the same hops on any
-/// number of threads.
+/// [`Reflection`] of the best point found so far, each on
+/// [`hop_share`](ReflectionDescent::hop_share) of the stage's budget (the
+/// hops of a sweep side by side on the run's threads, their budgets set
+/// before any runs); it moves to the best of their ends when that is
+/// strictly better and sweeps again from there, until a sweep improves
+/// nothing or the budget is spent. Deterministic: the same seed gives the
+/// same hops on any number of threads.
 ///
 /// The formation problem gives its reflections with
 /// [`FormationProblem::turn_reflections`](crate::formation::FormationProblem::turn_reflections):
@@ -222,42 +225,66 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
         let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
         let hop = share_of(input.budget, self.hop_share).max(1);
         let bounds = input.problem.bounds();
+        let threads = cfg!(feature = "parallel") && input.parallelism != Parallelism::Serial;
         let mut sweep = 0u64;
         while !r.stopped && !r.best.0.is_empty() {
             let from = r.best.0.clone();
-            let mut moved = false;
+            // The sweep's hops from the same point, each planned with its
+            // whole budget (its image's evaluation and its refinement)
+            // before any of them runs: they can then run side by side and
+            // still spend the same evaluations on any number of threads.
+            let mut hops = Vec::new();
+            let mut left = r.left;
             for (k, reflection) in self.reflections.iter().enumerate() {
-                if r.left <= 1 {
+                if left <= 1 {
                     break;
                 }
-                let x = reflection.apply(&from, bounds);
-                let result = input.problem.evaluate(&x);
-                sink.record(&x, &result);
-                r.left -= 1;
-                if sink.step() == Control::Stop {
-                    r.stopped = true;
-                    break;
-                }
-                let e = crate::ranking::admit(&result, &mut 0);
-                // Each hop its own seed, from the run's: the same on any
-                // number of threads.
+                let budget = hop.min(left - 1);
+                left -= 1 + budget;
+                // Each hop its own seed, from the run's.
                 let seed = input
                     .seed
                     .wrapping_add(sweep.wrapping_mul(0x9E37_79B9_7F4A_7C15))
                     .wrapping_add(k as u64 + 1);
-                let starts = self.inner.run(
-                    StageInput {
-                        budget: hop.min(r.left),
-                        seed,
-                        ..input
-                    }
-                    .with_start(&x, e),
-                    sink,
-                )?;
-                moved |= r.take(starts);
+                hops.push((reflection.apply(&from, bounds), budget, seed));
+            }
+            let one = |(x, budget, seed): &(Vec<f64>, u64, u64)| {
+                let mut buffer = Buffer::new(input.ranking);
+                let result = input.problem.evaluate(x);
+                buffer.record(x, &result);
+                // A buffer never asks to stop; its replay reports the run's
+                // answer.
+                let _ = buffer.step();
+                let e = crate::ranking::admit(&result, &mut 0);
+                let hop_input = StageInput {
+                    budget: *budget,
+                    seed: *seed,
+                    ..input
+                };
+                let starts = self.inner.run(hop_input.with_start(x, e), &mut buffer);
+                (starts, buffer)
+            };
+            let done: Vec<(Result<Vec<LocalStart>>, Buffer)> = if threads {
+                #[cfg(feature = "parallel")]
+                {
+                    use rayon::prelude::*;
+                    hops.par_iter().map(one).collect()
+                }
+                #[cfg(not(feature = "parallel"))]
+                unreachable!("threads need the parallel feature")
+            } else {
+                hops.iter().map(one).collect()
+            };
+            // The hops reach the run in their order, each whole; a stop
+            // asked for in one ends the stage before the next.
+            let mut moved = false;
+            for (starts, buffer) in done {
                 if r.stopped {
                     break;
                 }
+                r.stopped |= buffer.replay(sink);
+                r.left -= 1;
+                moved |= r.take(starts?);
             }
             sweep += 1;
             if !moved || r.left <= 1 {
