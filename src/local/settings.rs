@@ -318,7 +318,7 @@ impl LocalSearch {
     /// SLSQP's gradients from the problem's own derivatives
     /// ([`Problem::derivatives`](crate::Problem::derivatives)) where it
     /// offers them, each call counted against the budget as `cost`
-    /// evaluations (what it costs next to one evaluation: about 40 for
+    /// evaluations (what it costs next to one evaluation: 4 to 5.4 for
     /// the formation problem's exact Jacobian, measured in
     /// `cargo bench --bench formation -- jacobian`); `None` (the default):
     /// forward differences, one neighbour per coordinate. A problem
