@@ -145,11 +145,19 @@ pub struct LocalSearch {
     /// margins.
     #[cfg_attr(feature = "serde", serde(default = "polish_by_default"))]
     pub(crate) polish: bool,
+    /// Most restarts from the best point after the chosen starts.
+    #[cfg_attr(feature = "serde", serde(default = "restarts_by_default"))]
+    pub(crate) restarts: usize,
 }
 
 #[cfg(feature = "serde")]
 fn polish_by_default() -> bool {
     true
+}
+
+#[cfg(feature = "serde")]
+fn restarts_by_default() -> usize {
+    LocalSearch::new().restarts
 }
 
 impl Default for LocalSearch {
@@ -198,6 +206,7 @@ impl LocalSearch {
             screen: None,
             exact_derivatives: None,
             polish: true,
+            restarts: 10,
         }
     }
 
@@ -260,6 +269,30 @@ impl LocalSearch {
     /// Whether a settled start is polished ([`polish`](LocalSearch::polish)).
     pub fn get_polish(&self) -> bool {
         self.polish
+    }
+
+    /// At most this many restarts from the stage's best point once the
+    /// chosen starts are done (10 by default; 0 for none). A restart gives
+    /// the solver a fresh quasi-Newton model where the last one had
+    /// stalled, and the restarts go on while each improves the best
+    /// significantly ([`tolerance`](LocalSearch::tolerance)) and the
+    /// budget leaves room for a few steps; the polishing restarts of
+    /// [`polish`](LocalSearch::polish) are among them.
+    ///
+    /// ```
+    /// use hpsoga::LocalSearch;
+    ///
+    /// assert_eq!(LocalSearch::new().get_restarts(), 10);
+    /// assert_eq!(LocalSearch::new().restarts(1).get_restarts(), 1);
+    /// ```
+    pub fn restarts(mut self, restarts: usize) -> Self {
+        self.restarts = restarts;
+        self
+    }
+
+    /// The most restarts ([`restarts`](LocalSearch::restarts)).
+    pub fn get_restarts(&self) -> usize {
+        self.restarts
     }
 
     /// Tolerance of equality constraints, `|h| <= tolerance`.

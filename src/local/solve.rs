@@ -176,8 +176,8 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
     let mut margin = s.margin;
     // Restarts need room for a few steps, and end when one fails to
     // improve significantly (a neighbour a difference step away that is
-    // better by rounding does not count), or after `MAX_RESTARTS`.
-    for _ in 0..MAX_RESTARTS {
+    // better by rounding does not count), or after `s.restarts`.
+    for _ in 0..s.restarts {
         if stopped || left < RESTART_STEPS * step {
             break;
         }
@@ -268,9 +268,6 @@ impl StageSink for Buffer {
 
 /// Fewest solver steps the budget must still pay for to restart.
 const RESTART_STEPS: u64 = 10;
-
-/// Most restarts after the chosen starts.
-const MAX_RESTARTS: usize = 10;
 
 /// Whether a start ended with its solver sitting still: converged, no
 /// progress within rounding, or none for the stall limit.

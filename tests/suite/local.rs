@@ -759,3 +759,23 @@ fn constraint_scales_of_the_wrong_shape_are_refused() {
         assert_eq!(run.evaluations(), 0);
     }
 }
+
+/// `restarts` bounds the restarts after the chosen starts: none with 0,
+/// some by default where a start settles with budget left (the hyperbola
+/// settles in a few steps of a large budget and is polished by restarts).
+#[test]
+fn restarts_follow_the_chosen_starts_up_to_their_limit() {
+    let problem = hyperbola();
+    let starts_run = |local: LocalSearch| {
+        let report = minimize(
+            De::new().population(10),
+            &problem,
+            with_local(20_000, 4, local.starts(1).budget_share(0.8)),
+        );
+        report.local.expect("the stage ran").starts.len()
+    };
+    assert_eq!(starts_run(LocalSearch::new().restarts(0)), 1);
+    let two = starts_run(LocalSearch::new().restarts(2));
+    assert!((2..=3).contains(&two), "{two} starts");
+    assert!(starts_run(LocalSearch::new()) >= two);
+}

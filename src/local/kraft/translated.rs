@@ -29,7 +29,7 @@ use std::slice;
 
 // Changed: the side-by-side loops, and the rotations column by column.
 use super::givens::Givens;
-use super::working_set::WorkingSet;
+use super::working_set::{WorkingSet, lsq_on};
 use super::side_by_side::{
     GROUP, dot_columns, householder_columns, indexed_columns, substitute_row_groups,
 };
@@ -2936,11 +2936,7 @@ unsafe fn lsq_or_working(
     jw: *mut ::core::ffi::c_int,
     mode: *mut ::core::ffi::c_int,
 ) {
-    if (*state).working.is_null() {
-        lsq_(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
-    } else {
-        (*(*state).working).lsq(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
-    }
+    lsq_on((*state).working.as_mut(), m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
 }
 unsafe fn slsqpb_(
     mut m: *mut ::core::ffi::c_int,

@@ -21,7 +21,7 @@
 
 use std::os::raw::{c_double, c_int};
 
-use super::translated::{lsei_, lsq_objective};
+use super::translated::{lsei_, lsq_, lsq_objective};
 
 /// Rows within this of binding (in SLSQP's scaled units: the unit box and
 /// the stage's scaled constraints) start in the working set.
@@ -71,6 +71,38 @@ pub(super) struct Audit {
     pub(super) compared: usize,
     pub(super) full_unreliable: usize,
     pub(super) failures: Vec<String>,
+}
+
+/// `lsq_` itself without a working set, or on `working`'s rows.
+///
+/// # Safety
+/// The pointers are `lsq_`'s, with the sizes it reads and writes.
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn lsq_on(
+    working: Option<&mut WorkingSet>,
+    m: *mut c_int,
+    meq: *mut c_int,
+    n: *mut c_int,
+    nl: *mut c_int,
+    la: *mut c_int,
+    l: *mut c_double,
+    g: *mut c_double,
+    a: *mut c_double,
+    b: *mut c_double,
+    xl: *const c_double,
+    xu: *const c_double,
+    x: *mut c_double,
+    y: *mut c_double,
+    w: *mut c_double,
+    jw: *mut c_int,
+    mode: *mut c_int,
+) {
+    unsafe {
+        match working {
+            None => lsq_(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode),
+            Some(ws) => ws.lsq(m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode),
+        }
+    }
 }
 
 /// The rows of one solve: inequality rows by their index among the
@@ -289,7 +321,7 @@ impl WorkingSet {
             let mut jw2 = vec![0 as c_int; 4 * (m_ + 2 * n_) + 8];
             let mut b2 = b.to_vec();
             let mut mode2 = 0;
-            super::translated::lsq_(
+            lsq_(
                 m,
                 meq,
                 n,

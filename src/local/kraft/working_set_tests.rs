@@ -5,8 +5,7 @@ use std::os::raw::c_int;
 
 use proptest::prelude::*;
 
-use super::super::translated::lsq_;
-use super::WorkingSet;
+use super::{WorkingSet, lsq_on};
 
 /// One subproblem as SLSQP hands it to `lsq_`: the packed factors of a
 /// positive definite matrix, a gradient, `meq` equality and some
@@ -57,7 +56,8 @@ impl Subproblem {
         let mut mode: c_int = 0;
         // SAFETY: every array has the size `lsq_` reads and writes.
         unsafe {
-            let args = (
+            lsq_on(
+                working,
                 &raw mut m_,
                 &raw mut meq,
                 &raw mut n_,
@@ -67,52 +67,14 @@ impl Subproblem {
                 g.as_mut_ptr(),
                 a.as_mut_ptr(),
                 b.as_mut_ptr(),
-            );
-            let (xl, xu) = (self.lower.as_ptr(), self.upper.as_ptr());
-            let out = (
+                self.lower.as_ptr(),
+                self.upper.as_ptr(),
                 x.as_mut_ptr(),
                 y.as_mut_ptr(),
                 w.as_mut_ptr(),
                 jw.as_mut_ptr(),
+                &raw mut mode,
             );
-            match working {
-                None => lsq_(
-                    args.0,
-                    args.1,
-                    args.2,
-                    args.3,
-                    args.4,
-                    args.5,
-                    args.6,
-                    args.7,
-                    args.8,
-                    xl,
-                    xu,
-                    out.0,
-                    out.1,
-                    out.2,
-                    out.3,
-                    &raw mut mode,
-                ),
-                Some(ws) => ws.lsq(
-                    args.0,
-                    args.1,
-                    args.2,
-                    args.3,
-                    args.4,
-                    args.5,
-                    args.6,
-                    args.7,
-                    args.8,
-                    xl,
-                    xu,
-                    out.0,
-                    out.1,
-                    out.2,
-                    out.3,
-                    &raw mut mode,
-                ),
-            }
         }
         Answer {
             mode,
