@@ -14,10 +14,16 @@
 //! nearly bind now, or bound at the last step, checks the others at its
 //! solution and adds those it breaks, until none is broken (constraint
 //! generation). The step is the full subproblem's, up to rounding and
-//! the tolerance below; a subproblem found inconsistent on some of its
-//! rows is inconsistent on all of them, so that verdict stands too.
-//! Rows left out get the multiplier zero, which is theirs in the full
-//! subproblem: they do not bind at its solution.
+//! the tolerance below. Rows left out get the multiplier zero, which is
+//! theirs in the full subproblem: they do not bind at its solution.
+//!
+//! Two cases are solved again on every row, as `lsq_` solves them,
+//! because Kraft's least-distance solver decides them numerically: a
+//! subproblem it finds inconsistent on the working set (inconsistent on
+//! some rows means inconsistent on all of them in exact arithmetic, but
+//! near the edge the verdict can differ, and SLSQP then relaxes the
+//! subproblem), and a solve whose step breaks a row it carried by more
+//! than `LOST`.
 
 use std::os::raw::{c_double, c_int};
 
@@ -60,8 +66,8 @@ pub(crate) struct WorkingSet {
 
 /// Every subproblem solved again on all its rows by `lsq_`, to compare.
 /// Where `lsq_` solves it (its step breaks no row), the working set must
-/// too, as well (no row broken, no larger a value of the model
-/// `|E x - f|^2`); where `lsq_` finds it inconsistent, the working set
+/// too, as well (no row broken, the model `|E x - f|^2` decreased as
+/// much, to rounding); where `lsq_` finds it inconsistent, the working set
 /// must too, or show a step that breaks no row. Where `lsq_` returns a
 /// step that breaks rows it carried (Kraft's least-distance solver does
 /// on some badly scaled subproblems), there is nothing to compare.
@@ -366,6 +372,7 @@ impl WorkingSet {
                 })
             };
             const ROUNDING: f64 = LOST;
+            let zero = vec![0.0; n_];
             // (the working set allows its carried rows `LOST`, and its
             // clamp to the bounds moves the step as much again)
             let solved = x.filter(|x| mode == 1 && broken(x) <= 10.0 * ROUNDING);
@@ -376,8 +383,21 @@ impl WorkingSet {
                         x.map_or(-1.0, &broken),
                         broken(&x2)
                     )),
-                    Some(x) if model(x) > model(&x2) + 1e-8 * (1.0 + model(&x2)) => {
-                        Some(format!("model {:e} against {:e}", model(x), model(&x2)))
+                    // The change of the model from the step 0 is what the
+                    // step buys; the working set's must be the full one's
+                    // within 1e-6 of it, beyond rounding on a value near
+                    // |f|^2.
+                    Some(x)
+                        if model(x) - model(&x2)
+                            > 1e-6 * (model(&zero) - model(&x2)).abs()
+                                + 1e-8 * (1.0 + model(&zero)) =>
+                    {
+                        Some(format!(
+                            "model {:e} against {:e}, from {:e}",
+                            model(x),
+                            model(&x2),
+                            model(&zero)
+                        ))
                     }
                     Some(_) => None,
                 },
