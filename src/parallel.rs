@@ -42,6 +42,31 @@ impl Parallelism {
             Parallelism::Auto => None,
         }
     }
+
+    /// Whether whole jobs of a stage (a local start, a hop) may run side
+    /// by side: anything but [`Parallelism::Serial`], in a build with the
+    /// `parallel` feature.
+    pub(crate) fn spreads_jobs(self) -> bool {
+        cfg!(feature = "parallel") && self != Parallelism::Serial
+    }
+}
+
+/// `f` of each job, in the jobs' order, on rayon's threads when `threads`
+/// (and the build has the `parallel` feature), otherwise one after
+/// another: the same results either way for a deterministic `f`.
+pub(crate) fn map_in_order<T: Sync, R: Send>(
+    threads: bool,
+    jobs: &[T],
+    f: impl Fn(&T) -> R + Sync + Send,
+) -> Vec<R> {
+    #[cfg(feature = "parallel")]
+    if threads {
+        use rayon::prelude::*;
+        return jobs.par_iter().map(f).collect();
+    }
+    // (Without the feature there is nothing for `threads` to choose.)
+    let _ = threads;
+    jobs.iter().map(f).collect()
 }
 
 impl Default for Parallelism {

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::run::{Control, LocalStart, LocalStop, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
-use super::refinements::{Refinements, share_of};
+use super::refinements::{Refinements, check_share, share_of};
 
 /// Monotonic basin hopping: a [`Stage`] that runs an inner stage (a
 /// [`LocalSearch`] by default) from the run's best point, then again and
@@ -124,16 +124,9 @@ impl<S: Stage> Stage for BasinHopping<S> {
     }
 
     fn validate(&self) -> Result<()> {
-        let share = |name, v: f64| {
-            if v > 0.0 && v <= 1.0 {
-                Ok(())
-            } else {
-                Err(Error::setting(name, v, "a share in (0, 1]"))
-            }
-        };
-        share("perturbation", self.perturbation)?;
-        share("first_share", self.first_share)?;
-        share("hop_share", self.hop_share)?;
+        check_share("perturbation", self.perturbation)?;
+        check_share("first_share", self.first_share)?;
+        check_share("hop_share", self.hop_share)?;
         if self.failures == 0 {
             return Err(Error::setting("failures", 0, "at least 1 hop"));
         }

@@ -3,10 +3,19 @@
 //! stage again and again ([`BasinHopping`](super::BasinHopping),
 //! [`ReflectionDescent`](super::ReflectionDescent)).
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::problem::Evaluation;
 use crate::ranking::Ranking;
 use crate::run::{LocalStart, LocalStop, Stage, StageInput, StageSink};
+
+/// A setting that is a share, in `(0, 1]`, or the error naming it.
+pub(super) fn check_share(name: &'static str, share: f64) -> Result<()> {
+    if share > 0.0 && share <= 1.0 {
+        Ok(())
+    } else {
+        Err(Error::setting(name, share, "a share in (0, 1]"))
+    }
+}
 
 /// `share` of `budget`, rounded down.
 pub(super) fn share_of(budget: u64, share: f64) -> u64 {

@@ -6,12 +6,12 @@
 //! point so far, moving to the best of them while that improves.
 
 use crate::error::{Error, Result};
-use crate::parallel::Parallelism;
+use crate::parallel::map_in_order;
 use crate::problem::Bounds;
 use crate::run::{LocalStart, Stage, StageInput, StageSink};
 
 use super::LocalSearch;
-use super::refinements::{Refinements, share_of};
+use super::refinements::{Refinements, check_share, share_of};
 use super::solve::Buffer;
 
 /// A reflection of some coordinates, each about its own centre:
@@ -197,14 +197,8 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
     }
 
     fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("first_share", self.first_share),
-            ("hop_share", self.hop_share),
-        ] {
-            if !(v > 0.0 && v <= 1.0) {
-                return Err(Error::setting(name, v, "a share in (0, 1]"));
-            }
-        }
+        check_share("first_share", self.first_share)?;
+        check_share("hop_share", self.hop_share)?;
         self.inner.validate()
     }
 
@@ -225,7 +219,6 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
         let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
         let hop = share_of(input.budget, self.hop_share).max(1);
         let bounds = input.problem.bounds();
-        let threads = cfg!(feature = "parallel") && input.parallelism != Parallelism::Serial;
         let mut sweep = 0u64;
         while !r.stopped && !r.best.0.is_empty() {
             let from = r.best.0.clone();
@@ -264,17 +257,7 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                 let starts = self.inner.run(hop_input.with_start(x, e), &mut buffer);
                 (starts, buffer)
             };
-            let done: Vec<(Result<Vec<LocalStart>>, Buffer)> = if threads {
-                #[cfg(feature = "parallel")]
-                {
-                    use rayon::prelude::*;
-                    hops.par_iter().map(one).collect()
-                }
-                #[cfg(not(feature = "parallel"))]
-                unreachable!("threads need the parallel feature")
-            } else {
-                hops.iter().map(one).collect()
-            };
+            let done = map_in_order(input.parallelism.spreads_jobs(), &hops, one);
             // The hops reach the run in their order, each whole; a stop
             // asked for in one ends the stage before the next.
             let mut moved = false;

@@ -3,7 +3,7 @@
 
 use std::cell::RefCell;
 
-use crate::parallel::Parallelism;
+use crate::parallel::{Parallelism, map_in_order};
 use crate::problem::{Evaluation, EvaluationResult, Problem};
 use crate::ranking::Ranking;
 use crate::ranking::{admit, offer};
@@ -147,19 +147,13 @@ pub(crate) fn run_stage(stage: Job<'_>, sink: &mut dyn StageSink) -> Vec<LocalSt
             (start, buffer)
         };
         let starts = &stage.starts[..count];
-        let threads = cfg!(feature = "parallel") && stage.parallelism != Parallelism::Serial;
-        if threads {
-            #[cfg(feature = "parallel")]
-            {
-                use rayon::prelude::*;
-                let done: Vec<(LocalStart, Buffer)> = starts.par_iter().map(buffered).collect();
-                for (start, buffer) in done {
-                    if stopped {
-                        break;
-                    }
-                    stopped = buffer.replay(sink);
-                    finish(start, &mut left, &mut best, &mut settled_at_best);
+        if stage.parallelism.spreads_jobs() {
+            for (start, buffer) in map_in_order(true, starts, buffered) {
+                if stopped {
+                    break;
                 }
+                stopped = buffer.replay(sink);
+                finish(start, &mut left, &mut best, &mut settled_at_best);
             }
         } else {
             for x in starts {

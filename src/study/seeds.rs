@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::formation::{Assessment, FormationProblem, Vehicle};
 use crate::optimizer::Optimizer;
-use crate::parallel::Parallelism;
+use crate::parallel::{Parallelism, map_in_order};
 use crate::run::NoObserver;
 use crate::stats::{MannWhitney, mann_whitney_u, median};
 
@@ -210,14 +210,9 @@ impl SeedStudy {
             progress(&run);
             Ok(run)
         };
-        #[cfg(feature = "parallel")]
-        let runs: Vec<Result<SeedRun>> = {
-            use rayon::prelude::*;
-            jobs.par_iter().map(one).collect()
-        };
-        #[cfg(not(feature = "parallel"))]
-        let runs: Vec<Result<SeedRun>> = jobs.iter().map(one).collect();
-        let runs = runs.into_iter().collect::<Result<Vec<_>>>()?;
+        let runs = map_in_order(true, &jobs, one)
+            .into_iter()
+            .collect::<Result<Vec<_>>>()?;
 
         let of = |a: Algorithm| runs.iter().filter(move |r| r.algorithm == a);
         let summaries = chosen.iter().map(|&a| summarise(a, of(a))).collect();

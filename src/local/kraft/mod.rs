@@ -16,9 +16,9 @@
 //! (`tests.rs` here checks it against the crate itself). Beyond that, a
 //! caller may ask for each step's subproblem on a working set of its rows
 //! (`working_set.rs`: the same step up to rounding, a fraction of the
-//! rows), through one hook before the two calls of the least-squares
-//! subproblem and its objective's construction moved into a function of
-//! its own; without it, the bits stay the crate's.
+//! rows), the two calls of the least-squares subproblem going through
+//! `working_set::lsq_on`, and its objective's construction moved into a
+//! function of its own; without one, the bits stay the crate's.
 //! Everything else is the crate's code, kept as translated so that the two
 //! can be compared line by line. That includes NLopt's timer, a
 //! process-global `static mut`: [`minimize`] always sets no time limit,

@@ -2915,29 +2915,6 @@ unsafe fn ldl_(
         }
     }
 }
-// Changed: `lsq_` on a working set of the rows when the caller asked for
-// one (working_set.rs), otherwise `lsq_` itself.
-unsafe fn lsq_or_working(
-    state: *mut slsqpb_state,
-    m: *mut ::core::ffi::c_int,
-    meq: *mut ::core::ffi::c_int,
-    n: *mut ::core::ffi::c_int,
-    nl: *mut ::core::ffi::c_int,
-    la: *mut ::core::ffi::c_int,
-    l: *mut ::core::ffi::c_double,
-    g: *mut ::core::ffi::c_double,
-    a: *mut ::core::ffi::c_double,
-    b: *mut ::core::ffi::c_double,
-    xl: *const ::core::ffi::c_double,
-    xu: *const ::core::ffi::c_double,
-    x: *mut ::core::ffi::c_double,
-    y: *mut ::core::ffi::c_double,
-    w: *mut ::core::ffi::c_double,
-    jw: *mut ::core::ffi::c_int,
-    mode: *mut ::core::ffi::c_int,
-) {
-    lsq_on((*state).working.as_mut(), m, meq, n, nl, la, l, g, a, b, xl, xu, x, y, w, jw, mode);
-}
 unsafe fn slsqpb_(
     mut m: *mut ::core::ffi::c_int,
     mut meq: *mut ::core::ffi::c_int,
@@ -3390,8 +3367,9 @@ unsafe fn slsqpb_(
                     1 as ::core::ffi::c_int,
                 );
                 h4 = one;
-                lsq_or_working(
-                    state,
+                // Changed: on the caller's working set, if any (working_set.rs).
+                lsq_on(
+                    (*state).working.as_mut(),
                     m,
                     meq,
                     n,
@@ -3443,8 +3421,9 @@ unsafe fn slsqpb_(
                     *v.offset(n1 as isize) = one;
                     incons = 0 as ::core::ffi::c_int;
                     loop {
-                        lsq_or_working(
-                    state,
+                        // Changed: on the caller's working set, if any (working_set.rs).
+                        lsq_on(
+                            (*state).working.as_mut(),
                             m,
                             meq,
                             &raw mut n1,
