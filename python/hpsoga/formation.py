@@ -106,7 +106,7 @@ class Solution:
     ``decision`` the decision vector, ``terminal_time_s`` the manoeuvre
     time T, ``is_solution`` whether it meets every constraint and the slot
     tolerance, ``assessment`` every measure, ``record`` the whole file.
-    ``interrupted`` says that Ctrl-C or the callback ended the run."""
+    ``interrupted`` says that Ctrl-C ended the run before its budget."""
 
     decision: np.ndarray
     terminal_time_s: float

@@ -182,19 +182,30 @@ impl Problem for Callback {
         out: &mut [EvaluationResult],
     ) {
         let dim = self.bounds.dimension();
-        let (m, width) = (self.counts.inequality, self.counts.total());
+        let (m, p, width) = (
+            self.counts.inequality,
+            self.counts.equality,
+            self.counts.total(),
+        );
+        let n = out.len();
+        if points.len() != n * dim || constraints.len() < n * width {
+            let e = EvaluationFailure::new("a batch whose buffers do not match its points");
+            out.iter_mut().for_each(|slot| *slot = Err(e.clone()));
+            return;
+        }
+        // Every slice below is in range: the lengths are checked above, and
+        // `read` checked what the function returned.
         if !self.vectorized {
-            for (i, (x, slot)) in points.chunks_exact(dim).zip(out.iter_mut()).enumerate() {
+            for (i, slot) in out.iter_mut().enumerate() {
+                let x = &points[i * dim..(i + 1) * dim];
                 let (g, h) = constraints[i * width..(i + 1) * width].split_at_mut(m);
                 *slot = self.evaluate_with_constraints(x, g, h);
             }
             return;
         }
-        let n = out.len();
         match self.call(points, n) {
             Err(e) => out.iter_mut().for_each(|slot| *slot = Err(e.clone())),
             Ok(r) => {
-                let p = self.counts.equality;
                 for (i, slot) in out.iter_mut().enumerate() {
                     let (g, h) = (&r.g[i * m..(i + 1) * m], &r.h[i * p..(i + 1) * p]);
                     let row = &mut constraints[i * width..(i + 1) * width];

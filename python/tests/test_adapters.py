@@ -101,11 +101,17 @@ def test_engines_on_a_pygmo_island():
     pygmo = pytest.importorskip("pygmo")
     import hpsoga.pygmo as hp
 
-    # A process island: the algorithm is pickled to another process.
-    isl = pygmo.island(algo=hp.Cmaes(gen=200, seed=2), prob=pygmo.rosenbrock(3), size=20, udi=pygmo.mp_island())
+    # A process island: the algorithm and the population are pickled to
+    # another process, evolved there and sent back; the result is what
+    # the same evolve gives here.
+    pop = pygmo.population(pygmo.rosenbrock(4), 30, seed=1)
+    isl = pygmo.island(algo=hp.De(gen=300, seed=5), pop=pop, udi=pygmo.mp_island())
     isl.evolve()
     isl.wait_check()
-    assert isl.get_population().champion_f[0] < 1e-6
+    here = pygmo.algorithm(hp.De(gen=300, seed=5)).evolve(pygmo.population(pygmo.rosenbrock(4), 30, seed=1))
+    there = isl.get_population()
+    assert np.array_equal(there.champion_x, here.champion_x)
+    assert there.champion_f[0] < 1e-3
 
 
 def test_dask_batches_give_the_local_run_bits():

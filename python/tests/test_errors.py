@@ -102,3 +102,12 @@ def test_the_callbacks_exception_comes_back_as_itself():
 def test_a_panic_becomes_runtime_error():
     with pytest.raises(RuntimeError, match="hpsoga panicked.*the message"):
         hpsoga._hpsoga._panic("the message")
+
+
+def test_bad_initial_population_is_refused():
+    with pytest.raises(ValueError, match=r"initial_population has shape \(2,\); expected \(N, 2\)"):
+        hpsoga.minimize(sphere, [(0, 1)] * 2, initial_population=[0.5, 0.5])
+    with pytest.raises(ValueError, match=r"initial_population\[0, 1\] = nan is not finite"):
+        hpsoga.minimize(sphere, [(0, 1)] * 2, initial_population=[[0.5, math.nan]])
+    with pytest.raises(ValueError, match="at most the engine's population size"):
+        hpsoga.minimize(sphere, [(0, 1)] * 2, hpsoga.Pso(population=2), initial_population=np.full((3, 2), 0.5))

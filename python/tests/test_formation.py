@@ -107,3 +107,42 @@ def test_any_engine_from_python_on_the_formation_problem():
     r = hpsoga.minimize(p, engine="de", seed=1, max_evaluations=3_000)
     F, V = p.evaluate(r.x)
     assert (F[0], V[0]) == (r.f, r.violation)
+
+
+def test_scenario_file_is_read_from_a_path(tmp_path):
+    path = tmp_path / "reference.toml"
+    path.write_text(formation.Scenario.reference().to_toml())
+    s = formation.Scenario.from_file(path)
+    assert s.vehicle_count == 5 and s.decision_length == 151
+    with pytest.raises(OSError):
+        formation.Scenario.from_file(tmp_path / "missing.toml")
+
+
+def test_formation_callback_stops_and_its_exception_comes_back():
+    p = formation.FormationProblem(preset="tuned", iterations=1000)
+    seen = []
+
+    def watch(progress):
+        seen.append(progress["iteration"])
+        return progress["iteration"] == 3
+
+    solution = p.solve("GA", seed=1, callback=watch)
+    assert seen == [0, 1, 2, 3]
+    assert solution.record["iterations"] == 3
+
+    def broken(progress):
+        raise ArithmeticError("from the callback")
+
+    with pytest.raises(ArithmeticError, match="from the callback"):
+        p.solve("GA", seed=1, callback=broken)
+    with pytest.raises(ValueError, match="algorithm"):
+        p.solve("SA")
+
+
+def test_budget_and_trajectory_file(tmp_path, problem, solved):
+    # The memetic preset: 1,483 iterations of 100 after an initial 100.
+    assert problem.budget == 148_400
+    assert formation.FormationProblem(preset="tuned", iterations=9, population=20).budget == 200
+    path = tmp_path / "trajectory.csv"
+    problem.write_trajectory(solved.decision, path)
+    assert path.read_text() == problem.trajectory_csv(solved.decision)

@@ -148,3 +148,15 @@ def test_engine_settings_are_used():
     # The rest of the swarm's move keeps its defaults.
     assert pso.settings["swarm"]["c2"] == hpsoga.Pso().settings["swarm"]["c2"]
     assert pickle.loads(pickle.dumps(pso)) == pso
+
+
+def test_warm_start_begins_from_the_given_points(box3):
+    # The optimum among the starting points: the best after the initial
+    # population is already 0.
+    start = np.zeros((1, 3))
+    r = hpsoga.minimize(sphere, box3, "pso", seed=2, max_iterations=1, initial_population=start)
+    assert r.history["f"][0] == 0.0
+    cold = hpsoga.minimize(sphere, box3, "pso", seed=2, max_iterations=1)
+    assert cold.history["f"][0] > 0.0
+    run = hpsoga.Run(box3, "pso", seed=2, max_iterations=1, initial_population=start)
+    assert np.array_equal(run.ask()[0], start[0])

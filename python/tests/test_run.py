@@ -100,3 +100,14 @@ def test_nan_results_count_as_invalid():
         run.tell(F)
     r = run.result()
     assert r.invalid_evaluations > 0 and np.isfinite(r.f)
+
+
+def test_best_and_result_follow_the_run():
+    run = hpsoga.Run([(0, 4)] * 2, "pso", seed=3, max_iterations=5, n_ieq_constr=1)
+    tell_hyperbola(run)
+    x, f, violation = run.best
+    r = run.result()
+    assert r.stop_reason == "running" and r.iterations == 0
+    assert np.array_equal(x, r.x) and (f, violation) == (r.f, r.violation)
+    assert (x[0] + x[1], max(0.0, 1 - x[0] * x[1])) == (f, violation)
+    assert repr(run) == f"<hpsoga.Run: 0 iterations, {run.evaluations} evaluations>"
