@@ -96,7 +96,8 @@ def test_scenario_files_round_trip_and_errors_name_the_key(problem):
     p2 = formation.FormationProblem(again)
     x = problem.bounds.mean(axis=1)
     assert p2.evaluate(x) == problem.evaluate(x)
-    with pytest.raises(ValueError, match="position_km"):
+    # The crate's own message, as its rustdoc example states it.
+    with pytest.raises(ValueError, match=r"uav 1: position_km\[2\] = NaN is not finite"):
         formation.Scenario.from_toml("centre = 1\n[[uav]]\nposition_km = [0, 0, nan]\nslot_km = [0, 0, 0]\n")
     with pytest.raises(ValueError, match="preset"):
         formation.FormationProblem(s, preset="fast")
