@@ -6,7 +6,7 @@ import json
 import math
 import numbers
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional, Sequence, Union
+from typing import Any, Dict, Optional, Union
 
 import numpy as np
 
@@ -160,7 +160,3 @@ def spec(
         return json.dumps(record, allow_nan=False)
     except (TypeError, ValueError) as err:
         raise ValueError(f"settings must be numbers, strings, lists or dicts: {err}") from None
-
-
-def dimension_of(bounds: Sequence[Any]) -> int:
-    return _bounds(bounds).shape[0]
