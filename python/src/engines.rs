@@ -137,15 +137,24 @@ pub fn with_overrides<T: Serialize + DeserializeOwned>(
     Ok(value)
 }
 
+/// Whether `old` and `new` are two variants of one enum as serde writes
+/// them (an object of one key, the variant's name): `new` then replaces
+/// `old` instead of merging into it.
+fn another_variant(old: &Map<String, Value>, new: &Map<String, Value>) -> bool {
+    old.len() == 1 && new.len() == 1 && old.keys().next() != new.keys().next()
+}
+
 /// Sets `object[key]` to `given`, merging into an object already there
-/// when both are objects (so that `{"swarm": {"c1": 1.5}}` changes one
-/// value of the swarm's move and keeps the rest).
+/// when both are objects (so that `{"swarm": {"c1": 2.1}}` changes one
+/// value of the swarm's move and keeps the rest), unless `given` names
+/// another variant of an enum (`{"crossover": {"Blend": {"alpha": 0.5}}}`
+/// where the default is `{"SimulatedBinary": {...}}`).
 fn merge(object: &mut Value, key: &str, given: &Value) {
     let Some(map) = object.as_object_mut() else {
         return;
     };
     match (map.get_mut(key), given) {
-        (Some(Value::Object(old)), Value::Object(new)) => {
+        (Some(Value::Object(old)), Value::Object(new)) if !another_variant(old, new) => {
             for (k, v) in new {
                 let mut inner = Value::Object(std::mem::take(old));
                 merge(&mut inner, k, v);

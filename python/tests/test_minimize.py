@@ -148,6 +148,13 @@ def test_engine_settings_are_used():
     # The rest of the swarm's move keeps its defaults.
     assert pso.settings["swarm"]["c2"] == hpsoga.Pso().settings["swarm"]["c2"]
     assert pickle.loads(pickle.dumps(pso)) == pso
+    # A setting that is a choice (an enum) takes another variant whole.
+    ga = hpsoga.Ga(genetic={"crossover": {"Blend": {"alpha": 0.5}}})
+    assert ga.settings["genetic"]["crossover"] == {"Blend": {"alpha": 0.5}}
+    assert ga.settings["genetic"]["mutation"] == hpsoga.Ga().settings["genetic"]["mutation"]
+    # And a change inside the variant already chosen merges.
+    ga = hpsoga.Ga(genetic={"crossover": {"SimulatedBinary": {"eta": 5.0}}})
+    assert ga.settings["genetic"]["crossover"] == {"SimulatedBinary": {"eta": 5.0}}
 
 
 def test_warm_start_begins_from_the_given_points(box3):
