@@ -73,75 +73,63 @@ class Engine:
         return isinstance(other, Engine) and (self.name, self._overrides) == (other.name, other._overrides)
 
     def __reduce__(self):
-        return (_rebuild, (self.name, self._overrides))
+        return (_rebuild, (type(self), self.name, self._overrides))
 
 
-def _rebuild(name: str, overrides: Dict[str, Any]) -> Engine:
-    return Engine(name, **overrides)
+def _rebuild(cls: type, name: str, overrides: Dict[str, Any]) -> Engine:
+    if cls is Engine:
+        return Engine(name, **overrides)
+    return cls(**overrides)
 
 
-class Pso(Engine):
+class _Named(Engine):
+    """An engine class whose name is its own: settings only."""
+
+    def __init__(self, **settings: Any) -> None:
+        super().__init__(None, **settings)
+
+
+class Pso(_Named):
     """Particle swarm: 40 particles, Clerc and Kennedy's constriction, a
     ring of one neighbour on each side (``population``, ``swarm``)."""
 
     name = "pso"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class Ga(Engine):
+class Ga(_Named):
     """A real-coded genetic algorithm (``population``, ``genetic``)."""
 
     name = "ga"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class Hpsoga(Engine):
+class Hpsoga(_Named):
     """The hybrid of particle swarm and genetic algorithm of Duan, Luo, Ma
     and Shi (2013)."""
 
     name = "hpsoga"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class De(Engine):
+class De(_Named):
     """Differential evolution with self-adapting F and CR (jDE, Brest et al.
     2006)."""
 
     name = "de"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class Lshade(Engine):
+class Lshade(_Named):
     """L-SHADE (Tanabe and Fukunaga 2014): success-history adaptation and a
     population that shrinks linearly over the budget."""
 
     name = "lshade"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class Jso(Engine):
+class Jso(_Named):
     """jSO (Brest, Maucec and Boskovic 2017), L-SHADE's successor."""
 
     name = "jso"
 
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)
 
-
-class Cmaes(Engine):
+class Cmaes(_Named):
     """CMA-ES with BIPOP restarts (Hansen 2009)."""
 
     name = "cmaes"
-
-    def __init__(self, **settings: Any) -> None:
-        super().__init__(None, **settings)

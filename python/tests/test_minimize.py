@@ -147,7 +147,10 @@ def test_engine_settings_are_used():
     assert pso.settings["swarm"]["c1"] == 2.1
     # The rest of the swarm's move keeps its defaults.
     assert pso.settings["swarm"]["c2"] == hpsoga.Pso().settings["swarm"]["c2"]
-    assert pickle.loads(pickle.dumps(pso)) == pso
+    back = pickle.loads(pickle.dumps(pso))
+    assert back == pso and type(back) is hpsoga.Pso and repr(back) == "Pso(swarm={'c1': 2.1})"
+    named = pickle.loads(pickle.dumps(hpsoga.Engine("jso", population=12)))
+    assert type(named) is hpsoga.Engine and named.settings["population"] == 12
     # A setting that is a choice (an enum) takes another variant whole.
     ga = hpsoga.Ga(genetic={"crossover": {"Blend": {"alpha": 0.5}}})
     assert ga.settings["genetic"]["crossover"] == {"Blend": {"alpha": 0.5}}
