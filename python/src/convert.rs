@@ -5,7 +5,7 @@
 use hpsoga::{Report, StopReason};
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyFloat};
 
 use crate::errors::value_error;
 
@@ -29,13 +29,25 @@ pub fn floats(value: &Bound<'_, PyAny>, expected: &[usize], what: &str) -> PyRes
             )))
         };
     }
-    let numpy = value.py().import("numpy")?;
-    let array = numpy
-        .call_method1("asarray", (value, numpy.getattr("float64")?))
-        .map_err(|e| value_error(format!("{what} is not an array of numbers: {e}")))?;
-    let array = array
-        .cast_into::<PyArrayDyn<f64>>()
-        .map_err(|e| value_error(e.to_string()))?;
+    // The common answers skip numpy's conversion: a float where one
+    // value is expected (the objective of one point), and an array that
+    // already holds float64.
+    if expected.iter().product::<usize>() == 1
+        && let Ok(v) = value.cast::<PyFloat>()
+    {
+        return Ok(vec![v.value()]);
+    }
+    let array = match value.cast::<PyArrayDyn<f64>>() {
+        Ok(array) => array.clone(),
+        Err(_) => {
+            let numpy = value.py().import("numpy")?;
+            numpy
+                .call_method1("asarray", (value, numpy.getattr("float64")?))
+                .map_err(|e| value_error(format!("{what} is not an array of numbers: {e}")))?
+                .cast_into::<PyArrayDyn<f64>>()
+                .map_err(|e| value_error(e.to_string()))?
+        }
+    };
     let shape = array.shape().to_vec();
     let size: usize = shape.iter().product();
     if size != expected.iter().product::<usize>() || squeezed(&shape) != squeezed(expected) {

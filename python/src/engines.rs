@@ -29,6 +29,17 @@ fn known_names() -> String {
 /// The engine `name` (any case) for a problem of `dimension` variables,
 /// with `overrides` (a JSON object) on its defaults, checked.
 pub fn build(name: &str, overrides: &Value, dimension: usize) -> PyResult<AnyEngine> {
+    described(name, overrides, dimension).map(|(engine, _)| engine)
+}
+
+/// Every setting of the engine `name` for `dimension` variables, with
+/// `overrides` applied, as a JSON object.
+pub fn settings(name: &str, overrides: &Value, dimension: usize) -> PyResult<Value> {
+    described(name, overrides, dimension).map(|(_, settings)| settings)
+}
+
+/// The engine and its settings as they were read back.
+fn described(name: &str, overrides: &Value, dimension: usize) -> PyResult<(AnyEngine, Value)> {
     let key = name.to_ascii_lowercase().replace(['-', '_'], "");
     let overrides = match overrides {
         Value::Object(map) => map,
@@ -59,62 +70,29 @@ pub fn build(name: &str, overrides: &Value, dimension: usize) -> PyResult<AnyEng
     }
 }
 
-/// Every setting of the engine `name` for `dimension` variables, with
-/// `overrides` applied, as a JSON object.
-pub fn settings(name: &str, overrides: &Value, dimension: usize) -> PyResult<Value> {
-    let engine = build(name, overrides, dimension)?;
-    serde_json::to_value(Described(&engine)).map_err(|e| value_error(e.to_string()))
-}
-
-/// The settings of an engine held by an [`AnyEngine`]: re-read from the
-/// engine inside, whichever it is.
-struct Described<'a>(&'a AnyEngine);
-
-impl Serialize for Described<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let any = self.0;
-        if let Some(e) = any.downcast_ref::<Pso>() {
-            e.serialize(s)
-        } else if let Some(e) = any.downcast_ref::<Ga>() {
-            e.serialize(s)
-        } else if let Some(e) = any.downcast_ref::<Hpsoga>() {
-            e.serialize(s)
-        } else if let Some(e) = any.downcast_ref::<De>() {
-            e.serialize(s)
-        } else if let Some(e) = any.downcast_ref::<Lshade>() {
-            e.serialize(s)
-        } else if let Some(e) = any.downcast_ref::<Cmaes>() {
-            e.serialize(s)
-        } else {
-            Err(serde::ser::Error::custom(
-                "an engine the package does not know",
-            ))
-        }
-    }
-}
-
 fn typed<E>(
     defaults: E,
     overrides: &Map<String, Value>,
     engine: &str,
     validate: fn(&E) -> hpsoga::Result<()>,
-) -> PyResult<AnyEngine>
+) -> PyResult<(AnyEngine, Value)>
 where
     E: Serialize + DeserializeOwned,
     AnyEngine: From<E>,
 {
-    let value = with_overrides(&defaults, overrides, engine)?;
+    let (value, settings) = with_overrides(&defaults, overrides, engine)?;
     validate(&value).map_err(to_py)?;
-    Ok(AnyEngine::from(value))
+    Ok((AnyEngine::from(value), settings))
 }
 
 /// `defaults` with each override applied in turn (nested objects merged
-/// key by key), read back after each so that a bad one is named.
+/// key by key), read back after each so that a bad one is named; with
+/// the settings as they were last read back.
 pub fn with_overrides<T: Serialize + DeserializeOwned>(
     defaults: &T,
     overrides: &Map<String, Value>,
     what: &str,
-) -> PyResult<T> {
+) -> PyResult<(T, Value)> {
     let mut current = serde_json::to_value(defaults).map_err(|e| value_error(e.to_string()))?;
     let mut value: T =
         serde_json::from_value(current.clone()).map_err(|e| value_error(e.to_string()))?;
@@ -134,7 +112,7 @@ pub fn with_overrides<T: Serialize + DeserializeOwned>(
         }
         current = read_back;
     }
-    Ok(value)
+    Ok((value, current))
 }
 
 /// Whether `old` and `new` are two variants of one enum as serde writes

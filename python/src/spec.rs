@@ -123,7 +123,7 @@ impl Spec {
                 )));
             }
         };
-        let stage = engines::with_overrides(&LocalSearch::new(), &overrides, "LocalSearch")?;
+        let (stage, _) = engines::with_overrides(&LocalSearch::new(), &overrides, "LocalSearch")?;
         stage.validate().py()?;
         Ok(Some(stage))
     }
