@@ -55,6 +55,38 @@ def test_same_seed_same_bits_and_batch_equals_single():
     assert not np.array_equal(d.x, a.x)
 
 
+@pytest.mark.parametrize(
+    "wrap",
+    [
+        float,
+        np.float64,
+        np.float32,
+        lambda v: np.array(v),
+        lambda v: np.array([v]),
+        lambda v: [v],
+        lambda v: np.array([v], dtype=np.float32),
+    ],
+    ids=["float", "float64", "float32", "0-d array", "1-array", "list", "float32 array"],
+)
+def test_every_form_of_one_value_reads_the_same(wrap):
+    # A float and a float64 array are read directly, anything else
+    # through numpy: each must give the run of the plain float. The
+    # objective is a sum of squares of multiples of 1/4, exact in
+    # float32 too.
+    def f(x):
+        return wrap(plain(x))
+
+    def plain(x):
+        return float(np.sum(np.round(4 * x) ** 2)) / 16
+
+    args = dict(seed=3, max_evaluations=2_000)
+    a = hpsoga.minimize(plain, [(-2, 2)] * 3, "de", **args)
+    b = hpsoga.minimize(f, [(-2, 2)] * 3, "de", **args)
+    assert b.f == a.f
+    assert np.array_equal(b.x, a.x)
+    assert np.array_equal(b.history["f"], a.history["f"])
+
+
 def test_vectorized_function_gets_whole_batches():
     sizes = []
 
