@@ -274,10 +274,10 @@ pub fn checkpoint_problem() -> (Sphere, RunOptions) {
 }
 
 /// A checkpoint file around `payload`, its header and checksum made as a
-/// forger would: magic, format 7, length, FNV-1a 64.
+/// forger would: magic, format 8, length, FNV-1a 64.
 pub fn checkpoint_file(payload: &[u8]) -> Vec<u8> {
     let mut bytes = b"HPSOGA-C".to_vec();
-    bytes.extend_from_slice(&7u32.to_le_bytes());
+    bytes.extend_from_slice(&8u32.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     let checksum = payload.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)

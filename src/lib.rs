@@ -132,8 +132,8 @@ pub use constraints::{ConstrainedProblem, VectorConstrained, ViolationMeasure};
 pub use derivatives::{DerivativeCheck, Discrepancy, check_derivatives};
 pub use engine::{Context, Engine, SearchRng};
 pub use engines::{
-    AnyEngine, BreedFrom, Cmaes, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Lshade, Pso,
-    Restarts, ShadeVariant, SwarmMove, Topology, VelocityAfterGa,
+    AnyEngine, BreedFrom, Cmaes, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Lshade,
+    Mating, Pso, Restarts, ShadeVariant, SwarmMove, Topology, VelocityAfterGa,
 };
 pub use error::{Error, IoError, Result};
 pub use fingerprint::Fingerprint;

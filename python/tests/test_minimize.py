@@ -190,6 +190,15 @@ def test_engine_settings_are_used():
     # And a change inside the variant already chosen merges.
     ga = hpsoga.Ga(genetic={"crossover": {"SimulatedBinary": {"eta": 5.0}}})
     assert ga.settings["genetic"]["crossover"] == {"SimulatedBinary": {"eta": 5.0}}
+    # The hybrid mates within one ring place by default; a variant without
+    # data is a string.
+    assert hpsoga.Hpsoga().settings["mating"] == {"Neighbours": {"radius": 1}}
+    assert hpsoga.Hpsoga(mating="GeneticSide").settings["mating"] == "GeneticSide"
+    assert hpsoga.Hpsoga(mating={"Neighbours": {"radius": 3}}).settings["mating"] == {
+        "Neighbours": {"radius": 3}
+    }
+    with pytest.raises(ValueError, match="mating"):
+        hpsoga.Hpsoga(mating={"Neighbours": {"radius": 0}})
 
 
 def test_warm_start_begins_from_the_given_points(box3):

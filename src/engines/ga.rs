@@ -180,6 +180,7 @@ impl Engine for Ga {
             evaluations: &s.evals,
             pool: &s.everyone,
             best: ctx.best_point,
+            neighbours: None,
         };
         s.genetic.breed(
             &self.genetic,

@@ -202,8 +202,38 @@ pub(crate) struct GeneticState {
     pool_evals: Vec<Evaluation>,
     /// The selection's work between its `prepare` and its picks.
     selection_scratch: Vec<f64>,
+    /// A pair's neighbourhood, its evaluations and its selection's work:
+    /// rebuilt for every pair, so not kept in a checkpoint.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    near: Neighbourhood,
     spare: Vec<f64>,
     uniforms: Vec<f64>,
+}
+
+/// The slots around one pair of children, when parents are drawn from
+/// there.
+#[derive(Debug, Clone, Default)]
+struct Neighbourhood {
+    slots: Vec<usize>,
+    evaluations: Vec<Evaluation>,
+    scratch: Vec<f64>,
+}
+
+impl Neighbourhood {
+    /// The slots within `radius` places of each of `pair` on a ring of
+    /// `evaluations.len()` slots, with their evaluations.
+    fn gather(&mut self, pair: &[usize], radius: usize, evaluations: &[Evaluation]) {
+        let m = evaluations.len();
+        let radius = radius.min(m / 2);
+        self.slots.clear();
+        for &t in pair {
+            self.slots
+                .extend((0..=2 * radius).map(|k| (t + m - radius + k) % m));
+        }
+        self.evaluations.clear();
+        self.evaluations
+            .extend(self.slots.iter().map(|&i| evaluations[i]));
+    }
 }
 
 /// What a generation is bred from.
@@ -216,6 +246,9 @@ pub(crate) struct Parents<'a> {
     pub(crate) pool: &'a [usize],
     /// The best point so far, the target of the mutation.
     pub(crate) best: &'a [f64],
+    /// With a radius, each pair's parents are drawn instead from the slots
+    /// within it of either child's slot, on the ring of all slots.
+    pub(crate) neighbours: Option<usize>,
 }
 
 impl GeneticState {
@@ -229,6 +262,7 @@ impl GeneticState {
             parent_eval: vec![Evaluation::WORST; slots],
             pool_evals: Vec::with_capacity(slots),
             selection_scratch: Vec::with_capacity(2 * slots),
+            near: Neighbourhood::default(),
             spare: vec![0.0; dim],
             uniforms: Vec::with_capacity(2 * dim),
         }
@@ -282,20 +316,42 @@ impl GeneticState {
             return;
         }
         self.pool_evals.clear();
-        self.pool_evals
-            .extend(parents.pool.iter().map(|&i| parents.evaluations[i]));
+        if parents.neighbours.is_none() {
+            self.pool_evals
+                .extend(parents.pool.iter().map(|&i| parents.evaluations[i]));
+        }
         let selection = step.selection.get();
         let pool = SelectionPool {
             evaluations: &self.pool_evals,
             ranking,
         };
-        selection.prepare(pool, &mut self.selection_scratch);
+        if parents.neighbours.is_none() {
+            selection.prepare(pool, &mut self.selection_scratch);
+        }
         let last = parents.pool.len() - 1;
         let scratch = &self.selection_scratch;
 
         for pair in targets.chunks(2) {
-            let a = parents.pool[selection.pick(pool, scratch, rng).min(last)];
-            let b = parents.pool[selection.pick(pool, scratch, rng).min(last)];
+            let (a, b) = match parents.neighbours {
+                None => (
+                    parents.pool[selection.pick(pool, scratch, rng).min(last)],
+                    parents.pool[selection.pick(pool, scratch, rng).min(last)],
+                ),
+                Some(radius) => {
+                    let near = &mut self.near;
+                    near.gather(pair, radius, parents.evaluations);
+                    let local = SelectionPool {
+                        evaluations: &near.evaluations,
+                        ranking,
+                    };
+                    selection.prepare(local, &mut near.scratch);
+                    let last = near.slots.len() - 1;
+                    (
+                        near.slots[selection.pick(local, &near.scratch, rng).min(last)],
+                        near.slots[selection.pick(local, &near.scratch, rng).min(last)],
+                    )
+                }
+            };
             let cross = rng.random::<f64>() < step.crossover_probability;
             let (pa, pb) = (
                 &parents.positions[Self::row(dim, a)],

@@ -74,6 +74,43 @@ pub enum BreedFrom {
     PersonalBests,
 }
 
+/// Where the genetic side of [`Hpsoga`] takes a child's parents from.
+///
+/// ```
+/// use hpsoga::{Hpsoga, Mating};
+/// assert_eq!(Hpsoga::new().mating, Mating::Neighbours { radius: 1 });
+/// assert_eq!(Hpsoga::paper().mating, Mating::GeneticSide);
+/// assert!(Hpsoga::new().mating(Mating::Neighbours { radius: 0 }).validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Mating {
+    /// Anywhere on the genetic side (the paper's step 5): two children may
+    /// join the genes of particles from opposite ends of the swarm.
+    GeneticSide,
+    /// Among the particles, of either side, within `radius` places of a
+    /// child's slot on the ring of particle indices (the ring
+    /// [`Topology::Ring`] follows); the two children of a pair draw from
+    /// the places around both. A good value then spreads through the
+    /// swarm one neighbourhood at a time, as the ring's bests do, instead
+    /// of reaching every particle within a few generations. The default,
+    /// with radius 1: on the shifted 30-D Weierstrass function, mating
+    /// anywhere left every run with a coordinate in a basin two basins
+    /// from the optimum (`docs/measurements/benchmarks.md`, the shift
+    /// check).
+    Neighbours {
+        /// Places on each side (at least 1).
+        radius: usize,
+    },
+}
+
+impl Default for Mating {
+    fn default() -> Self {
+        Mating::Neighbours { radius: 1 }
+    }
+}
+
 /// How the hybrid probability P of [`Hpsoga`] changes over a run.
 ///
 /// ```
@@ -149,7 +186,8 @@ impl HybridSchedule {
 /// [`SwarmMove::default`] on a ring of one neighbour per side
 /// ([`Topology::Ring`](crate::Topology::Ring)); Deb's genetic operators
 /// ([`GeneticStep::deb`]) breeding from the personal bests
-/// ([`BreedFrom::PersonalBests`]); [`VelocityAfterGa::Displacement`]. At
+/// ([`BreedFrom::PersonalBests`]) of each child's ring neighbours
+/// ([`Mating::Neighbours`]); [`VelocityAfterGa::Displacement`]. At
 /// 30 dimensions and 200,000 evaluations they solve Rastrigin's, Ackley's
 /// and Griewank's functions where the paper's hybrid ends at 42, 6.0 and
 /// 0.025 (`docs/measurements/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
@@ -182,6 +220,15 @@ pub struct Hpsoga {
     pub breed_from: BreedFrom,
     /// How P changes over the run.
     pub schedule: HybridSchedule,
+    /// Where a child's parents come from. Settings written before this
+    /// one existed read as [`Mating::GeneticSide`], what they ran with.
+    #[cfg_attr(feature = "serde", serde(default = "mating_before_neighbours"))]
+    pub mating: Mating,
+}
+
+#[cfg(feature = "serde")]
+fn mating_before_neighbours() -> Mating {
+    Mating::GeneticSide
 }
 
 impl Default for Hpsoga {
@@ -194,6 +241,7 @@ impl Default for Hpsoga {
             velocity_after_ga: VelocityAfterGa::default(),
             breed_from: BreedFrom::default(),
             schedule: HybridSchedule::default(),
+            mating: Mating::default(),
         }
     }
 }
@@ -208,8 +256,8 @@ impl Hpsoga {
     /// move of [`SwarmMove::paper`] (c1 = c2 = 2.01, inertia 0.8 falling to
     /// 0.4) and the genetic step of [`GeneticStep::paper`] (roulette with
     /// the reciprocal fitness, Pr = 0.9, Pm = 0.05, rho = 1, beta = 0.2).
-    /// The genetic side breeds from the current positions and P stays
-    /// constant, as in the paper. Run it with
+    /// The genetic side breeds from the current positions, anywhere on
+    /// its side, and P stays constant, as in the paper. Run it with
     /// [`Ranking::Penalty`](crate::Ranking::Penalty) for the paper's
     /// eq. (22).
     pub fn paper() -> Self {
@@ -220,6 +268,7 @@ impl Hpsoga {
             .genetic(GeneticStep::paper())
             .breed_from(BreedFrom::Positions)
             .schedule(HybridSchedule::Constant)
+            .mating(Mating::GeneticSide)
     }
 
     /// Number of particles (at least 2).
@@ -265,6 +314,12 @@ impl Hpsoga {
         self
     }
 
+    /// Where a child's parents come from.
+    pub fn mating(mut self, mating: Mating) -> Self {
+        self.mating = mating;
+        self
+    }
+
     /// Checks every setting.
     ///
     /// # Errors
@@ -280,6 +335,13 @@ impl Hpsoga {
                 "schedule",
                 format!("RisingToSwarm {{ until: {until} }}"),
                 "a fraction of the run in (0, 1]",
+            ));
+        }
+        if self.mating == (Mating::Neighbours { radius: 0 }) {
+            return Err(crate::Error::setting(
+                "mating",
+                "Neighbours { radius: 0 }",
+                "a radius of at least 1 place",
             ));
         }
         self.swarm.validate()?;
@@ -382,6 +444,10 @@ impl Engine for Hpsoga {
             evaluations,
             pool: &s.genetic_side,
             best: gbest,
+            neighbours: match self.mating {
+                Mating::GeneticSide => None,
+                Mating::Neighbours { radius } => Some(radius),
+            },
         };
         s.genetic.breed(
             &self.genetic,

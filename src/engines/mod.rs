@@ -23,7 +23,7 @@ pub use cmaes::{Cmaes, CmaesState, Restarts};
 pub use de::{De, DeState};
 pub use ga::{Ga, GaState};
 pub use genetic::GeneticStep;
-pub use hpsoga::{BreedFrom, Hpsoga, HpsogaState, HybridSchedule, VelocityAfterGa};
+pub use hpsoga::{BreedFrom, Hpsoga, HpsogaState, HybridSchedule, Mating, VelocityAfterGa};
 pub use pso::{Pso, PsoState};
 pub use shade::{Lshade, LshadeState, ShadeVariant};
 pub use swarm::{Inertia, SwarmMove, Topology};

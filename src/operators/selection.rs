@@ -180,9 +180,11 @@ pub struct SelectionPool<'a> {
 /// [`Selection`] is the crate's two; a selection of one's own is a type
 /// implementing this trait, set with
 /// [`GeneticStep::selection`](crate::GeneticStep::selection). Once per
-/// generation [`prepare`](Self::prepare) may write weights or any other
-/// work into a buffer the step keeps (so that nothing is allocated once it
-/// has grown); then each [`pick`](Self::pick) reads it. An index past the
+/// pool (a generation, or with [`Mating::Neighbours`](crate::Mating) each
+/// pair of children's neighbourhood) [`prepare`](Self::prepare) may write
+/// weights or any other work into a buffer the step keeps (so that nothing
+/// is allocated once it has grown); then each [`pick`](Self::pick) reads
+/// it. An index past the
 /// pool is taken as its last. It draws only from `rng`, the run's stream.
 ///
 /// ```
@@ -210,7 +212,7 @@ pub struct SelectionPool<'a> {
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
 pub trait SelectionOperator: Any + fmt::Debug + Send + Sync {
-    /// Once per generation, before its picks: writes what they need into
+    /// Once per pool, before its picks: writes what they need into
     /// `scratch`. Nothing by default.
     fn prepare(&self, pool: SelectionPool<'_>, scratch: &mut Vec<f64>) {
         let _ = (pool, scratch);

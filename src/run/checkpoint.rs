@@ -26,7 +26,7 @@ use crate::problem::{Bounds, Problem};
 use super::{Observer, Report, Run, RunOptions};
 
 const MAGIC: &[u8; 8] = b"HPSOGA-C";
-const FORMAT_VERSION: u32 = 7;
+const FORMAT_VERSION: u32 = 8;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8;
 pub(crate) const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 

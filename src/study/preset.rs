@@ -3,7 +3,8 @@
 //! followed by a local refinement (the default).
 
 use crate::engines::{
-    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Pso, SwarmMove,
+    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Mating, Pso,
+    SwarmMove,
 };
 use crate::error::{Error, Result};
 use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
@@ -393,6 +394,7 @@ impl Preset {
             .genetic(self.genetic())
             .breed_from(BreedFrom::Positions)
             .schedule(HybridSchedule::Constant)
+            .mating(Mating::GeneticSide)
     }
 
     /// A basic PSO with the hybrid's swarm settings: the paper's

@@ -608,14 +608,76 @@ fn the_hybrid_at_p_1_is_pso_and_at_p_0_is_the_ga() {
             .mutation_probability(0.3);
         let ga = run(&Ga::new().elites(0).genetic(step.clone()));
         // The GA breeds from its population, which is the particles'
-        // positions; with P held at 0 the hybrid is that GA.
+        // positions, and mates anywhere in it; with P held at 0 the hybrid
+        // is that GA.
         let hybrid = run(&Hpsoga::new()
             .hybrid_probability(0.0)
             .genetic(step)
             .breed_from(hpsoga::BreedFrom::Positions)
+            .mating(hpsoga::Mating::GeneticSide)
             .schedule(hpsoga::HybridSchedule::Constant));
         assert!(ga.same_outcome(&hybrid));
     }
+}
+
+/// A selection that records the size of every pool it is prepared for,
+/// and picks at random.
+#[derive(Debug, Clone, Default)]
+struct PoolSizes(std::sync::Arc<std::sync::Mutex<Vec<usize>>>);
+
+impl hpsoga::operators::SelectionOperator for PoolSizes {
+    fn prepare(&self, pool: hpsoga::operators::SelectionPool<'_>, _: &mut Vec<f64>) {
+        self.0.lock().unwrap().push(pool.evaluations.len());
+    }
+    fn pick(
+        &self,
+        pool: hpsoga::operators::SelectionPool<'_>,
+        _: &[f64],
+        rng: &mut hpsoga::SearchRng,
+    ) -> usize {
+        use rand::RngExt;
+        rng.random_range(0..pool.evaluations.len())
+    }
+}
+
+#[test]
+fn the_hybrid_mates_within_a_neighbourhood_or_anywhere_on_its_genetic_side() {
+    let p = Rastrigin::new(4).unwrap();
+    let (particles, iterations) = (12, 10);
+    let sizes = |mating: hpsoga::Mating| {
+        let recorder = PoolSizes::default();
+        let engine = Hpsoga::new()
+            .population(particles)
+            .hybrid_probability(0.5)
+            .schedule(hpsoga::HybridSchedule::Constant)
+            .genetic(GeneticStep::deb().selection(recorder.clone()))
+            .mating(mating);
+        engine
+            .minimize(&p, &Termination::new().max_iterations(iterations), 5)
+            .unwrap();
+        recorder.0.lock().unwrap().clone()
+    };
+    // Anywhere: one pool a generation, the genetic side (about half of
+    // the particles, never all twelve in every generation).
+    let anywhere = sizes(hpsoga::Mating::GeneticSide);
+    assert!(anywhere.len() <= iterations);
+    assert!(anywhere.iter().all(|&n| (1..=particles).contains(&n)));
+    assert!(anywhere.iter().any(|&n| n < particles));
+    // Neighbours: one pool a pair, the 2 radius + 1 places around each of
+    // its two children (one child for an odd last one).
+    for radius in [1, 2] {
+        let near = sizes(hpsoga::Mating::Neighbours { radius });
+        assert!(near.len() > anywhere.len());
+        let around = 2 * radius + 1;
+        assert!(
+            near.iter().all(|&n| n == around || n == 2 * around),
+            "{near:?}"
+        );
+        assert!(near.contains(&(2 * around)));
+    }
+    // A radius past half the ring is the whole ring once around each.
+    let wide = sizes(hpsoga::Mating::Neighbours { radius: 100 });
+    assert!(wide.iter().all(|&n| n == 13 || n == 26), "{wide:?}");
 }
 
 /// The default hybrid (a ring, Deb's operators on the personal bests, P

@@ -246,3 +246,17 @@ fn a_report_with_the_worst_evaluation_round_trips_through_json() {
     let back: hpsoga::Report = serde_json::from_str(&text).unwrap();
     assert!(back.same_outcome(&report), "{text}");
 }
+
+#[test]
+fn hybrid_settings_without_a_mating_read_as_the_mating_they_ran_with() {
+    let new = Hpsoga::new();
+    let mut value = serde_json::to_value(&new).unwrap();
+    let back: Hpsoga = serde_json::from_value(value.clone()).unwrap();
+    assert_eq!(back, new);
+    // Settings saved before the mating was a setting mated anywhere on
+    // the genetic side.
+    value.as_object_mut().unwrap().remove("mating").unwrap();
+    let old: Hpsoga = serde_json::from_value(value).unwrap();
+    assert_eq!(old.mating, hpsoga::Mating::GeneticSide);
+    assert_eq!(old, new.mating(hpsoga::Mating::GeneticSide));
+}
