@@ -182,7 +182,7 @@ fn bench_local_stage(c: &mut Criterion) {
     preset.iterations = 29;
     preset.local = preset.local.map(|l| l.budget_share(0.9));
     let problem = preset.problem(Scenario::duan2013()).unwrap();
-    let engine = preset.engine(Algorithm::Hpsoga);
+    let engine = preset.engine(Algorithm::Hpsoga, problem.dimension());
     let options = (preset.options(2013).unwrap()).parallelism(Parallelism::Serial);
     let mut group = c.benchmark_group("formation_duan2013_local_stage");
     group.sample_size(20);

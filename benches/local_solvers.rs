@@ -165,7 +165,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for algorithm in [Algorithm::Hpsoga, Algorithm::Pso, Algorithm::Ga] {
         let mut run = Run::new(
-            preset.engine(algorithm),
+            preset.engine(algorithm, problem.dimension()),
             problem.bounds(),
             preset.options(seed)?,
         )?;

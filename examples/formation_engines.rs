@@ -7,9 +7,9 @@
 //! cargo run --release --example formation_engines -- --engines HPSOGA,jSO --seeds 20
 //! ```
 //!
-//! HPSOGA, PSO, GA and DE run with the preset's settings
-//! (`Preset::engine`); L-SHADE, jSO and CMA-ES with their papers' own for
-//! the problem's dimension. Each run is checked by the assessment (the
+//! HPSOGA, PSO, GA and DE run with the preset's settings; L-SHADE, jSO
+//! and CMA-ES with their papers' own for the problem's dimension
+//! (`Preset::engine`). Each run is checked by the assessment (the
 //! scenario's tolerances); the table gives the runs that are solutions,
 //! the median, best and worst T over them, and the median wall time of a
 //! run. Per-run lines go to stderr.
@@ -20,7 +20,7 @@ use std::time::Instant;
 use clap::Parser;
 use hpsoga::formation::Scenario;
 use hpsoga::study::{Algorithm, Preset, Solution};
-use hpsoga::{AnyEngine, Cmaes, Error, Lshade, NoObserver, Optimizer, Problem};
+use hpsoga::{AnyEngine, Error, NoObserver, Optimizer, Problem};
 
 #[path = "shared/median.rs"]
 mod median;
@@ -45,18 +45,14 @@ struct Args {
 }
 
 fn engine(preset: &Preset, name: &str, dimension: usize) -> Result<AnyEngine, Error> {
-    Ok(match name.to_ascii_lowercase().as_str() {
-        "l-shade" | "lshade" => Lshade::new(dimension).into(),
-        "jso" => Lshade::jso(dimension).into(),
-        "cma-es" | "cmaes" => Cmaes::new(dimension).into(),
-        other => preset.engine(other.parse::<Algorithm>().map_err(|_| {
-            Error::setting(
-                "--engines",
-                name,
-                "HPSOGA, PSO, GA, DE, L-SHADE, jSO or CMA-ES",
-            )
-        })?),
-    })
+    let algorithm = name.parse::<Algorithm>().map_err(|_| {
+        Error::setting(
+            "--engines",
+            name,
+            "HPSOGA, PSO, GA, DE, L-SHADE, jSO or CMA-ES",
+        )
+    })?;
+    Ok(preset.engine(algorithm, dimension))
 }
 
 fn main() -> ExitCode {

@@ -184,20 +184,15 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
             "1 to MAX_ISLANDS (4096) islands",
         ));
     }
+    let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
     let engines: Vec<AnyEngine> = (0..args.islands)
-        .map(|i| match kinds[i % kinds.len()] {
-            Algorithm::Hpsoga => preset.hpsoga().into(),
-            Algorithm::Pso => preset.pso().into(),
-            Algorithm::Ga => preset.ga().into(),
-            Algorithm::De => preset.de().into(),
-        })
+        .map(|i| preset.engine(kinds[i % kinds.len()], hpsoga::Problem::dimension(&problem)))
         .collect();
     let migration = Migration::new(args.migrate_every, args.migrants)?;
     let placement = match args.local.as_str() {
         "each" => LocalPlacement::EachIsland,
         _ => LocalPlacement::Pooled,
     };
-    let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
     let options = preset.options_for(&problem, args.seed)?;
     let islands = Archipelago::new(engines, topology(&args.topology)?, migration, options)?
         .local_placement(placement);

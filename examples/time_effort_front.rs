@@ -40,7 +40,7 @@ struct Args {
     #[arg(long, default_value_t = 2013)]
     seed: u64,
     /// The engine of the minimum-time solve (and of the weighted sums):
-    /// hpsoga, pso, ga or de.
+    /// hpsoga, pso, ga, de, l-shade, jso or cma-es.
     #[arg(long, default_value = "hpsoga")]
     algorithm: String,
     /// Time bounds in the sweep, from the minimum time up.
@@ -149,10 +149,7 @@ fn bounded(preset: &Preset, fleet: usize, longest_interval: f64) -> Result<Aircr
 
 fn run() -> Result<(), Error> {
     let args = Args::parse();
-    let algorithm = Algorithm::ALL
-        .into_iter()
-        .find(|a| a.name().eq_ignore_ascii_case(&args.algorithm))
-        .ok_or_else(|| Error::setting("algorithm", &args.algorithm, "hpsoga, pso, ga or de"))?;
+    let algorithm: Algorithm = args.algorithm.parse()?;
     let preset = Preset::memetic();
     let front = TimeEffortFront::new(preset.problem(scenario(args.fleet)?)?)?;
 

@@ -101,7 +101,9 @@ struct Args {
     /// of effort.
     #[arg(long, default_value_t = 1.0)]
     effort_weight: f64,
-    /// Algorithms, comma-separated: HPSOGA, PSO, GA, DE.
+    /// Algorithms, comma-separated: HPSOGA, PSO, GA, DE (the preset's
+    /// settings), L-SHADE, jSO, CMA-ES (their papers' for the problem's
+    /// dimension).
     #[arg(long, value_delimiter = ',', default_value = "HPSOGA,PSO,GA")]
     algorithms: Vec<String>,
 }

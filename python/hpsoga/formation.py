@@ -252,8 +252,11 @@ class FormationProblem:
         seed: int = 2013,
         callback: Optional[Callable[[dict], Any]] = None,
     ) -> Solution:
-        """Solves with the preset's settings for ``algorithm`` (``"HPSOGA"``,
-        ``"PSO"``, ``"GA"`` or ``"DE"``) from ``seed``. ``callback`` as in
-        ``hpsoga.minimize``; Ctrl-C ends the run and keeps the best."""
+        """Solves with ``algorithm`` from ``seed``: ``"HPSOGA"``, ``"PSO"``,
+        ``"GA"`` or ``"DE"`` with the preset's settings, ``"L-SHADE"``,
+        ``"jSO"`` or ``"CMA-ES"`` (any case, with or without the hyphen)
+        with their papers' settings for the problem's dimension, on the
+        preset's budget. ``callback`` as in ``hpsoga.minimize``; Ctrl-C
+        ends the run and keeps the best."""
         text, interrupted = self._native.solve(algorithm, seed, callback)
         return Solution.from_json(text, interrupted)

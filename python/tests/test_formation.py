@@ -140,6 +140,16 @@ def test_formation_callback_stops_and_its_exception_comes_back():
         p.solve("SA")
 
 
+def test_the_papers_engines_solve_by_name_on_the_presets_budget():
+    # jSO and CMA-ES take their papers' settings for the 151 variables,
+    # not the preset's 20 particles, and keep to its 200 evaluations.
+    p = formation.FormationProblem(preset="tuned", iterations=9, population=20)
+    for given, name in [("jSO", "jSO"), ("cma-es", "CMA-ES"), ("LSHADE", "L-SHADE")]:
+        solution = p.solve(given, seed=1)
+        assert 100 <= solution.record["evaluations"] <= 200
+        assert solution.record["algorithm"] == name
+
+
 def test_budget_and_trajectory_file(tmp_path, problem, solved):
     # The memetic preset: 1,483 iterations of 100 after an initial 100.
     assert problem.budget == 148_400

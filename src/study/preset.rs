@@ -3,8 +3,8 @@
 //! followed by a local refinement (the default).
 
 use crate::engines::{
-    AnyEngine, BreedFrom, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Mating, Pso,
-    SwarmMove,
+    AnyEngine, BreedFrom, Cmaes, De, Ga, GeneticStep, Hpsoga, HybridSchedule, Inertia, Lshade,
+    Mating, Pso, SwarmMove,
 };
 use crate::error::{Error, Result};
 use crate::formation::{FormationProblem, Penalties, Scenario, Vehicle};
@@ -12,6 +12,7 @@ use crate::local::{LocalSearch, LocalSolver, ReflectionDescent};
 use crate::operators::{AccelerationMutation, Selection};
 use crate::optimizer::Optimizer;
 use crate::parallel::Parallelism;
+use crate::problem::Problem;
 use crate::ranking::Ranking;
 use crate::run::{Observer, Report, RunOptions};
 use crate::termination::Termination;
@@ -23,6 +24,8 @@ use crate::termination::Termination;
 /// let a: Algorithm = "hpsoga".parse()?;
 /// assert_eq!(a, Algorithm::Hpsoga);
 /// assert_eq!(a.name(), "HPSOGA");
+/// assert_eq!("cma-es".parse::<Algorithm>()?, Algorithm::Cmaes);
+/// assert_eq!("JSO".parse::<Algorithm>()?.name(), "jSO");
 /// assert!("SA".parse::<Algorithm>().is_err());
 /// # Ok::<(), hpsoga::Error>(())
 /// ```
@@ -38,24 +41,43 @@ pub enum Algorithm {
     Ga,
     /// Differential evolution (jDE), beyond the paper.
     De,
+    /// L-SHADE ([`Lshade::new`]) with its paper's settings for the
+    /// problem's dimension, on the preset's budget.
+    #[cfg_attr(feature = "serde", serde(rename = "L-SHADE"))]
+    Lshade,
+    /// jSO ([`Lshade::jso`]) with its paper's settings for the problem's
+    /// dimension, on the preset's budget.
+    #[cfg_attr(feature = "serde", serde(rename = "jSO"))]
+    Jso,
+    /// CMA-ES with BIPOP restarts ([`Cmaes::new`]) with its settings for
+    /// the problem's dimension, on the preset's budget.
+    #[cfg_attr(feature = "serde", serde(rename = "CMA-ES"))]
+    Cmaes,
 }
 
 impl Algorithm {
-    /// All four, in the order tables list them.
-    pub const ALL: [Algorithm; 4] = [
+    /// All seven, in the order tables list them.
+    pub const ALL: [Algorithm; 7] = [
         Algorithm::Hpsoga,
         Algorithm::Pso,
         Algorithm::Ga,
         Algorithm::De,
+        Algorithm::Lshade,
+        Algorithm::Jso,
+        Algorithm::Cmaes,
     ];
 
-    /// The name tables and files use: `HPSOGA`, `PSO`, `GA`, `DE`.
+    /// The name tables and files use: `HPSOGA`, `PSO`, `GA`, `DE`,
+    /// `L-SHADE`, `jSO`, `CMA-ES`.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Hpsoga => "HPSOGA",
             Algorithm::Pso => "PSO",
             Algorithm::Ga => "GA",
             Algorithm::De => "DE",
+            Algorithm::Lshade => "L-SHADE",
+            Algorithm::Jso => "jSO",
+            Algorithm::Cmaes => "CMA-ES",
         }
     }
 }
@@ -68,12 +90,20 @@ impl std::fmt::Display for Algorithm {
 
 impl std::str::FromStr for Algorithm {
     type Err = Error;
-    /// The name in any case.
+    /// The name in any case, with or without its hyphen (`jso`,
+    /// `cmaes`, `L-SHADE`).
     fn from_str(s: &str) -> Result<Self> {
+        let plain = |t: &str| t.replace(['-', '_'], "").to_ascii_lowercase();
         Algorithm::ALL
             .into_iter()
-            .find(|a| a.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| Error::setting("algorithm", s, "HPSOGA, PSO, GA or DE"))
+            .find(|a| plain(a.name()) == plain(s))
+            .ok_or_else(|| {
+                Error::setting(
+                    "algorithm",
+                    s,
+                    "HPSOGA, PSO, GA, DE, L-SHADE, jSO or CMA-ES",
+                )
+            })
     }
 }
 
@@ -103,13 +133,13 @@ pub const MAX_PRESET_SIZE: usize = 1_000_000;
 /// ```
 /// use hpsoga::formation::Scenario;
 /// use hpsoga::study::{Algorithm, Preset};
-/// use hpsoga::{NoObserver, Optimizer};
+/// use hpsoga::{NoObserver, Optimizer, Problem};
 ///
 /// let mut preset = Preset::tuned();
 /// preset.population = 10;
 /// preset.iterations = 3;
 /// let problem = preset.problem(Scenario::duan2013())?;
-/// let engine = preset.engine(Algorithm::Hpsoga);
+/// let engine = preset.engine(Algorithm::Hpsoga, problem.dimension());
 /// let report = engine.minimize_with(&problem, &preset.options(1)?, &mut NoObserver)?;
 /// assert_eq!(report.evaluations, preset.budget()?);
 /// # Ok::<(), hpsoga::Error>(())
@@ -456,8 +486,11 @@ impl Preset {
         seed: u64,
         observer: &mut dyn Observer,
     ) -> Result<Report> {
-        self.engine(algorithm)
-            .minimize_with(problem, &self.options_for(problem, seed)?, observer)
+        self.engine(algorithm, problem.dimension()).minimize_with(
+            problem,
+            &self.options_for(problem, seed)?,
+            observer,
+        )
     }
 
     /// As [`solve`](Self::solve), continued from the checkpoint at
@@ -488,16 +521,32 @@ impl Preset {
             checkpoints,
             resume_from,
         };
-        go.run(self.engine(algorithm))
+        go.run(self.engine(algorithm, problem.dimension()))
     }
 
-    /// The engine of an algorithm, with the preset's settings.
-    pub fn engine(&self, algorithm: Algorithm) -> AnyEngine {
+    /// The engine of an algorithm for a problem of `dimension` variables:
+    /// the preset's settings for HPSOGA, PSO, the GA and DE, the papers'
+    /// own for that dimension for L-SHADE, jSO and CMA-ES (their
+    /// population sizes grow with it; the preset's population is not
+    /// theirs).
+    ///
+    /// ```
+    /// use hpsoga::study::{Algorithm, Preset};
+    /// use hpsoga::{Engine, Lshade};
+    /// let preset = Preset::memetic();
+    /// let jso = preset.engine(Algorithm::Jso, 151);
+    /// assert_eq!(jso.population_size(), Lshade::jso(151).population_size());
+    /// assert_eq!(preset.engine(Algorithm::Pso, 151).population_size(), preset.population);
+    /// ```
+    pub fn engine(&self, algorithm: Algorithm, dimension: usize) -> AnyEngine {
         match algorithm {
             Algorithm::Hpsoga => self.hpsoga().into(),
             Algorithm::Pso => self.pso().into(),
             Algorithm::Ga => self.ga().into(),
             Algorithm::De => self.de().into(),
+            Algorithm::Lshade => Lshade::new(dimension).into(),
+            Algorithm::Jso => Lshade::jso(dimension).into(),
+            Algorithm::Cmaes => Cmaes::new(dimension).into(),
         }
     }
 }
@@ -530,7 +579,9 @@ impl std::fmt::Display for Preset {
 #[cfg(feature = "serde")]
 impl Preset {
     /// What a result file records of these settings: the preset and the
-    /// full settings of each of the four engines it makes.
+    /// full settings of each of the four engines it sets up (L-SHADE, jSO
+    /// and CMA-ES take their papers' settings for the problem's
+    /// dimension, which the algorithm's name and the problem determine).
     pub fn record(&self) -> serde_json::Value {
         serde_json::json!({
             "preset": self,

@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::formation::{Assessment, FormationProblem, Vehicle};
 use crate::optimizer::Optimizer;
 use crate::parallel::{Parallelism, map_in_order};
+use crate::problem::Problem;
 use crate::run::NoObserver;
 use crate::stats::{MannWhitney, mann_whitney_u, median};
 
@@ -195,10 +196,9 @@ impl SeedStudy {
             let options = preset
                 .options_for(problem, seed)?
                 .parallelism(Parallelism::Serial);
-            let report =
-                preset
-                    .engine(algorithm)
-                    .minimize_with(problem, &options, &mut NoObserver)?;
+            let report = preset
+                .engine(algorithm, problem.dimension())
+                .minimize_with(problem, &options, &mut NoObserver)?;
             let run = SeedRun {
                 algorithm,
                 seed,

@@ -736,3 +736,48 @@ fn a_presets_terminal_tolerance_follows_the_scenarios() {
         );
     }
 }
+
+/// Every algorithm a preset names reads back from its name (with or
+/// without the hyphen, in any case, and as JSON), and the three that take
+/// their papers' settings are sized by the problem, not by the preset, and
+/// keep to the preset's budget.
+#[test]
+fn every_algorithm_is_named_read_back_and_keeps_the_presets_budget() {
+    use hpsoga::study::{Algorithm, Preset};
+    use hpsoga::{Engine, NoObserver};
+    for a in Algorithm::ALL {
+        assert_eq!(a.name().parse::<Algorithm>().unwrap(), a);
+        let plain = a.name().replace('-', "").to_uppercase();
+        assert_eq!(plain.parse::<Algorithm>().unwrap(), a);
+        let json = serde_json::to_string(&a).unwrap();
+        assert_eq!(json, format!("\"{}\"", a.name()));
+        assert_eq!(serde_json::from_str::<Algorithm>(&json).unwrap(), a);
+    }
+    let names = Algorithm::ALL.map(Algorithm::name);
+    assert_eq!(
+        names,
+        ["HPSOGA", "PSO", "GA", "DE", "L-SHADE", "jSO", "CMA-ES"]
+    );
+    let error = "SHADE".parse::<Algorithm>().unwrap_err().to_string();
+    assert!(
+        error.contains("SHADE") && error.contains("CMA-ES"),
+        "{error}"
+    );
+
+    let mut preset = Preset::tuned();
+    preset.population = 10;
+    preset.iterations = 99;
+    let problem = preset.problem(Scenario::duan2013()).unwrap();
+    let budget = preset.budget().unwrap();
+    for a in [Algorithm::Lshade, Algorithm::Jso, Algorithm::Cmaes] {
+        let engine = preset.engine(a, problem.dimension());
+        assert_ne!(engine.population_size(), preset.population, "{a}");
+        let report = preset.solve(a, &problem, 3, &mut NoObserver).unwrap();
+        assert!(report.evaluations <= budget, "{a}: {}", report.evaluations);
+        assert!(
+            report.evaluations >= budget / 2,
+            "{a}: {}",
+            report.evaluations
+        );
+    }
+}
