@@ -188,9 +188,10 @@ impl HybridSchedule {
 /// ([`GeneticStep::deb`]) breeding from the personal bests
 /// ([`BreedFrom::PersonalBests`]) of each child's ring neighbours
 /// ([`Mating::Neighbours`]); [`VelocityAfterGa::Displacement`]. At
-/// 30 dimensions and 200,000 evaluations they solve Rastrigin's, Ackley's
-/// and Griewank's functions where the paper's hybrid ends at 42, 6.0 and
-/// 0.025 (`docs/measurements/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
+/// 30 dimensions and 200,000 evaluations they solve Rastrigin's and
+/// Ackley's functions in every seed of ten, and Griewank's in three,
+/// where the paper's hybrid ends at 42, 6.0 and 0.025
+/// (`docs/measurements/benchmarks.md`). [`Hpsoga::paper`] gives the settings of
 /// the paper's Section VI: its operators, its swarm, its constant P.
 ///
 /// ```
