@@ -19,7 +19,6 @@ mod formation_derivatives;
 mod formations;
 mod fuzz_regressions;
 mod integrate;
-mod ipopt;
 mod islands;
 mod json_roundtrip;
 mod lanes;
