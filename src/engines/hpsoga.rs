@@ -96,8 +96,8 @@ pub enum Mating {
     /// swarm one neighbourhood at a time, as the ring's bests do, instead
     /// of reaching every particle within a few generations. The default,
     /// with radius 1: on the shifted 30-D Weierstrass function, mating
-    /// anywhere left every run with a coordinate in a basin two basins
-    /// from the optimum (`docs/measurements/benchmarks.md`, the shift
+    /// anywhere solved no run of ten and left nine with a coordinate two
+    /// basins from its optimum (`docs/measurements/benchmarks.md`, the shift
     /// check).
     Neighbours {
         /// Places on each side (at least 1).
