@@ -185,8 +185,9 @@ fn go(args: &Args, transport: &dyn Transport) -> Result<(), Error> {
         ));
     }
     let problem = preset.problem(hpsoga::formation::Scenario::duan2013())?;
+    let dimension = hpsoga::Problem::dimension(&problem);
     let engines: Vec<AnyEngine> = (0..args.islands)
-        .map(|i| preset.engine(kinds[i % kinds.len()], hpsoga::Problem::dimension(&problem)))
+        .map(|i| preset.engine(kinds[i % kinds.len()], dimension))
         .collect();
     let migration = Migration::new(args.migrate_every, args.migrants)?;
     let placement = match args.local.as_str() {

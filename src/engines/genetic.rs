@@ -315,19 +315,23 @@ impl GeneticState {
         if parents.pool.is_empty() {
             return;
         }
+        let selection = step.selection.get();
+        // Mating anywhere prepares one pool, the whole of it, for the
+        // generation; mating within neighbourhoods prepares each pair's.
         self.pool_evals.clear();
         if parents.neighbours.is_none() {
             self.pool_evals
                 .extend(parents.pool.iter().map(|&i| parents.evaluations[i]));
+            let whole = SelectionPool {
+                evaluations: &self.pool_evals,
+                ranking,
+            };
+            selection.prepare(whole, &mut self.selection_scratch);
         }
-        let selection = step.selection.get();
         let pool = SelectionPool {
             evaluations: &self.pool_evals,
             ranking,
         };
-        if parents.neighbours.is_none() {
-            selection.prepare(pool, &mut self.selection_scratch);
-        }
         let last = parents.pool.len() - 1;
         let scratch = &self.selection_scratch;
 

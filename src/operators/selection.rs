@@ -184,8 +184,8 @@ pub struct SelectionPool<'a> {
 /// pair of children's neighbourhood) [`prepare`](Self::prepare) may write
 /// weights or any other work into a buffer the step keeps (so that nothing
 /// is allocated once it has grown); then each [`pick`](Self::pick) reads
-/// it. An index past the
-/// pool is taken as its last. It draws only from `rng`, the run's stream.
+/// it. An index past the pool is taken as its last. It draws only from
+/// `rng`, the run's stream.
 ///
 /// ```
 /// use hpsoga::operators::{SelectionOperator, SelectionPool};
