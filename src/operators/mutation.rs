@@ -154,27 +154,32 @@ pub fn polynomial_mutation<R: Rng + ?Sized>(
     rng: &mut R,
 ) {
     use rand::RngExt;
-    let power = 1.0 / (eta + 1.0);
     for ((v, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
         if rng.random::<f64>() >= rate {
             continue;
         }
-        let u: f64 = rng.random();
-        let width = hi - lo;
-        let y = *v;
-        let deltaq = if u < 0.5 {
-            let xy = 1.0 - (y - lo) / width;
-            let val = 2.0 * u + (1.0 - 2.0 * u) * xy.powf(eta + 1.0);
-            val.powf(power) - 1.0
-        } else {
-            let xy = 1.0 - (hi - y) / width;
-            let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xy.powf(eta + 1.0);
-            1.0 - val.powf(power)
-        };
-        let moved = (y + deltaq * width).clamp(lo, hi);
-        if moved.is_finite() {
-            *v = moved;
-        }
+        polynomial_step(v, lo, hi, eta, rng.random());
+    }
+}
+
+/// Moves `v` inside `[lo, hi]` by Deb's bounded polynomial distribution of
+/// index `eta`, for the uniform draw `u`.
+fn polynomial_step(v: &mut f64, lo: f64, hi: f64, eta: f64, u: f64) {
+    let power = 1.0 / (eta + 1.0);
+    let width = hi - lo;
+    let y = *v;
+    let deltaq = if u < 0.5 {
+        let xy = 1.0 - (y - lo) / width;
+        let val = 2.0 * u + (1.0 - 2.0 * u) * xy.powf(eta + 1.0);
+        val.powf(power) - 1.0
+    } else {
+        let xy = 1.0 - (hi - y) / width;
+        let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xy.powf(eta + 1.0);
+        1.0 - val.powf(power)
+    };
+    let moved = (y + deltaq * width).clamp(lo, hi);
+    if moved.is_finite() {
+        *v = moved;
     }
 }
 
@@ -183,6 +188,7 @@ pub fn polynomial_mutation<R: Rng + ?Sized>(
 /// ```
 /// use hpsoga::operators::{Mutation, MutationOperator};
 /// assert!(Mutation::polynomial(20.0).validate().is_ok());
+/// assert!(Mutation::polynomial_with_jumps(20.0).validate().is_ok());
 /// assert!(Mutation::Polynomial { eta: -1.0, rate: None }.validate().is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -200,6 +206,26 @@ pub enum Mutation {
         /// the usual choice (one coordinate per child on average).
         rate: Option<f64>,
     },
+    /// Polynomial mutation that now and then takes a long step: each
+    /// coordinate chosen to mutate draws its move with index `jump_eta`
+    /// (a wide distribution) with probability `jump_probability`, and with
+    /// `eta` otherwise. A population that has agreed on a coordinate can
+    /// then still cross to a basin far from it, which moves of index 20
+    /// alone almost never do (a move of 2/3 of the range has probability
+    /// about 1e-10; with index 1 it is 1/9). The idea is that of the
+    /// long-tailed mutations of fast evolutionary programming (Yao, Liu and
+    /// Lin, 1999) and of the heavy-tailed mutation of Doerr et al. (2017).
+    PolynomialWithJumps {
+        /// Distribution index of the usual moves (> 0).
+        eta: f64,
+        /// Distribution index of the long moves (> 0; 1 by default).
+        jump_eta: f64,
+        /// Probability that a mutating coordinate takes a long move (in
+        /// [0, 1]; 0.05 by default).
+        jump_probability: f64,
+        /// Probability that a coordinate mutates; `None` is 1 / dimension.
+        rate: Option<f64>,
+    },
 }
 
 impl Mutation {
@@ -209,6 +235,27 @@ impl Mutation {
         Mutation::Polynomial { eta, rate: None }
     }
 
+    /// Polynomial mutation of index `eta` at the rate 1 / dimension, with
+    /// one move in 20 of index 1 instead ([`Mutation::PolynomialWithJumps`];
+    /// the default of [`Ga`](crate::Ga)).
+    ///
+    /// ```
+    /// use hpsoga::operators::Mutation;
+    /// assert_eq!(
+    ///     Mutation::polynomial_with_jumps(20.0),
+    ///     Mutation::PolynomialWithJumps { eta: 20.0, jump_eta: 1.0, jump_probability: 0.05, rate: None }
+    /// );
+    /// ```
+    #[must_use]
+    pub fn polynomial_with_jumps(eta: f64) -> Self {
+        Mutation::PolynomialWithJumps {
+            eta,
+            jump_eta: 1.0,
+            jump_probability: 0.05,
+            rate: None,
+        }
+    }
+
     fn check(&self) -> Result<()> {
         match *self {
             Mutation::Acceleration(m) => {
@@ -216,20 +263,34 @@ impl Mutation {
                 check_non_negative("beta", m.beta())
             }
             Mutation::Polynomial { eta, rate } => {
-                if !(eta.is_finite() && eta > 0.0) {
-                    return Err(Error::setting(
-                        "polynomial mutation eta",
-                        eta,
-                        "a finite value > 0",
-                    ));
-                }
-                match rate {
-                    Some(r) => check_probability("polynomial mutation rate", r),
-                    None => Ok(()),
-                }
+                check_index("polynomial mutation eta", eta)?;
+                check_rate(rate)
+            }
+            Mutation::PolynomialWithJumps {
+                eta,
+                jump_eta,
+                jump_probability,
+                rate,
+            } => {
+                check_index("polynomial mutation eta", eta)?;
+                check_index("polynomial mutation jump_eta", jump_eta)?;
+                check_probability("polynomial mutation jump_probability", jump_probability)?;
+                check_rate(rate)
             }
         }
     }
+}
+
+fn check_index(name: &'static str, eta: f64) -> Result<()> {
+    if eta.is_finite() && eta > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::setting(name, eta, "a finite value > 0"))
+    }
+}
+
+fn check_rate(rate: Option<f64>) -> Result<()> {
+    rate.map_or(Ok(()), |r| check_probability("polynomial mutation rate", r))
 }
 
 impl From<AccelerationMutation> for Mutation {
@@ -329,6 +390,26 @@ impl MutationOperator for Mutation {
                 let (lo, hi) = (m.bounds.lower(), m.bounds.upper());
                 polynomial_mutation(m.child, lo, hi, eta, rate, rng);
             }
+            Mutation::PolynomialWithJumps {
+                eta,
+                jump_eta,
+                jump_probability,
+                rate,
+            } => {
+                use rand::RngExt;
+                let rate = rate.unwrap_or(1.0 / m.child.len() as f64);
+                let bounds = m.bounds.lower().iter().zip(m.bounds.upper());
+                for (v, (&lo, &hi)) in m.child.iter_mut().zip(bounds) {
+                    if rng.random::<f64>() >= rate {
+                        continue;
+                    }
+                    // No draw for the jump at probability 0, so that the
+                    // stream (and the run) is that of `Polynomial`.
+                    let jump = jump_probability > 0.0 && rng.random::<f64>() < jump_probability;
+                    let index = if jump { jump_eta } else { eta };
+                    polynomial_step(v, lo, hi, index, rng.random());
+                }
+            }
         }
     }
 
@@ -408,5 +489,131 @@ impl MutationOperator for Recorded {
     }
     fn description(&self) -> String {
         self.description.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+
+    /// Mutates `x` once with `m` on `bounds`, drawing from `rng`.
+    fn mutate(m: &Mutation, x: &mut [f64], bounds: &Bounds, rng: &mut SearchRng) {
+        let n = x.len();
+        let (best, memory, mut delta) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mutant = Mutant {
+            child: x,
+            best: &best,
+            memory: &memory,
+            delta: &mut delta,
+            bounds,
+        };
+        m.mutate(mutant, rng);
+    }
+
+    proptest! {
+        /// Every child stays in the box, and without jumps the mutation
+        /// is `Polynomial` draw for draw.
+        #[test]
+        fn jumps_keep_the_box_and_probability_zero_is_polynomial(
+            start in prop::collection::vec(0.0f64..=1.0, 1..8),
+            width in 1e-6f64..1e6,
+            eta in 0.5f64..100.0,
+            jump_eta in 0.1f64..100.0,
+            jump_probability in 0.0f64..=1.0,
+            rate in prop::option::of(0.0f64..=1.0),
+            seed in any::<u64>(),
+        ) {
+            let n = start.len();
+            let bounds = Bounds::new(vec![-width; n], vec![width; n]).unwrap();
+            let x0: Vec<f64> = start.iter().map(|s| (2.0 * s - 1.0) * width).collect();
+            let jumps = Mutation::PolynomialWithJumps { eta, jump_eta, jump_probability, rate };
+            let mut x = x0.clone();
+            mutate(&jumps, &mut x, &bounds, &mut SearchRng::seed_from_u64(seed));
+            prop_assert!(x.iter().all(|v| (-width..=width).contains(v)), "{x:?}");
+
+            let none = Mutation::PolynomialWithJumps { eta, jump_eta, jump_probability: 0.0, rate };
+            let (mut a, mut b) = (x0.clone(), x0);
+            mutate(&none, &mut a, &bounds, &mut SearchRng::seed_from_u64(seed));
+            mutate(&Mutation::Polynomial { eta, rate }, &mut b, &bounds, &mut SearchRng::seed_from_u64(seed));
+            prop_assert_eq!(a, b);
+        }
+    }
+
+    /// How often a coordinate at the middle of [0, 1] moves by more than
+    /// 0.3, against the bounded polynomial distribution's own figure: from
+    /// the middle, index eta moves down that far when its draw u <
+    /// (0.7^(eta + 1) - 0.5^(eta + 1)) / (2 (1 - 0.5^(eta + 1))), and up as
+    /// often: 2 (0.49 - 0.25) / 1.5 = 0.32 for eta = 1, 5.6e-4 for eta = 20.
+    #[test]
+    fn long_moves_come_as_often_as_the_jump_index_gives() {
+        let bounds = Bounds::new(vec![0.0], vec![1.0]).unwrap();
+        let mut rng = SearchRng::seed_from_u64(11);
+        let mut long_share = |m: Mutation| {
+            let n = 40_000;
+            let long = (0..n)
+                .filter(|_| {
+                    let mut x = [0.5];
+                    mutate(&m, &mut x, &bounds, &mut rng);
+                    (x[0] - 0.5).abs() > 0.3
+                })
+                .count();
+            long as f64 / n as f64
+        };
+        let half = Mutation::PolynomialWithJumps {
+            eta: 20.0,
+            jump_eta: 1.0,
+            jump_probability: 0.5,
+            rate: Some(1.0),
+        };
+        // 0.5 * 0.32 + 0.5 * 5.6e-4, and the binomial spread is 0.0018.
+        let share = long_share(half);
+        assert!((share - 0.1603).abs() < 0.01, "{share}");
+        let plain = long_share(Mutation::Polynomial {
+            eta: 20.0,
+            rate: Some(1.0),
+        });
+        assert!(plain < 2e-3, "{plain}");
+        // The default's one move in 20: 0.05 * 0.32 + 0.95 * 5.6e-4.
+        let Mutation::PolynomialWithJumps {
+            eta,
+            jump_eta,
+            jump_probability,
+            ..
+        } = Mutation::polynomial_with_jumps(20.0)
+        else {
+            unreachable!()
+        };
+        let default = long_share(Mutation::PolynomialWithJumps {
+            eta,
+            jump_eta,
+            jump_probability,
+            rate: Some(1.0),
+        });
+        assert!((default - 0.0165).abs() < 0.003, "{default}");
+    }
+
+    #[test]
+    fn bad_jump_settings_are_refused_by_name() {
+        let base = Mutation::polynomial_with_jumps(20.0);
+        let Mutation::PolynomialWithJumps { eta, rate, .. } = base else {
+            unreachable!()
+        };
+        for (jump_eta, jump_probability, name) in [
+            (0.0, 0.05, "jump_eta"),
+            (f64::NAN, 0.05, "jump_eta"),
+            (1.0, 1.5, "jump_probability"),
+            (1.0, f64::NAN, "jump_probability"),
+        ] {
+            let m = Mutation::PolynomialWithJumps {
+                eta,
+                jump_eta,
+                jump_probability,
+                rate,
+            };
+            let e = m.validate().unwrap_err().to_string();
+            assert!(e.contains(name), "{e}");
+        }
     }
 }
