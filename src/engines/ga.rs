@@ -1,5 +1,6 @@
 use crate::engine::{Context, Engine};
 use crate::error::{Error, Result};
+use crate::operators::Mutation;
 use crate::population::{Population, PopulationView};
 use crate::problem::{Bounds, Evaluation};
 use crate::termination::Termination;
@@ -18,7 +19,15 @@ use super::genetic::{GeneticState, GeneticStep, Parents};
 ///
 /// Defaults: 40 individuals, 2 elites and [`GeneticStep::deb`]: a binary
 /// tournament, simulated binary crossover (eta = 15, Pr = 0.9) and
-/// polynomial mutation (eta = 20) of every child. The paper's own operators
+/// polynomial mutation (eta = 20) of every child, one move in 20 drawn
+/// with index 1 instead ([`Mutation::polynomial_with_jumps`]). Without
+/// those long moves, a generation's children stay near their parents in
+/// every coordinate, and once the population agrees on a coordinate it
+/// cannot leave that basin: on the shifted 30-D Weierstrass function the
+/// median error was 66 times the unshifted one; with them it is 1.14
+/// times, and the rotated suite gets better on five of its seven
+/// functions at 30 dimensions and six at 10
+/// (`docs/measurements/benchmarks.md`, the shift check). The paper's own operators
 /// ([`Ga::paper`]: roulette, arithmetic crossover, the acceleration
 /// mutation towards the best) only ever contract the population: every
 /// child lies between its parents or closer to the best. On the formation
@@ -53,7 +62,7 @@ impl Default for Ga {
         Ga {
             population: 40,
             elites: 2,
-            genetic: GeneticStep::deb(),
+            genetic: GeneticStep::deb().mutation(Mutation::polynomial_with_jumps(20.0)),
         }
     }
 }

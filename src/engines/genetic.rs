@@ -135,7 +135,9 @@ impl GeneticStep {
     /// Deb's operators for real-coded GAs, as NSGA-II and pymoo use them:
     /// simulated binary crossover (eta = 15) with Pr = 0.9, and polynomial
     /// mutation (eta = 20, one coordinate in `dimension` on average)
-    /// applied to every child; a binary tournament.
+    /// applied to every child; a binary tournament. [`Ga`](crate::Ga)'s
+    /// default is this step with one move in 20 a long one
+    /// ([`Mutation::polynomial_with_jumps`]).
     pub fn deb() -> Self {
         GeneticStep::new()
             .selection(Selection::Tournament { size: 2 })

@@ -608,3 +608,57 @@ fn an_operator_that_forwards_to_the_crates_gives_the_crates_bits() {
         assert!(a.same_outcome(&b), "{selection:?} {mutation:?}");
     }
 }
+
+/// Two basins per coordinate on [-1, 1]: around 0.8 (value 0) and around
+/// -0.8 (value 0.1).
+struct TwoBasins(hpsoga::Bounds);
+
+impl hpsoga::Problem for TwoBasins {
+    fn bounds(&self) -> &hpsoga::Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+        let f = x
+            .iter()
+            .map(|&v| ((v - 0.8) * (v - 0.8)).min(0.1 + (v + 0.8) * (v + 0.8)))
+            .sum();
+        Ok(Evaluation::feasible(f))
+    }
+}
+
+/// A GA whose whole population sits in the worse basin of every
+/// coordinate leaves it only by a move of 0.64 of the range or more into
+/// the better one (a value below 0.1 needs x > 0.48). From x = -0.8 a
+/// polynomial move of index 20 goes that far with probability 0.36^21 / 2,
+/// about 2e-10, so 20,000 evaluations never see one; one of index 1 does
+/// with probability 0.06, so the default's one move in 20 makes about 3 in
+/// a thousand mutations, and each coordinate gets a few dozen.
+#[test]
+fn long_moves_let_a_population_leave_the_basin_it_agreed_on() {
+    use hpsoga::operators::Mutation;
+    use hpsoga::{Ga, GeneticStep, NoObserver, Optimizer, Population, RunOptions, Termination};
+    let n = 3;
+    let problem = TwoBasins(hpsoga::Bounds::new(vec![-1.0; n], vec![1.0; n]).unwrap());
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+    let points: Vec<f64> = (0..40 * n)
+        .map(|_| -0.8 + 0.01 * (rng.random::<f64>() - 0.5))
+        .collect();
+    let start = Population::from_points(n, points).unwrap();
+    let best = |ga: Ga, seed: u64| {
+        let options = RunOptions::new(Termination::new().max_evaluations(20_000), seed)
+            .initial_population(start.clone());
+        ga.minimize_with(&problem, &options, &mut NoObserver)
+            .unwrap()
+            .best
+            .objective
+    };
+    for seed in 0..3 {
+        // Every coordinate in the better basin: below one wrong one's 0.1.
+        let jumps = best(Ga::new(), seed);
+        assert!(jumps < 0.05, "seed {seed}: {jumps}");
+        let local = Ga::new().genetic(GeneticStep::deb().mutation(Mutation::polynomial(20.0)));
+        let without = best(local, seed);
+        // Every coordinate still in the worse basin: 3 x 0.1, less rounding.
+        assert!(without > 0.3 - 1e-9, "seed {seed}: {without}");
+    }
+}
