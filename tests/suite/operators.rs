@@ -632,7 +632,7 @@ impl hpsoga::Problem for TwoBasins {
 /// polynomial move of index 20 goes that far with probability 0.36^21 / 2,
 /// about 2e-10, so 20,000 evaluations never see one; one of index 1 does
 /// with probability 0.06, so the default's one move in 20 makes about 3 in
-/// a thousand mutations, and each coordinate gets a few dozen.
+/// a thousand mutations, about twenty for each coordinate.
 #[test]
 fn long_moves_let_a_population_leave_the_basin_it_agreed_on() {
     use hpsoga::operators::Mutation;
