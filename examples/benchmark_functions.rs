@@ -22,6 +22,11 @@
 //! - `shift-check`: each function plain and shifted only (no rotation),
 //!   with the ratio of the shifted median to the plain one (both floored at
 //!   1e-8): a ratio far above 1 is an engine pulled to the box's centre.
+//!   The modified Schwefel gets a third row, its minimiser moved by the
+//!   shift scaled into [-150, 215] per coordinate, where the box holds the
+//!   same basins as plain (the full shift brings Schwefel's deep negative
+//!   basins into the box and its mirrored best one out);
+//!   `--functions "modified schwefel"` runs that function alone.
 //!
 //! A run succeeds when its error is at most 1e-8. With `--local SHARE`
 //! every engine also runs followed by SLSQP on the last `SHARE` of the
@@ -80,6 +85,10 @@ struct Args {
     /// Engines, comma-separated (default: all seven).
     #[arg(long, value_delimiter = ',')]
     engines: Option<Vec<String>>,
+    /// Functions of the shift check, comma-separated names as the table
+    /// writes them (default: all seven).
+    #[arg(long, value_delimiter = ',')]
+    functions: Option<Vec<String>>,
 }
 
 type Functions = Vec<Box<dyn Benchmark>>;
@@ -249,18 +258,34 @@ fn run(args: &Args) -> Result<(), Error> {
         let plain = moved(d, args.instance_seed, false)?;
         println!("function | engine | median plain | median shifted | ratio");
         println!("---|---|---|---|---");
-        for shifted in &plain {
+        let wanted = |name: &str| {
+            args.functions
+                .as_ref()
+                .is_none_or(|f| f.iter().any(|w| w == name))
+        };
+        for shifted in plain.iter().filter(|f| wanted(f.name())) {
             let name = shifted.name();
             let unmoved = plain_of(name, d)?;
+            let moved_only = (name == "modified schwefel")
+                .then(|| MinimiserMoved::of(shifted.minimizer()))
+                .transpose()?;
             for engine in &engines {
                 let (a, _) = errors(unmoved.as_ref(), engine.as_ref(), None, args)?;
-                let (b, _) = errors(shifted.benchmark(), engine.as_ref(), None, args)?;
-                let (ma, mb) = (median(&a), median(&b));
-                println!(
-                    "{name} | {} | {ma:.3e} | {mb:.3e} | {:.2}",
-                    engine.name(),
-                    mb.max(1e-8) / ma.max(1e-8)
-                );
+                let ma = median(&a);
+                let row = |label: &str, f: &dyn Benchmark| -> Result<(), Error> {
+                    let (b, _) = errors(f, engine.as_ref(), None, args)?;
+                    let mb = median(&b);
+                    println!(
+                        "{label} | {} | {ma:.3e} | {mb:.3e} | {:.2}",
+                        engine.name(),
+                        mb.max(1e-8) / ma.max(1e-8)
+                    );
+                    Ok(())
+                };
+                row(name, shifted.benchmark())?;
+                if let Some(f) = &moved_only {
+                    row("modified schwefel, minimiser moved only", f)?;
+                }
             }
         }
         return Ok(());
@@ -310,6 +335,55 @@ fn run(args: &Args) -> Result<(), Error> {
 }
 
 /// The plain function of a name in the moved suites.
+/// The modified Schwefel with its minimiser moved to `shift` scaled from
+/// [-400, 400] (where `ShiftedRotated` draws it) into [-150, 215] per
+/// coordinate. There the box `[-500, 500]` holds around the minimiser the
+/// basins it holds plain: Schwefel 2.26's deep negative basins stay out
+/// (a shift above 223 brings the one at `z = -302.5` in), the mirror of
+/// the best basin 158 above the minimiser stays in (a shift above 342
+/// pushes it out), and no second mirror comes in (a shift below -158
+/// brings one, 1.1 above the minimum). So the shift moves the minimiser
+/// and nothing else.
+struct MinimiserMoved {
+    inner: ModifiedSchwefel,
+    shift: Vec<f64>,
+}
+
+impl MinimiserMoved {
+    fn of(shift: Vec<f64>) -> Result<Self, Error> {
+        let shift = shift
+            .iter()
+            .map(|&o| -150.0 + (o + 400.0) * 365.0 / 800.0)
+            .collect::<Vec<f64>>();
+        Ok(MinimiserMoved {
+            inner: ModifiedSchwefel::new(shift.len())?,
+            shift,
+        })
+    }
+}
+
+impl Problem for MinimiserMoved {
+    fn bounds(&self) -> &hpsoga::Bounds {
+        self.inner.bounds()
+    }
+    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+        let z: Vec<f64> = x.iter().zip(&self.shift).map(|(v, o)| v - o).collect();
+        self.inner.evaluate(&z)
+    }
+}
+
+impl Benchmark for MinimiserMoved {
+    fn name(&self) -> &'static str {
+        "modified schwefel, minimiser moved only"
+    }
+    fn minimizer(&self) -> Vec<f64> {
+        self.shift.clone()
+    }
+    fn minimum(&self) -> f64 {
+        self.inner.minimum()
+    }
+}
+
 fn plain_of(name: &str, d: usize) -> Result<Box<dyn Benchmark>, Error> {
     Ok(match name {
         "ellipsoid" => Box::new(Ellipsoid::new(d)?),
