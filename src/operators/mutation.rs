@@ -153,12 +153,32 @@ pub fn polynomial_mutation<R: Rng + ?Sized>(
     rate: f64,
     rng: &mut R,
 ) {
+    polynomial_moves(x, lower, upper, eta, (eta, 0.0), rate, rng);
+}
+
+/// Polynomial mutation of each coordinate with probability `rate`, its
+/// move drawn with index `jump.0` with probability `jump.1` and with `eta`
+/// otherwise: what both [`Mutation::Polynomial`] (`jump.1 = 0`) and
+/// [`Mutation::PolynomialWithJumps`] do.
+fn polynomial_moves<R: Rng + ?Sized>(
+    x: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    eta: f64,
+    (jump_eta, jump_probability): (f64, f64),
+    rate: f64,
+    rng: &mut R,
+) {
     use rand::RngExt;
     for ((v, &lo), &hi) in x.iter_mut().zip(lower).zip(upper) {
         if rng.random::<f64>() >= rate {
             continue;
         }
-        polynomial_step(v, lo, hi, eta, rng.random());
+        // No draw for the jump at probability 0, so that the stream (and
+        // the run) of a mutation without jumps is plain polynomial's.
+        let jump = jump_probability > 0.0 && rng.random::<f64>() < jump_probability;
+        let index = if jump { jump_eta } else { eta };
+        polynomial_step(v, lo, hi, index, rng.random());
     }
 }
 
@@ -396,19 +416,17 @@ impl MutationOperator for Mutation {
                 jump_probability,
                 rate,
             } => {
-                use rand::RngExt;
                 let rate = rate.unwrap_or(1.0 / m.child.len() as f64);
-                let bounds = m.bounds.lower().iter().zip(m.bounds.upper());
-                for (v, (&lo, &hi)) in m.child.iter_mut().zip(bounds) {
-                    if rng.random::<f64>() >= rate {
-                        continue;
-                    }
-                    // No draw for the jump at probability 0, so that the
-                    // stream (and the run) is that of `Polynomial`.
-                    let jump = jump_probability > 0.0 && rng.random::<f64>() < jump_probability;
-                    let index = if jump { jump_eta } else { eta };
-                    polynomial_step(v, lo, hi, index, rng.random());
-                }
+                let (lo, hi) = (m.bounds.lower(), m.bounds.upper());
+                polynomial_moves(
+                    m.child,
+                    lo,
+                    hi,
+                    eta,
+                    (jump_eta, jump_probability),
+                    rate,
+                    rng,
+                );
             }
         }
     }
