@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hpsoga::testfns::{Rastrigin, Sphere};
 use hpsoga::{
-    Cmaes, De, Ga, Hpsoga, Lshade, NoObserver, Optimizer, Parallelism, Problem, Pso, RunOptions,
-    Termination,
+    Cmaes, De, Ga, Hpsoga, Lshade, NoObserver, Optimizer, Parallelism, Problem, Pso, Restarts,
+    RunOptions, Termination,
 };
 
 const EVALUATIONS: u64 = 40_000;
@@ -69,6 +69,8 @@ fn engines(c: &mut Criterion) {
 /// CMA-ES's cost per sample as the dimension grows: drawing a sample is
 /// O(n^2), the update O(mu n^2) per generation and the eigendecomposition
 /// O(n^3) every O(n) generations, so per evaluation it grows about as n^2.
+/// Both restart schemes, side by side: their populations differ once the
+/// first search has converged.
 fn cmaes_by_dimension(c: &mut Criterion) {
     let mut group = c.benchmark_group("cmaes_sphere");
     group.sample_size(10);
@@ -78,16 +80,18 @@ fn cmaes_by_dimension(c: &mut Criterion) {
         group.throughput(Throughput::Elements(evaluations));
         let options = RunOptions::new(Termination::new().max_evaluations(evaluations), 1)
             .parallelism(Parallelism::Serial);
-        let engine = Cmaes::new(n);
-        group.bench_function(BenchmarkId::from_parameter(n), |b| {
-            b.iter(|| {
-                black_box(
-                    engine
-                        .minimize_with(black_box(&problem), &options, &mut NoObserver)
-                        .unwrap(),
-                )
-            })
-        });
+        for (name, restarts) in [("IPOP", Restarts::Ipop), ("BIPOP", Restarts::Bipop)] {
+            let engine = Cmaes::new(n).restarts(restarts);
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| {
+                    black_box(
+                        engine
+                            .minimize_with(black_box(&problem), &options, &mut NoObserver)
+                            .unwrap(),
+                    )
+                })
+            });
+        }
     }
     group.finish();
 }

@@ -130,6 +130,7 @@ class Jso(_Named):
 
 
 class Cmaes(_Named):
-    """CMA-ES with BIPOP restarts (Hansen 2009)."""
+    """CMA-ES with IPOP restarts (Auger and Hansen 2005); `restarts="Bipop"`
+    gives BIPOP (Hansen 2009)."""
 
     name = "cmaes"

@@ -151,6 +151,6 @@ class Jso(Algorithm):
 
 
 class Cmaes(Algorithm):
-    """CMA-ES with BIPOP restarts."""
+    """CMA-ES with IPOP restarts."""
 
     engine_name = "cmaes"

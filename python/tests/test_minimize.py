@@ -194,6 +194,9 @@ def test_engine_settings_are_used():
     # data is a string.
     assert hpsoga.Hpsoga().settings["mating"] == {"Neighbours": {"radius": 1}}
     assert hpsoga.Hpsoga(mating="GeneticSide").settings["mating"] == "GeneticSide"
+    # CMA-ES restarts as IPOP by default; BIPOP is one setting away.
+    assert hpsoga.Cmaes().settings["restarts"] == "Ipop"
+    assert hpsoga.Cmaes(restarts="Bipop").settings["restarts"] == "Bipop"
     assert hpsoga.Hpsoga(mating={"Neighbours": {"radius": 3}}).settings["mating"] == {
         "Neighbours": {"radius": 3}
     }

@@ -1,5 +1,5 @@
-//! The covariance matrix adaptation evolution strategy, with BIPOP or
-//! IPOP restarts. Written on the engine core alone.
+//! The covariance matrix adaptation evolution strategy, with IPOP or
+//! BIPOP restarts. Written on the engine core alone.
 
 use std::collections::VecDeque;
 
@@ -34,7 +34,7 @@ pub enum Restarts {
 }
 
 /// CMA-ES (Hansen and Ostermeier 2001; the settings and update of
-/// Hansen's "The CMA evolution strategy: a tutorial", 2016) with BIPOP
+/// Hansen's "The CMA evolution strategy: a tutorial", 2016) with IPOP
 /// restarts by default.
 ///
 /// Each generation draws `lambda` points `x = m + sigma B D z` from a
@@ -104,7 +104,15 @@ pub struct Cmaes {
 
 impl Cmaes {
     /// The default settings for dimension `dimension`: `lambda = 4 +
-    /// floor(3 ln n)`, BIPOP restarts.
+    /// floor(3 ln n)`, IPOP restarts.
+    ///
+    /// IPOP rather than BIPOP: at budgets of 10^4 n evaluations BIPOP's
+    /// small-population searches take half the budget from the doubling
+    /// ones and reach less with it; on the rotated 30-D suite IPOP's
+    /// medians are lower on Rastrigin (2.5 against 9.0), the modified
+    /// Schwefel (171 against 388) and Weierstrass (8 of 10 seeds solved
+    /// against 4), and equal elsewhere (`docs/measurements/benchmarks.md`).
+    /// [`Restarts::Bipop`] stays one setting away.
     ///
     /// ```
     /// assert_eq!(hpsoga::Cmaes::new(10).population, 10);
@@ -115,7 +123,7 @@ impl Cmaes {
         Cmaes {
             population: 4 + (3.0 * n.ln()).floor() as usize,
             initial_step: 0.25,
-            restarts: Restarts::Bipop,
+            restarts: Restarts::Ipop,
             max_doublings: 10,
             tol_fun: 1e-12,
             tol_x: 1e-12,

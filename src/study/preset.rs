@@ -49,7 +49,7 @@ pub enum Algorithm {
     /// dimension, on the preset's budget.
     #[cfg_attr(feature = "serde", serde(rename = "jSO"))]
     Jso,
-    /// CMA-ES with BIPOP restarts ([`Cmaes::new`]) with its settings for
+    /// CMA-ES with IPOP restarts ([`Cmaes::new`]) with its settings for
     /// the problem's dimension, on the preset's budget.
     #[cfg_attr(feature = "serde", serde(rename = "CMA-ES"))]
     Cmaes,

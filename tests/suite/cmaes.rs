@@ -1,8 +1,8 @@
 //! CMA-ES: its settings refused by name, the learned metric on a rotated
-//! ill-conditioned valley, an optimum on the box's corner, and what the
-//! restarts buy on a multimodal function.
+//! ill-conditioned valley, an optimum on the box's corner, what the
+//! restarts buy on a multimodal function, and why they are IPOP's.
 
-use hpsoga::testfns::{Benchmark, Ellipsoid, Rastrigin, ShiftedRotated};
+use hpsoga::testfns::{Benchmark, Ellipsoid, ModifiedSchwefel, Rastrigin, ShiftedRotated};
 use hpsoga::{Bounds, Cmaes, Error, Optimizer, Problem, Restarts, Termination};
 
 #[test]
@@ -119,4 +119,53 @@ fn restarts_beat_a_single_search_on_a_multimodal_function() {
     );
     assert!(bipop < single && ipop < single, "{single} {bipop} {ipop}");
     assert!(bipop < 3.0, "{bipop}");
+}
+
+/// The modified Schwefel function with its minimiser moved off the box's
+/// centre, each coordinate by `s_j` in [-150, 215], where every
+/// coordinate's range still holds the same basins as unmoved.
+struct MovedSchwefel {
+    inner: ModifiedSchwefel,
+    shift: Vec<f64>,
+}
+
+impl Problem for MovedSchwefel {
+    fn bounds(&self) -> &Bounds {
+        self.inner.bounds()
+    }
+    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
+        let z: Vec<f64> = x.iter().zip(&self.shift).map(|(v, s)| v - s).collect();
+        self.inner.evaluate(&z)
+    }
+}
+
+/// IPOP (the default) against BIPOP where the minimiser is not at the
+/// box's centre: on the moved 30-D modified Schwefel function, runs of
+/// 200,000 evaluations reach the best basin (an error below 1) in most
+/// seeds with IPOP, and in fewer with BIPOP, whose small-population
+/// restarts take half of the budget (another shift, 30 seeds: 20
+/// against 7; `docs/measurements/benchmarks.md`, the shift check).
+#[test]
+fn ipop_finds_a_moved_minimiser_more_often_than_bipop() {
+    let d = 30;
+    let golden = 0.618_033_988_749_895;
+    let f = MovedSchwefel {
+        inner: ModifiedSchwefel::new(d).unwrap(),
+        shift: (1..=d)
+            .map(|j| -150.0 + 365.0 * (j as f64 * golden).fract())
+            .collect(),
+    };
+    let solved = |restarts: Restarts| {
+        (0..6)
+            .filter(|&seed| {
+                let r = Cmaes::new(d)
+                    .restarts(restarts)
+                    .minimize(&f, &Termination::new().max_evaluations(200_000), seed)
+                    .unwrap();
+                r.best.objective < 1.0
+            })
+            .count()
+    };
+    let (ipop, bipop) = (solved(Restarts::Ipop), solved(Restarts::Bipop));
+    assert!(ipop >= 3 && ipop > bipop, "IPOP {ipop}, BIPOP {bipop} of 6");
 }
