@@ -106,12 +106,15 @@ impl Cmaes {
     /// The default settings for dimension `dimension`: `lambda = 4 +
     /// floor(3 ln n)`, IPOP restarts.
     ///
-    /// IPOP rather than BIPOP: at budgets of 10^4 n evaluations BIPOP's
-    /// small-population searches take half the budget from the doubling
-    /// ones and reach less with it; on the rotated 30-D suite IPOP's
-    /// medians are lower on Rastrigin (2.5 against 9.0), the modified
-    /// Schwefel (171 against 388) and Weierstrass (8 of 10 seeds solved
-    /// against 4), and equal elsewhere (`docs/measurements/benchmarks.md`).
+    /// IPOP rather than BIPOP, measured at budgets of 10^4 n evaluations,
+    /// where BIPOP's small-population searches take half the budget from
+    /// the doubling ones: on the rotated 30-D suite IPOP's medians are
+    /// lower on Rastrigin (2.5 against 9.0), the modified Schwefel (171
+    /// against 388) and Weierstrass (8 of 10 seeds solved against 4) and
+    /// solve the same elsewhere, and with the modified Schwefel's
+    /// minimiser moved off the box's centre 20 of 30 runs reach its basin
+    /// against BIPOP's 7; BIPOP does better on two CEC 2006 problems
+    /// under the epsilon ranking (`docs/measurements/benchmarks.md`).
     /// [`Restarts::Bipop`] stays one setting away.
     ///
     /// ```
