@@ -66,6 +66,24 @@ impl Reflection {
         Ok(Reflection { coordinates })
     }
 
+    /// Both reflections at once, or `None` where they share a coordinate
+    /// (the two images of it would cancel).
+    ///
+    /// ```
+    /// use hpsoga::Reflection;
+    ///
+    /// let a = Reflection::new(vec![(0, 0.0)])?;
+    /// let b = Reflection::new(vec![(2, 1.0)])?;
+    /// assert_eq!(a.with(&b).unwrap().coordinates(), &[(0, 0.0), (2, 1.0)]);
+    /// assert!(a.with(&a).is_none());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn with(&self, other: &Reflection) -> Option<Reflection> {
+        let mut coordinates = self.coordinates.clone();
+        coordinates.extend_from_slice(&other.coordinates);
+        Reflection::new(coordinates).ok()
+    }
+
     /// The coordinates reflected and their centres.
     pub fn coordinates(&self) -> &[(usize, f64)] {
         &self.coordinates
@@ -148,6 +166,7 @@ pub struct ReflectionDescent<S = LocalSearch> {
     reflections: Vec<Reflection>,
     first_share: f64,
     hop_share: f64,
+    pairs: bool,
 }
 
 impl<S: Stage> ReflectionDescent<S> {
@@ -160,6 +179,7 @@ impl<S: Stage> ReflectionDescent<S> {
             reflections,
             first_share: 0.5,
             hop_share: 0.1,
+            pairs: false,
         }
     }
 
@@ -174,6 +194,33 @@ impl<S: Stage> ReflectionDescent<S> {
     pub fn hop_share(mut self, share: f64) -> Self {
         self.hop_share = share;
         self
+    }
+
+    /// Whether a sweep that improves nothing is followed by one over the
+    /// pairs of reflections (each two applied at once, [`Reflection::with`])
+    /// from the same point, and a sweep of pairs that improves by one over
+    /// the single reflections again: off by default. Some basins are two
+    /// reflections away, with each single one worse: on the reference
+    /// formation scenario three runs of 20 that ended 2.5 % above the
+    /// optimum, with two aircraft turning the wrong way, reached it by a
+    /// pair.
+    ///
+    /// ```
+    /// use hpsoga::{LocalSearch, Reflection, ReflectionDescent};
+    ///
+    /// let flips = vec![Reflection::new(vec![(0, 0.0)])?, Reflection::new(vec![(1, 0.0)])?];
+    /// let descent = ReflectionDescent::new(LocalSearch::new(), flips).pairs(true);
+    /// assert!(descent.get_pairs());
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn pairs(mut self, pairs: bool) -> Self {
+        self.pairs = pairs;
+        self
+    }
+
+    /// Whether it tries pairs of reflections ([`pairs`](Self::pairs)).
+    pub fn get_pairs(&self) -> bool {
+        self.pairs
     }
 
     /// The stage it refines with.
@@ -219,16 +266,28 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
         let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
         let hop = share_of(input.budget, self.hop_share).max(1);
         let bounds = input.problem.bounds();
+        let pairs: Vec<Reflection> = if self.pairs {
+            let singles = &self.reflections;
+            (0..singles.len())
+                .flat_map(|a| {
+                    (a + 1..singles.len()).filter_map(move |b| singles[a].with(&singles[b]))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut on_pairs = false;
         let mut sweep = 0u64;
         while !r.stopped && !r.best.0.is_empty() {
             let from = r.best.0.clone();
+            let reflections = if on_pairs { &pairs } else { &self.reflections };
             // The sweep's hops from the same point, each planned with its
             // whole budget (its image's evaluation and its refinement)
             // before any of them runs: they can then run side by side and
             // still spend the same evaluations on any number of threads.
             let mut hops = Vec::new();
             let mut left = r.left;
-            for (k, reflection) in self.reflections.iter().enumerate() {
+            for (k, reflection) in reflections.iter().enumerate() {
                 if left <= 1 {
                     break;
                 }
@@ -270,7 +329,14 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                 moved |= r.take(starts?);
             }
             sweep += 1;
-            if !moved || r.left <= 1 {
+            if r.left <= 1 {
+                break;
+            }
+            if moved {
+                on_pairs = false;
+            } else if !on_pairs && !pairs.is_empty() {
+                on_pairs = true;
+            } else {
                 break;
             }
         }

@@ -180,8 +180,11 @@ pub struct Preset {
     /// reflections ([`ReflectionDescent`](crate::ReflectionDescent) over
     /// [`FormationProblem::turn_reflections`]): from its best point, each
     /// aircraft in turn is made to turn the other way and refined again,
-    /// while that improves. Taken by [`options_for`](Self::options_for),
-    /// which has the problem.
+    /// while that improves, then each two aircraft at once where no single
+    /// one improves ([`ReflectionDescent::pairs`](crate::ReflectionDescent::pairs)),
+    /// with 30 % of the stage's budget for the first refinement and 5 % for
+    /// each hop. Taken by [`options_for`](Self::options_for), which has the
+    /// problem.
     #[cfg_attr(feature = "serde", serde(default))]
     pub turn_reflections: bool,
     /// How evaluations compare.
@@ -274,11 +277,13 @@ impl Preset {
     /// on 60 % of the budget, keeping its margin (no polishing: the
     /// envelope holds between the RK4 nodes too), and going on across the
     /// aircraft's turn reflections
-    /// ([`turn_reflections`](Self::turn_reflections)). On the reference
-    /// scenario over seeds 5001 to 5020 it ends within 1 % of the
-    /// discretisation's optimum in 18 of 20 runs, where the memetic preset
-    /// does in 4; a run takes ten to twenty times the memetic preset's wall
-    /// time (`docs/local-search.md`, "Basins").
+    /// ([`turn_reflections`](Self::turn_reflections)), one aircraft or two
+    /// at a time, with no restarts of a refinement that has stalled. On the
+    /// reference scenario over seeds 5001 to 5020 it ends within 0.5 % of
+    /// the discretisation's optimum in 20 of 20 runs (19 within 0.1 %),
+    /// where the memetic preset ends within 1 % in 4; a run takes ten to
+    /// twenty times the memetic preset's wall time (`docs/local-search.md`,
+    /// "Basins").
     ///
     /// ```
     /// use hpsoga::study::Preset;
@@ -294,7 +299,8 @@ impl Preset {
         let local = LocalSearch::new()
             .exact_derivatives(Some(5))
             .budget_share(0.6)
-            .polish(false);
+            .polish(false)
+            .restarts(0);
         Preset {
             name: PresetName::Basins,
             local: Some(local),
@@ -467,7 +473,15 @@ impl Preset {
         let reflections = problem.turn_reflections();
         Ok(match &self.local {
             Some(local) if self.turn_reflections && !reflections.is_empty() => {
-                options.stage(ReflectionDescent::new(local.clone(), reflections))
+                // Less of the stage's budget for the first refinement (0.3,
+                // not the descent's default 0.5) and half for each hop, so
+                // that a sweep over the pairs fits after the single ones.
+                options.stage(
+                    ReflectionDescent::new(local.clone(), reflections)
+                        .pairs(true)
+                        .first_share(0.3)
+                        .hop_share(0.05),
+                )
             }
             _ => options,
         })

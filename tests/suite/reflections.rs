@@ -1,7 +1,9 @@
 //! Reflections and the descent over mirrored basins: images kept inside
-//! the box and undone by a second reflection, settings refused by name,
-//! a descent that crosses basins a local solver alone cannot, within its
-//! budget and with the same bits on any number of threads.
+//! the box and undone by a second reflection, two taken at once as one
+//! after the other, settings refused by name, a descent that crosses
+//! basins a local solver alone cannot (by pairs where single reflections
+//! lead only to worse basins), within its budget and with the same bits
+//! on any number of threads.
 
 use hpsoga::formation::{FormationProblem, PointMassAircraft, Scenario, Vehicle};
 use hpsoga::study::Preset;
@@ -16,6 +18,32 @@ use proptest::prelude::*;
 use crate::common::Drifter;
 
 proptest! {
+    /// Two reflections of other coordinates taken at once
+    /// ([`Reflection::with`]) move a point as one after the other does, to
+    /// the bit; of the same coordinate they do not combine.
+    #[test]
+    fn two_reflections_at_once_are_one_after_the_other(
+        x in proptest::collection::vec(-3.0f64..3.0, 4),
+        (ca, cb) in (-2.0f64..2.0, -2.0f64..2.0),
+        (ja, jb) in (0usize..4, 0usize..4),
+    ) {
+        let b = Bounds::uniform(4, -3.0, 3.0).unwrap();
+        let (ra, rb) = (
+            Reflection::new(vec![(ja, ca)]).unwrap(),
+            Reflection::new(vec![(jb, cb)]).unwrap(),
+        );
+        match ra.with(&rb) {
+            None => prop_assert_eq!(ja, jb),
+            Some(both) => {
+                prop_assert_ne!(ja, jb);
+                let once: Vec<u64> = both.apply(&x, &b).iter().map(|v| v.to_bits()).collect();
+                let twice: Vec<u64> =
+                    rb.apply(&ra.apply(&x, &b), &b).iter().map(|v| v.to_bits()).collect();
+                prop_assert_eq!(once, twice);
+            }
+        }
+    }
+
     /// An image lies inside the box; a coordinate not reflected does not
     /// move; and where the image needed no wall, a second reflection
     /// gives the point back.
@@ -131,6 +159,50 @@ fn the_descent_crosses_basins_a_local_solver_stays_in() {
     assert!(spent.0 <= 20_000, "{}", spent.0);
     let total: u64 = ends.iter().map(|s| s.evaluations).sum();
     assert!(total + 3 * 2 <= 20_000 + 6);
+}
+
+/// Two coupled wells: the minimum 0 at (1, 1), a local minimum near
+/// 0.4 at (-1, -1), and each single flip from there worse (near 0.6 at
+/// (1, -1) and (-1, 1)), so only both flips at once improve.
+struct CoupledWells(Bounds);
+
+impl Problem for CoupledWells {
+    fn bounds(&self) -> &Bounds {
+        &self.0
+    }
+    fn evaluate(&self, x: &[f64]) -> EvaluationResult {
+        let well = |v: f64| (v * v - 1.0).powi(2);
+        let (a, b) = (x[0], x[1]);
+        Ok(Evaluation::feasible(
+            well(a) + well(b) + 0.1 * (2.0 - a - b) + 0.2 * (1.0 - a * b),
+        ))
+    }
+}
+
+#[test]
+fn pairs_of_reflections_cross_to_a_basin_each_single_one_misses() {
+    let problem = CoupledWells(Bounds::uniform(2, -2.0, 2.0).unwrap());
+    let x0 = [-1.2, -0.9];
+    let e0 = problem.evaluate(&x0).unwrap();
+    let input = StageInput::new(&problem, &x0, e0, 20_000);
+    let flips: Vec<_> = (0..2)
+        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
+        .collect();
+    let best = |pairs: bool| {
+        let mut spent = Count::default();
+        let ends = ReflectionDescent::new(LocalSearch::new(), flips.clone())
+            .pairs(pairs)
+            .run(input, &mut spent)
+            .unwrap();
+        assert!(spent.0 <= 20_000, "{}", spent.0);
+        ends.iter()
+            .map(|s| s.to.objective)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (singles, pairs) = (best(false), best(true));
+    // Single flips lead only to worse wells: the descent stays at (-1, -1).
+    assert!(singles > 0.3 && singles < 0.5, "{singles}");
+    assert!(pairs < 1e-6, "{pairs}");
 }
 
 #[test]
