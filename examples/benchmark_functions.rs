@@ -334,7 +334,6 @@ fn run(args: &Args) -> Result<(), Error> {
     Ok(())
 }
 
-/// The plain function of a name in the moved suites.
 /// The modified Schwefel with its minimiser moved to `shift` scaled from
 /// [-400, 400] (where `ShiftedRotated` draws it) into [-150, 215] per
 /// coordinate. There the box `[-500, 500]` holds around the minimiser the
@@ -384,6 +383,7 @@ impl Benchmark for MinimiserMoved {
     }
 }
 
+/// The plain function of a name in the moved suites.
 fn plain_of(name: &str, d: usize) -> Result<Box<dyn Benchmark>, Error> {
     Ok(match name {
         "ellipsoid" => Box::new(Ellipsoid::new(d)?),

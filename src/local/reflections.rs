@@ -117,8 +117,10 @@ impl Reflection {
 /// hops of a sweep side by side on the run's threads, their budgets set
 /// before any runs); it moves to the best of their ends when that is
 /// strictly better and sweeps again from there, until a sweep improves
-/// nothing or the budget is spent. Deterministic: the same seed gives the
-/// same hops on any number of threads.
+/// nothing (with [`pairs`](ReflectionDescent::pairs), until a sweep of
+/// single reflections and one of their pairs both improve nothing) or the
+/// budget is spent. Deterministic: the same seed gives the same hops on
+/// any number of threads.
 ///
 /// The formation problem gives its reflections with
 /// [`FormationProblem::turn_reflections`](crate::formation::FormationProblem::turn_reflections):
