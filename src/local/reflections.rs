@@ -169,6 +169,8 @@ pub struct ReflectionDescent<S = LocalSearch> {
     first_share: f64,
     hop_share: f64,
     pairs: bool,
+    survey: Option<S>,
+    min_gain: f64,
 }
 
 impl<S: Stage> ReflectionDescent<S> {
@@ -182,6 +184,8 @@ impl<S: Stage> ReflectionDescent<S> {
             first_share: 0.5,
             hop_share: 0.1,
             pairs: false,
+            survey: None,
+            min_gain: 0.0,
         }
     }
 
@@ -225,6 +229,67 @@ impl<S: Stage> ReflectionDescent<S> {
         self.pairs
     }
 
+    /// A coarser stage for the refinements that only tell basins apart:
+    /// the first refinement and every hop run on `survey`, and the best
+    /// end the descent finds is then refined once more by the inner stage,
+    /// on what is left of the budget, up to the first refinement's share.
+    /// `None` by default: every refinement runs on the inner stage.
+    ///
+    /// A local solver spends most of a refinement's steps on its last
+    /// fraction of a per cent: on the reference formation scenario, five
+    /// hops from one point took 2,699 SLSQP steps to settle at a relative
+    /// tolerance of 1e-6, and 961 at 1e-4 with 15 steps of patience,
+    /// ending within 0.08 % of the same times, where the basins they
+    /// compare lie 0.3 % and more apart.
+    ///
+    /// ```
+    /// use hpsoga::{LocalSearch, Reflection, ReflectionDescent};
+    ///
+    /// let flips = vec![Reflection::new(vec![(0, 0.0)])?];
+    /// let fine = LocalSearch::new();
+    /// let coarse = fine.clone().tolerance(1e-4).stall(15);
+    /// let descent = ReflectionDescent::new(fine, flips).survey(coarse.clone());
+    /// assert_eq!(descent.get_survey(), Some(&coarse));
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn survey(mut self, survey: S) -> Self {
+        self.survey = Some(survey);
+        self
+    }
+
+    /// How much better than the best point so far (relative, on the
+    /// objective, between feasible points) a sweep's best end must be for
+    /// the descent to move there and sweep again; 0 by default: strictly
+    /// better. An end that is better by less is kept as the best, but the
+    /// descent goes on as if the sweep had improved nothing. With a
+    /// [`survey`](Self::survey) stage each refinement ends short of its
+    /// minimum, and a hop back into the same basin lands a little lower
+    /// every time: on the reference formation scenario, without a gain
+    /// asked for, one run swept a dozen times for steps of 0.01 s.
+    ///
+    /// ```
+    /// use hpsoga::{LocalSearch, Reflection, ReflectionDescent};
+    ///
+    /// let flips = vec![Reflection::new(vec![(0, 0.0)])?];
+    /// let descent = ReflectionDescent::new(LocalSearch::new(), flips).min_gain(1e-3);
+    /// assert_eq!(descent.get_min_gain(), 1e-3);
+    /// # Ok::<(), hpsoga::Error>(())
+    /// ```
+    pub fn min_gain(mut self, gain: f64) -> Self {
+        self.min_gain = gain;
+        self
+    }
+
+    /// The gain a move needs ([`min_gain`](Self::min_gain)).
+    pub fn get_min_gain(&self) -> f64 {
+        self.min_gain
+    }
+
+    /// The survey stage, if any ([`survey`](Self::survey)).
+    pub fn get_survey(&self) -> Option<&S> {
+        self.survey.as_ref()
+    }
+
     /// The stage it refines with.
     pub fn inner(&self) -> &S {
         &self.inner
@@ -233,6 +298,15 @@ impl<S: Stage> ReflectionDescent<S> {
     /// The reflections it hops by.
     pub fn reflections(&self) -> &[Reflection] {
         &self.reflections
+    }
+}
+
+impl<S: Stage> ReflectionDescent<S> {
+    /// Whether `now` (better than `before` by the run's ranking) is better
+    /// by the gain asked for: any feasible point beats an infeasible one.
+    fn gains(&self, now: &crate::Evaluation, before: &crate::Evaluation) -> bool {
+        !(now.is_feasible() && before.is_feasible())
+            || now.objective < before.objective - self.min_gain * before.objective.abs()
     }
 }
 
@@ -248,6 +322,16 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
     fn validate(&self) -> Result<()> {
         check_share("first_share", self.first_share)?;
         check_share("hop_share", self.hop_share)?;
+        if !(self.min_gain >= 0.0 && self.min_gain < 1.0) {
+            return Err(Error::setting(
+                "min_gain",
+                self.min_gain,
+                "a relative gain in [0, 1)",
+            ));
+        }
+        if let Some(survey) = &self.survey {
+            survey.validate()?;
+        }
         self.inner.validate()
     }
 
@@ -261,11 +345,15 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                 "coordinates of the problem's decision",
             ));
         }
+        if let Some(survey) = &self.survey {
+            survey.check_problem(problem)?;
+        }
         self.inner.check_problem(problem)
     }
 
     fn run(&self, input: StageInput<'_>, sink: &mut dyn StageSink) -> Result<Vec<LocalStart>> {
-        let mut r = Refinements::first(&self.inner, input, self.first_share, sink)?;
+        let explore = self.survey.as_ref().unwrap_or(&self.inner);
+        let mut r = Refinements::first(explore, input, self.first_share, sink)?;
         let hop = share_of(input.budget, self.hop_share).max(1);
         let bounds = input.problem.bounds();
         let pairs: Vec<Reflection> = if self.pairs {
@@ -315,12 +403,13 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                     seed: *seed,
                     ..input
                 };
-                let starts = self.inner.run(hop_input.with_start(x, e), &mut buffer);
+                let starts = explore.run(hop_input.with_start(x, e), &mut buffer);
                 (starts, buffer)
             };
             let done = map_in_order(input.parallelism.spreads_jobs(), &hops, one);
             // The hops reach the run in their order, each whole; a stop
             // asked for in one ends the stage before the next.
+            let before = r.best.1;
             let mut moved = false;
             for (starts, buffer) in done {
                 if r.stopped {
@@ -330,6 +419,7 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
                 r.left -= 1;
                 moved |= r.take(starts?);
             }
+            moved &= self.gains(&r.best.1, &before);
             sweep += 1;
             if r.left <= 1 {
                 break;
@@ -341,6 +431,15 @@ impl<S: Stage> Stage for ReflectionDescent<S> {
             } else {
                 break;
             }
+        }
+        if self.survey.is_some() && !r.stopped && r.left > 1 && !r.best.0.is_empty() {
+            // The survey's best end, refined at the inner stage's own
+            // tolerances.
+            let budget = share_of(input.budget, self.first_share).min(r.left);
+            let (x, e) = r.best.clone();
+            let polish = StageInput { budget, ..input }.with_start(&x, e);
+            let starts = self.inner.run(polish, sink)?;
+            r.take(starts);
         }
         Ok(r.starts)
     }

@@ -183,7 +183,9 @@ pub struct Preset {
     /// while that improves, then each two aircraft at once where no single
     /// one improves ([`ReflectionDescent::pairs`](crate::ReflectionDescent::pairs)),
     /// with 30 % of the stage's budget for the first refinement and 5 % for
-    /// each hop. Taken by [`options_for`](Self::options_for), which has the
+    /// each hop, the hops settling at a relative 1e-4 and a move needing a
+    /// gain of 0.1 % ([`ReflectionDescent::survey`],
+    /// [`ReflectionDescent::min_gain`]). Taken by [`options_for`](Self::options_for), which has the
     /// problem.
     #[cfg_attr(feature = "serde", serde(default))]
     pub turn_reflections: bool,
@@ -278,12 +280,14 @@ impl Preset {
     /// envelope holds between the RK4 nodes too), and going on across the
     /// aircraft's turn reflections
     /// ([`turn_reflections`](Self::turn_reflections)), one aircraft or two
-    /// at a time, with no restarts of a refinement that has stalled. On the
-    /// reference scenario over seeds 5001 to 5020 it ends within 0.5 % of
-    /// the discretisation's optimum in 20 of 20 runs (19 within 0.1 %),
-    /// where the memetic preset ends within 1 % in 4; a run takes ten to
-    /// twenty times the memetic preset's wall time (`docs/local-search.md`,
-    /// "Basins").
+    /// at a time, with no restarts of a refinement that has stalled; the
+    /// refinements that compare basins settle at a relative 1e-4 and the
+    /// best end is refined at 1e-6 ([`ReflectionDescent::survey`]). On
+    /// the reference scenario over seeds 5001 to 5020 it ends within 1 %
+    /// of the discretisation's optimum in 20 of 20 runs (19 within 0.5 %,
+    /// 17 within 0.1 %), where the memetic preset ends within 1 % in 4; a
+    /// run takes about seven times the memetic preset's wall time
+    /// (`docs/local-search.md`, "Basins").
     ///
     /// ```
     /// use hpsoga::study::Preset;
@@ -476,11 +480,21 @@ impl Preset {
                 // Less of the stage's budget for the first refinement (0.3,
                 // not the descent's default 0.5) and half for each hop, so
                 // that a sweep over the pairs fits after the single ones.
+                // The first refinement and the hops only tell basins apart:
+                // they settle at a relative 1e-4 over 15 steps (about a
+                // third of the steps at the inner stage's 1e-6 over 30),
+                // and the best end is then refined at the inner stage's own
+                // tolerance. A move needs a gain of 0.1 %: the basins lie
+                // 0.3 % and more apart, and a coarse end improves a little
+                // at every hop back into its own basin.
+                let survey = local.clone().tolerance(1e-4).stall(15);
                 options.stage(
                     ReflectionDescent::new(local.clone(), reflections)
                         .pairs(true)
                         .first_share(0.3)
-                        .hop_share(0.05),
+                        .hop_share(0.05)
+                        .survey(survey)
+                        .min_gain(1e-3),
                 )
             }
             _ => options,

@@ -88,6 +88,22 @@ fn bad_reflections_are_refused_by_name() {
         .and_then(|mut run| run.minimize(&problem, &mut NoObserver))
         .unwrap_err();
     assert!(e.to_string().contains("reflection coordinate"), "{e}");
+    for gain in [-0.1, 1.0, f64::NAN] {
+        let e = ReflectionDescent::new(LocalSearch::new(), vec![])
+            .min_gain(gain)
+            .validate()
+            .unwrap_err();
+        assert!(e.to_string().contains("min_gain"), "{e}");
+    }
+    let survey = ReflectionDescent::new(LocalSearch::new(), vec![])
+        .survey(LocalSearch::new().budget_share(0.0));
+    assert!(
+        survey
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("budget")
+    );
     let shares = ReflectionDescent::new(LocalSearch::new(), vec![]).hop_share(0.0);
     assert!(
         shares
@@ -159,6 +175,62 @@ fn the_descent_crosses_basins_a_local_solver_stays_in() {
     assert!(spent.0 <= 20_000, "{}", spent.0);
     let total: u64 = ends.iter().map(|s| s.evaluations).sum();
     assert!(total + 3 * 2 <= 20_000 + 6);
+}
+
+#[test]
+fn a_survey_tells_basins_apart_and_the_inner_stage_refines_the_best_end() {
+    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
+    let x0 = [-1.2, -0.9, -1.1];
+    let e0 = problem.evaluate(&x0).unwrap();
+    let input = StageInput::new(&problem, &x0, e0, 20_000);
+    let mirrors: Vec<_> = (0..3)
+        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
+        .collect();
+    let coarse = LocalSearch::new().tolerance(1e-2).stall(2);
+    let mut spent = Count::default();
+    let ends = ReflectionDescent::new(LocalSearch::new(), mirrors)
+        .survey(coarse)
+        .run(input, &mut spent)
+        .unwrap();
+    assert!(spent.0 <= 20_000, "{}", spent.0);
+    // The last start is the inner stage's, from the best survey end.
+    let (last, surveyed) = ends.split_last().unwrap();
+    let best = surveyed
+        .iter()
+        .min_by(|a, b| a.to.objective.total_cmp(&b.to.objective))
+        .unwrap();
+    assert_eq!(last.from.objective.to_bits(), best.to.objective.to_bits());
+    assert!(last.to.objective <= best.to.objective);
+    assert!(last.to.objective < 1e-6, "{}", last.to.objective);
+}
+
+#[test]
+fn a_sweep_that_gains_less_than_asked_ends_the_descent() {
+    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
+    let x0 = [-1.2, -0.9, -1.1];
+    let e0 = problem.evaluate(&x0).unwrap();
+    let input = StageInput::new(&problem, &x0, e0, 20_000);
+    let mirrors: Vec<_> = (0..3)
+        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
+        .collect();
+    let descend = |gain: f64| {
+        ReflectionDescent::new(LocalSearch::new(), mirrors.clone())
+            .min_gain(gain)
+            .run(input, &mut Count::default())
+            .unwrap()
+    };
+    let best = |ends: &[hpsoga::LocalStart]| {
+        ends.iter()
+            .map(|s| s.to.objective)
+            .fold(f64::INFINITY, f64::min)
+    };
+    // One flip takes 1.8 to 1.2, a third: asked for half, the descent
+    // keeps that end and sweeps no more (a second sweep would reach 0.6).
+    let half = descend(0.5);
+    assert!((best(&half) - 2.0 * 0.6).abs() < 0.05, "{}", best(&half));
+    // Asked for a third of that, it goes on to the minimum.
+    let tenth = descend(0.1);
+    assert!(best(&tenth) < 1e-6, "{}", best(&tenth));
 }
 
 /// Two coupled wells: the minimum 0 at (1, 1), a local minimum near
