@@ -147,31 +147,43 @@ impl StageSink for Count {
     }
 }
 
+/// Three mirrored double wells, a start in each left well, and the
+/// reflection of each coordinate about 0.
+fn three_wells() -> (Wells, [f64; 3], Vec<Reflection>) {
+    let mirrors = (0..3)
+        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
+        .collect();
+    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
+    (problem, [-1.2, -0.9, -1.1], mirrors)
+}
+
+/// The lowest objective any start reached.
+fn lowest(ends: &[hpsoga::LocalStart]) -> f64 {
+    ends.iter()
+        .map(|s| s.to.objective)
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[test]
 fn the_descent_crosses_basins_a_local_solver_stays_in() {
-    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
-    let x0 = [-1.2, -0.9, -1.1];
+    let (problem, x0, mirrors) = three_wells();
     let e0 = problem.evaluate(&x0).unwrap();
     let input = StageInput::new(&problem, &x0, e0, 20_000);
     let alone = LocalSearch::new()
         .run(input, &mut Count::default())
         .unwrap();
-    let best = |ends: &[hpsoga::LocalStart]| {
-        ends.iter()
-            .map(|s| s.to.objective)
-            .fold(f64::INFINITY, f64::min)
-    };
     // Alone: every coordinate stays in its left well, 0.6 each above 0.
-    assert!((best(&alone) - 3.0 * 0.6).abs() < 0.05, "{}", best(&alone));
-    let mirrors: Vec<_> = (0..3)
-        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
-        .collect();
+    assert!(
+        (lowest(&alone) - 3.0 * 0.6).abs() < 0.05,
+        "{}",
+        lowest(&alone)
+    );
     let mut spent = Count::default();
     let ends = ReflectionDescent::new(LocalSearch::new(), mirrors)
         .run(input, &mut spent)
         .unwrap();
     // Three hops, one per coordinate, reach the global minimum at 0.
-    assert!(best(&ends) < 1e-6, "{}", best(&ends));
+    assert!(lowest(&ends) < 1e-6, "{}", lowest(&ends));
     assert!(spent.0 <= 20_000, "{}", spent.0);
     let total: u64 = ends.iter().map(|s| s.evaluations).sum();
     assert!(total + 3 * 2 <= 20_000 + 6);
@@ -179,13 +191,9 @@ fn the_descent_crosses_basins_a_local_solver_stays_in() {
 
 #[test]
 fn a_survey_tells_basins_apart_and_the_inner_stage_refines_the_best_end() {
-    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
-    let x0 = [-1.2, -0.9, -1.1];
+    let (problem, x0, mirrors) = three_wells();
     let e0 = problem.evaluate(&x0).unwrap();
     let input = StageInput::new(&problem, &x0, e0, 20_000);
-    let mirrors: Vec<_> = (0..3)
-        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
-        .collect();
     let coarse = LocalSearch::new().tolerance(1e-2).stall(2);
     let mut spent = Count::default();
     let ends = ReflectionDescent::new(LocalSearch::new(), mirrors)
@@ -206,31 +214,26 @@ fn a_survey_tells_basins_apart_and_the_inner_stage_refines_the_best_end() {
 
 #[test]
 fn a_sweep_that_gains_less_than_asked_ends_the_descent() {
-    let problem = Wells(Bounds::uniform(3, -2.0, 2.0).unwrap());
-    let x0 = [-1.2, -0.9, -1.1];
+    let (problem, x0, mirrors) = three_wells();
     let e0 = problem.evaluate(&x0).unwrap();
     let input = StageInput::new(&problem, &x0, e0, 20_000);
-    let mirrors: Vec<_> = (0..3)
-        .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
-        .collect();
     let descend = |gain: f64| {
         ReflectionDescent::new(LocalSearch::new(), mirrors.clone())
             .min_gain(gain)
             .run(input, &mut Count::default())
             .unwrap()
     };
-    let best = |ends: &[hpsoga::LocalStart]| {
-        ends.iter()
-            .map(|s| s.to.objective)
-            .fold(f64::INFINITY, f64::min)
-    };
     // One flip takes 1.8 to 1.2, a third: asked for half, the descent
     // keeps that end and sweeps no more (a second sweep would reach 0.6).
     let half = descend(0.5);
-    assert!((best(&half) - 2.0 * 0.6).abs() < 0.05, "{}", best(&half));
-    // Asked for a third of that, it goes on to the minimum.
+    assert!(
+        (lowest(&half) - 2.0 * 0.6).abs() < 0.05,
+        "{}",
+        lowest(&half)
+    );
+    // Asked for a tenth, it goes on to the minimum.
     let tenth = descend(0.1);
-    assert!(best(&tenth) < 1e-6, "{}", best(&tenth));
+    assert!(lowest(&tenth) < 1e-6, "{}", lowest(&tenth));
 }
 
 /// Two coupled wells: the minimum 0 at (1, 1), a local minimum near
@@ -267,9 +270,7 @@ fn pairs_of_reflections_cross_to_a_basin_each_single_one_misses() {
             .run(input, &mut spent)
             .unwrap();
         assert!(spent.0 <= 20_000, "{}", spent.0);
-        ends.iter()
-            .map(|s| s.to.objective)
-            .fold(f64::INFINITY, f64::min)
+        lowest(&ends)
     };
     let (singles, pairs) = (best(false), best(true));
     // Single flips lead only to worse wells: the descent stays at (-1, -1).
