@@ -284,26 +284,34 @@ fn a_run_with_the_descent_gives_the_same_bits_on_any_thread_count() {
     let mirrors: Vec<_> = (0..6)
         .map(|j| Reflection::new(vec![(j, 0.0)]).unwrap())
         .collect();
-    let stage = ReflectionDescent::new(LocalSearch::new().budget_share(0.6), mirrors);
-    let run = |p: Parallelism| {
-        let options = RunOptions::new(Termination::new().max_evaluations(6_000), 5)
-            .stage(stage.clone())
-            .parallelism(p);
-        Run::new(Pso::new().population(12), problem.bounds(), options)
-            .unwrap()
-            .minimize(&problem, &mut NoObserver)
-            .unwrap()
-    };
-    let (one, many) = (run(Parallelism::Serial), run(Parallelism::Parallel));
-    assert_eq!(one.best.objective.to_bits(), many.best.objective.to_bits());
-    assert!(
-        one.best_point
-            .iter()
-            .zip(&many.best_point)
-            .all(|(a, b)| a.to_bits() == b.to_bits())
-    );
-    assert!(one.evaluations <= 6_000);
-    assert!(one.best.objective < 1e-6, "{}", one.best.objective);
+    let plain = ReflectionDescent::new(LocalSearch::new().budget_share(0.6), mirrors);
+    let coarse = LocalSearch::new()
+        .budget_share(0.6)
+        .tolerance(1e-3)
+        .stall(5);
+    let surveyed = plain.clone().survey(coarse).min_gain(1e-3);
+    for stage in [plain, surveyed] {
+        let run = |p: Parallelism| {
+            let options = RunOptions::new(Termination::new().max_evaluations(6_000), 5)
+                .stage(stage.clone())
+                .parallelism(p);
+            Run::new(Pso::new().population(12), problem.bounds(), options)
+                .unwrap()
+                .minimize(&problem, &mut NoObserver)
+                .unwrap()
+        };
+        let (one, many) = (run(Parallelism::Serial), run(Parallelism::Parallel));
+        assert_eq!(one.best.objective.to_bits(), many.best.objective.to_bits());
+        assert_eq!(one.evaluations, many.evaluations);
+        assert!(
+            one.best_point
+                .iter()
+                .zip(&many.best_point)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+        assert!(one.evaluations <= 6_000);
+        assert!(one.best.objective < 1e-6, "{}", one.best.objective);
+    }
 }
 
 #[test]
