@@ -267,7 +267,7 @@ fn run(args: &Args) -> Result<(), Error> {
             let name = shifted.name();
             let unmoved = plain_of(name, d)?;
             let moved_only = (name == "modified schwefel")
-                .then(|| MinimiserMoved::of(shifted.minimizer()))
+                .then(|| minimiser_moved(shifted.minimizer()))
                 .transpose()?;
             for engine in &engines {
                 let (a, _) = errors(unmoved.as_ref(), engine.as_ref(), None, args)?;
@@ -343,44 +343,12 @@ fn run(args: &Args) -> Result<(), Error> {
 /// pushes it out), and no second mirror comes in (a shift below -158
 /// brings one, 1.1 above the minimum). So the shift moves the minimiser
 /// and nothing else.
-struct MinimiserMoved {
-    inner: ModifiedSchwefel,
-    shift: Vec<f64>,
-}
-
-impl MinimiserMoved {
-    fn of(shift: Vec<f64>) -> Result<Self, Error> {
-        let shift = shift
-            .iter()
-            .map(|&o| -150.0 + (o + 400.0) * 365.0 / 800.0)
-            .collect::<Vec<f64>>();
-        Ok(MinimiserMoved {
-            inner: ModifiedSchwefel::new(shift.len())?,
-            shift,
-        })
-    }
-}
-
-impl Problem for MinimiserMoved {
-    fn bounds(&self) -> &hpsoga::Bounds {
-        self.inner.bounds()
-    }
-    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
-        let z: Vec<f64> = x.iter().zip(&self.shift).map(|(v, o)| v - o).collect();
-        self.inner.evaluate(&z)
-    }
-}
-
-impl Benchmark for MinimiserMoved {
-    fn name(&self) -> &'static str {
-        "modified schwefel, minimiser moved only"
-    }
-    fn minimizer(&self) -> Vec<f64> {
-        self.shift.clone()
-    }
-    fn minimum(&self) -> f64 {
-        self.inner.minimum()
-    }
+fn minimiser_moved(shift: Vec<f64>) -> Result<ShiftedRotated<ModifiedSchwefel>, Error> {
+    let to = shift
+        .iter()
+        .map(|&o| -150.0 + (o + 400.0) * 365.0 / 800.0)
+        .collect::<Vec<f64>>();
+    ShiftedRotated::moved_to(ModifiedSchwefel::new(to.len())?, to)
 }
 
 /// The plain function of a name in the moved suites.

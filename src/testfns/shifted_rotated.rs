@@ -54,13 +54,7 @@ impl<F: Benchmark> ShiftedRotated<F> {
     /// inside its box ([`Benchmark::minimum_is_global`], Schwefel 2.26):
     /// rotated, its box's corners would reach values below it.
     pub fn new(inner: F, seed: u64) -> Result<Self> {
-        if !inner.minimum_is_global() {
-            return Err(Error::setting(
-                "shifted and rotated function",
-                inner.name(),
-                "a function whose minimum is the least value on the whole space",
-            ));
-        }
+        global_minimum("shifted and rotated function", &inner)?;
         let d = inner.dimension();
         let mut rng = SearchRng::seed_from_u64(seed);
         let b = inner.bounds();
@@ -112,12 +106,64 @@ impl<F: Benchmark> ShiftedRotated<F> {
     /// As [`new`](Self::new).
     pub fn shifted(inner: F, seed: u64) -> Result<Self> {
         let mut f = Self::new(inner, seed)?;
-        let d = f.shift.len();
-        f.rotation = (0..d * d)
-            .map(|k| if k / d == k % d { 1.0 } else { 0.0 })
-            .collect();
+        f.rotation = identity(f.shift.len());
         f.rotated = false;
         Ok(f)
+    }
+
+    /// `inner` moved so that its minimiser is `minimiser`, and not
+    /// rotated: `f(x - o + x*)` with `o = minimiser`. For a shift chosen
+    /// rather than drawn: where a drawn shift would change which basins
+    /// the box holds, one small enough keeps them.
+    ///
+    /// ```
+    /// use hpsoga::Problem;
+    /// use hpsoga::testfns::{Benchmark, Rastrigin, ShiftedRotated};
+    ///
+    /// let f = ShiftedRotated::moved_to(Rastrigin::new(2)?, vec![1.0, -0.5])?;
+    /// assert_eq!(f.minimizer(), vec![1.0, -0.5]);
+    /// assert_eq!(f.evaluate(&[1.0, -0.5])?.objective, 0.0);
+    /// // Rastrigin's value at (0, 0.5), the same offset from the origin.
+    /// let offset = Rastrigin::new(2)?.evaluate(&[0.0, 0.5])?.objective;
+    /// assert_eq!(f.evaluate(&[1.0, 0.0])?.objective, offset);
+    /// assert!(ShiftedRotated::moved_to(Rastrigin::new(2)?, vec![9.0, 0.0]).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`new`](Self::new), and [`Error::InvalidSetting`] for a
+    /// minimiser of another dimension than `inner`'s or with a coordinate
+    /// outside its bounds (or not a number).
+    pub fn moved_to(inner: F, minimiser: Vec<f64>) -> Result<Self> {
+        let d = inner.dimension();
+        if minimiser.len() != d {
+            return Err(Error::setting(
+                "minimiser",
+                format!("{} coordinates, for a function of {d}", minimiser.len()),
+                "one coordinate per dimension of the function",
+            ));
+        }
+        if let Some((j, v)) = minimiser
+            .iter()
+            .enumerate()
+            .find(|&(j, &v)| !(inner.bounds().lower()[j] <= v && v <= inner.bounds().upper()[j]))
+        {
+            return Err(Error::setting(
+                "minimiser",
+                format!("coordinate {j} = {v}"),
+                "a point inside the function's bounds",
+            ));
+        }
+        global_minimum("moved function", &inner)?;
+        let centre = inner.minimizer();
+        Ok(ShiftedRotated {
+            inner,
+            shift: minimiser,
+            rotation: identity(d),
+            centre,
+            seed: 0,
+            rotated: false,
+        })
     }
 
     /// The function shifted and rotated.
@@ -146,6 +192,27 @@ impl<F: Benchmark> ShiftedRotated<F> {
     pub fn rotation(&self) -> &[f64] {
         &self.rotation
     }
+}
+
+/// Nothing, or the error naming `inner` when its minimum holds only inside its
+/// box: moved, the box would reach values below it.
+fn global_minimum<F: Benchmark>(what: &'static str, inner: &F) -> Result<()> {
+    if inner.minimum_is_global() {
+        Ok(())
+    } else {
+        Err(Error::setting(
+            what,
+            inner.name(),
+            "a function whose minimum is the least value on the whole space",
+        ))
+    }
+}
+
+/// The `d x d` identity, row-major.
+fn identity(d: usize) -> Vec<f64> {
+    (0..d * d)
+        .map(|k| if k / d == k % d { 1.0 } else { 0.0 })
+        .collect()
 }
 
 impl<F: Benchmark> Problem for ShiftedRotated<F> {
@@ -216,6 +283,38 @@ mod tests {
             // The same seed draws the same function.
             prop_assert_eq!(&ShiftedRotated::new(Sphere::new(d).unwrap(), seed).unwrap(), &f);
         }
+    }
+
+    proptest! {
+        /// Moved to a given point, a function's value at `x` is its value
+        /// at `x` minus the move, to the bit, and its minimiser is the point.
+        #[test]
+        fn a_function_moved_to_a_point_is_the_function_at_the_offset(
+            d in 1usize..8,
+            o in proptest::collection::vec(-400.0f64..400.0, 8),
+            x in proptest::collection::vec(-500.0f64..500.0, 8),
+        ) {
+            use crate::testfns::ModifiedSchwefel;
+            let (o, x) = (o[..d].to_vec(), &x[..d]);
+            let f = ShiftedRotated::moved_to(ModifiedSchwefel::new(d).unwrap(), o.clone()).unwrap();
+            prop_assert_eq!(f.minimizer(), o.clone());
+            let z: Vec<f64> = x.iter().zip(&o).map(|(v, s)| v - s).collect();
+            let plain = ModifiedSchwefel::new(d).unwrap().evaluate(&z).unwrap().objective;
+            prop_assert_eq!(f.evaluate(x).unwrap().objective.to_bits(), plain.to_bits());
+        }
+    }
+
+    #[test]
+    fn a_minimiser_off_the_box_or_of_another_dimension_is_refused() {
+        let sphere = || Sphere::new(3).unwrap();
+        let e = ShiftedRotated::moved_to(sphere(), vec![0.0; 2]).unwrap_err();
+        assert!(e.to_string().contains("2 coordinates"), "{e}");
+        let e = ShiftedRotated::moved_to(sphere(), vec![0.0, 6.0, 0.0]).unwrap_err();
+        assert!(e.to_string().contains("coordinate 1 = 6"), "{e}");
+        let e = ShiftedRotated::moved_to(sphere(), vec![f64::NAN, 0.0, 0.0]).unwrap_err();
+        assert!(e.to_string().contains("coordinate 0 = NaN"), "{e}");
+        let e = ShiftedRotated::moved_to(Schwefel::new(2).unwrap(), vec![0.0; 2]).unwrap_err();
+        assert!(e.to_string().contains("schwefel"), "{e}");
     }
 
     /// Every function's minimum moves with it, and a separable function

@@ -121,24 +121,6 @@ fn restarts_beat_a_single_search_on_a_multimodal_function() {
     assert!(bipop < 3.0, "{bipop}");
 }
 
-/// The modified Schwefel function with its minimiser moved off the box's
-/// centre, each coordinate by `s_j` in [-150, 215], where every
-/// coordinate's range still holds the same basins as unmoved.
-struct MovedSchwefel {
-    inner: ModifiedSchwefel,
-    shift: Vec<f64>,
-}
-
-impl Problem for MovedSchwefel {
-    fn bounds(&self) -> &Bounds {
-        self.inner.bounds()
-    }
-    fn evaluate(&self, x: &[f64]) -> hpsoga::EvaluationResult {
-        let z: Vec<f64> = x.iter().zip(&self.shift).map(|(v, s)| v - s).collect();
-        self.inner.evaluate(&z)
-    }
-}
-
 /// IPOP (the default) against BIPOP where the minimiser is not at the
 /// box's centre: on the moved 30-D modified Schwefel function, runs of
 /// 200,000 evaluations reach the best basin (an error below 1) in most
@@ -149,12 +131,12 @@ impl Problem for MovedSchwefel {
 fn ipop_finds_a_moved_minimiser_more_often_than_bipop() {
     let d = 30;
     let golden = 0.618_033_988_749_895;
-    let f = MovedSchwefel {
-        inner: ModifiedSchwefel::new(d).unwrap(),
-        shift: (1..=d)
-            .map(|j| -150.0 + 365.0 * (j as f64 * golden).fract())
-            .collect(),
-    };
+    // Each coordinate moved by s_j in [-150, 215], where its range still
+    // holds the same basins as unmoved.
+    let to = (1..=d)
+        .map(|j| -150.0 + 365.0 * (j as f64 * golden).fract())
+        .collect();
+    let f = ShiftedRotated::moved_to(ModifiedSchwefel::new(d).unwrap(), to).unwrap();
     let solved = |restarts: Restarts| {
         (0..6)
             .filter(|&seed| {
