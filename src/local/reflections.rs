@@ -116,11 +116,14 @@ impl Reflection {
 /// [`hop_share`](ReflectionDescent::hop_share) of the stage's budget (the
 /// hops of a sweep side by side on the run's threads, their budgets set
 /// before any runs); it moves to the best of their ends when that is
-/// strictly better and sweeps again from there, until a sweep improves
-/// nothing (with [`pairs`](ReflectionDescent::pairs), until a sweep of
-/// single reflections and one of their pairs both improve nothing) or the
-/// budget is spent. Deterministic: the same seed gives the same hops on
-/// any number of threads.
+/// strictly better (or better by [`min_gain`](ReflectionDescent::min_gain))
+/// and sweeps again from there, until a sweep improves nothing (with
+/// [`pairs`](ReflectionDescent::pairs), until a sweep of single
+/// reflections and one of their pairs both improve nothing) or the budget
+/// is spent. With a [`survey`](ReflectionDescent::survey) stage, every
+/// refinement but the last runs on it, and the inner stage refines the
+/// best end once more. Deterministic: the same seed gives the same hops
+/// on any number of threads.
 ///
 /// The formation problem gives its reflections with
 /// [`FormationProblem::turn_reflections`](crate::formation::FormationProblem::turn_reflections):
@@ -233,7 +236,9 @@ impl<S: Stage> ReflectionDescent<S> {
     /// the first refinement and every hop run on `survey`, and the best
     /// end the descent finds is then refined once more by the inner stage,
     /// on what is left of the budget, up to the first refinement's share.
-    /// `None` by default: every refinement runs on the inner stage.
+    /// The survey runs on the descent's budgets (its own
+    /// [`budget_share`](Stage::budget_share) is not used). `None` by
+    /// default: every refinement runs on the inner stage.
     ///
     /// A local solver spends most of a refinement's steps on its last
     /// fraction of a per cent: on the reference formation scenario, five
@@ -290,6 +295,14 @@ impl<S: Stage> ReflectionDescent<S> {
         self.survey.as_ref()
     }
 
+    /// Whether `now` (better than `before` by the run's ranking) is better
+    /// by the gain asked for. The gain is asked between feasible points
+    /// only: against an infeasible point, any improvement counts.
+    fn gains(&self, now: &crate::Evaluation, before: &crate::Evaluation) -> bool {
+        !(now.is_feasible() && before.is_feasible())
+            || now.objective < before.objective - self.min_gain * before.objective.abs()
+    }
+
     /// The stage it refines with.
     pub fn inner(&self) -> &S {
         &self.inner
@@ -298,15 +311,6 @@ impl<S: Stage> ReflectionDescent<S> {
     /// The reflections it hops by.
     pub fn reflections(&self) -> &[Reflection] {
         &self.reflections
-    }
-}
-
-impl<S: Stage> ReflectionDescent<S> {
-    /// Whether `now` (better than `before` by the run's ranking) is better
-    /// by the gain asked for: any feasible point beats an infeasible one.
-    fn gains(&self, now: &crate::Evaluation, before: &crate::Evaluation) -> bool {
-        !(now.is_feasible() && before.is_feasible())
-            || now.objective < before.objective - self.min_gain * before.objective.abs()
     }
 }
 

@@ -185,8 +185,8 @@ pub struct Preset {
     /// with 30 % of the stage's budget for the first refinement and 5 % for
     /// each hop, the hops settling at a relative 1e-4 and a move needing a
     /// gain of 0.1 % ([`ReflectionDescent::survey`],
-    /// [`ReflectionDescent::min_gain`]). Taken by [`options_for`](Self::options_for), which has the
-    /// problem.
+    /// [`ReflectionDescent::min_gain`]). Taken by
+    /// [`options_for`](Self::options_for), which has the problem.
     #[cfg_attr(feature = "serde", serde(default))]
     pub turn_reflections: bool,
     /// How evaluations compare.
