@@ -43,6 +43,7 @@ pub struct ShiftedRotated<F> {
     /// The inner function's minimiser.
     centre: Vec<f64>,
     seed: u64,
+    /// Whether `M` is drawn; the identity, not stored, where not.
     rotated: bool,
 }
 
@@ -57,13 +58,7 @@ impl<F: Benchmark> ShiftedRotated<F> {
         global_minimum("shifted and rotated function", &inner)?;
         let d = inner.dimension();
         let mut rng = SearchRng::seed_from_u64(seed);
-        let b = inner.bounds();
-        let shift: Vec<f64> = (0..d)
-            .map(|j| {
-                let (lo, hi) = (b.lower()[j], b.upper()[j]);
-                lo + (0.1 + 0.8 * rng.random::<f64>()) * (hi - lo)
-            })
-            .collect();
+        let shift = draw_shift(&inner, &mut rng);
         let draws: Vec<f64> = (0..d * d)
             .map(|_| StandardNormal.sample(&mut rng))
             .collect();
@@ -98,17 +93,25 @@ impl<F: Benchmark> ShiftedRotated<F> {
     /// let turned = ShiftedRotated::new(Rastrigin::new(3)?, 5)?;
     /// let moved = ShiftedRotated::shifted(Rastrigin::new(3)?, 5)?;
     /// assert_eq!(moved.minimizer(), turned.minimizer());
-    /// assert_eq!(moved.rotation(), &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    /// assert_eq!(moved.rotation()[..], [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
     /// # Ok::<(), hpsoga::Error>(())
     /// ```
     ///
     /// # Errors
     /// As [`new`](Self::new).
     pub fn shifted(inner: F, seed: u64) -> Result<Self> {
-        let mut f = Self::new(inner, seed)?;
-        f.rotation = identity(f.shift.len());
-        f.rotated = false;
-        Ok(f)
+        global_minimum("shifted and rotated function", &inner)?;
+        // The shift is the first thing `new` draws from the seed.
+        let shift = draw_shift(&inner, &mut SearchRng::seed_from_u64(seed));
+        let centre = inner.minimizer();
+        Ok(ShiftedRotated {
+            inner,
+            shift,
+            rotation: Vec::new(),
+            centre,
+            seed,
+            rotated: false,
+        })
     }
 
     /// `inner` moved so that its minimiser is `minimiser`, and not
@@ -159,7 +162,7 @@ impl<F: Benchmark> ShiftedRotated<F> {
         Ok(ShiftedRotated {
             inner,
             shift: minimiser,
-            rotation: identity(d),
+            rotation: Vec::new(),
             centre,
             seed: 0,
             rotated: false,
@@ -175,6 +178,13 @@ impl<F: Benchmark> ShiftedRotated<F> {
     /// evaluated.
     pub fn inner_point(&self, x: &[f64]) -> Vec<f64> {
         let d = self.shift.len();
+        if !self.rotated {
+            // What the identity's rows give, to the bit: the zero terms add
+            // nothing to the one that is not.
+            return (0..d)
+                .map(|i| (x[i] - self.shift[i]) + self.centre[i])
+                .collect();
+        }
         (0..d)
             .map(|i| {
                 let row = &self.rotation[i * d..(i + 1) * d];
@@ -188,9 +198,14 @@ impl<F: Benchmark> ShiftedRotated<F> {
             .collect()
     }
 
-    /// The rotation `M`, row after row.
-    pub fn rotation(&self) -> &[f64] {
-        &self.rotation
+    /// The rotation `M`, row after row (the identity where it is not
+    /// rotated, built on the call).
+    pub fn rotation(&self) -> std::borrow::Cow<'_, [f64]> {
+        if self.rotated {
+            std::borrow::Cow::Borrowed(&self.rotation)
+        } else {
+            std::borrow::Cow::Owned(identity(self.shift.len()))
+        }
     }
 }
 
@@ -206,6 +221,18 @@ fn global_minimum<F: Benchmark>(what: &'static str, inner: &F) -> Result<()> {
             "a function whose minimum is the least value on the whole space",
         ))
     }
+}
+
+/// The shift `new` draws first from its seed: uniform in the middle 80 %
+/// of each coordinate's range.
+fn draw_shift<F: Benchmark>(inner: &F, rng: &mut SearchRng) -> Vec<f64> {
+    let b = inner.bounds();
+    (0..inner.dimension())
+        .map(|j| {
+            let (lo, hi) = (b.lower()[j], b.upper()[j]);
+            lo + (0.1 + 0.8 * rng.random::<f64>()) * (hi - lo)
+        })
+        .collect()
 }
 
 /// The `d x d` identity, row-major.
@@ -301,6 +328,32 @@ mod tests {
             let z: Vec<f64> = x.iter().zip(&o).map(|(v, s)| v - s).collect();
             let plain = ModifiedSchwefel::new(d).unwrap().evaluate(&z).unwrap().objective;
             prop_assert_eq!(f.evaluate(x).unwrap().objective.to_bits(), plain.to_bits());
+        }
+    }
+
+    proptest! {
+        /// Unrotated, the inner point is what the identity's rows give,
+        /// to the bit, and the shift is the rotated function's.
+        #[test]
+        fn an_unrotated_shift_is_the_identity_rotation(
+            d in 1usize..10,
+            seed in any::<u64>(),
+            x in proptest::collection::vec(-5.12f64..5.12, 10),
+        ) {
+            let moved = ShiftedRotated::shifted(Rastrigin::new(d).unwrap(), seed).unwrap();
+            let turned = ShiftedRotated::new(Rastrigin::new(d).unwrap(), seed).unwrap();
+            prop_assert_eq!(moved.minimizer(), turned.minimizer());
+            let (x, o, m) = (&x[..d], moved.minimizer(), moved.rotation());
+            let by_rows: Vec<f64> = (0..d)
+                .map(|i| {
+                    let s: f64 = (0..d).map(|j| m[i * d + j] * (x[j] - o[j])).sum();
+                    s + 0.0
+                })
+                .collect();
+            let fast = moved.inner_point(x);
+            for (a, b) in fast.iter().zip(&by_rows) {
+                prop_assert_eq!(a.to_bits(), b.to_bits());
+            }
         }
     }
 
