@@ -147,20 +147,7 @@ impl Population {
                 expected: bounds.dimension(),
             });
         }
-        for (k, &value) in self.points.iter().enumerate() {
-            let j = k % self.dimension;
-            let (lower, upper) = (bounds.lower()[j], bounds.upper()[j]);
-            if !(lower <= value && value <= upper) {
-                return Err(Error::OutOfBounds {
-                    what: "population points",
-                    index: k,
-                    value,
-                    lower,
-                    upper,
-                });
-            }
-        }
-        Ok(())
+        bounds.check_rows("population points", &self.points)
     }
 
     /// Whether every row of `points` (rows of the bounds' dimension, a

@@ -114,6 +114,26 @@ impl Bounds {
                 .zip(self.lower.iter().zip(&self.upper))
                 .all(|(&v, (&lo, &hi))| lo <= v && v <= hi)
     }
+
+    /// Nothing, or [`Error::OutOfBounds`] naming the first value of `rows`
+    /// (points of this box's dimension, one after another) outside the box
+    /// (a NaN is outside), by its index in `rows`.
+    pub(crate) fn check_rows(&self, what: &'static str, rows: &[f64]) -> Result<()> {
+        let d = self.dimension().max(1);
+        for (index, &value) in rows.iter().enumerate() {
+            let (lower, upper) = (self.lower[index % d], self.upper[index % d]);
+            if !(lower <= value && value <= upper) {
+                return Err(Error::OutOfBounds {
+                    what,
+                    index,
+                    value,
+                    lower,
+                    upper,
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Bounds as stored, checked by [`Bounds::new`] when read back.

@@ -103,15 +103,7 @@ impl<F: Benchmark> ShiftedRotated<F> {
         global_minimum("shifted and rotated function", &inner)?;
         // The shift is the first thing `new` draws from the seed.
         let shift = draw_shift(&inner, &mut SearchRng::seed_from_u64(seed));
-        let centre = inner.minimizer();
-        Ok(ShiftedRotated {
-            inner,
-            shift,
-            rotation: Vec::new(),
-            centre,
-            seed,
-            rotated: false,
-        })
+        Ok(Self::unrotated(inner, shift, seed))
     }
 
     /// `inner` moved so that its minimiser is `minimiser`, and not
@@ -134,39 +126,33 @@ impl<F: Benchmark> ShiftedRotated<F> {
     /// ```
     ///
     /// # Errors
-    /// As [`new`](Self::new), and [`Error::InvalidSetting`] for a
-    /// minimiser of another dimension than `inner`'s or with a coordinate
-    /// outside its bounds (or not a number).
+    /// As [`new`](Self::new), [`Error::LengthMismatch`] for a minimiser of
+    /// another dimension than `inner`'s, and [`Error::OutOfBounds`] naming
+    /// its first coordinate outside the bounds (or not a number).
     pub fn moved_to(inner: F, minimiser: Vec<f64>) -> Result<Self> {
-        let d = inner.dimension();
-        if minimiser.len() != d {
-            return Err(Error::setting(
-                "minimiser",
-                format!("{} coordinates, for a function of {d}", minimiser.len()),
-                "one coordinate per dimension of the function",
-            ));
+        if minimiser.len() != inner.dimension() {
+            return Err(Error::LengthMismatch {
+                what: "minimiser",
+                actual: minimiser.len(),
+                expected: inner.dimension(),
+            });
         }
-        if let Some((j, v)) = minimiser
-            .iter()
-            .enumerate()
-            .find(|&(j, &v)| !(inner.bounds().lower()[j] <= v && v <= inner.bounds().upper()[j]))
-        {
-            return Err(Error::setting(
-                "minimiser",
-                format!("coordinate {j} = {v}"),
-                "a point inside the function's bounds",
-            ));
-        }
+        inner.bounds().check_rows("minimiser", &minimiser)?;
         global_minimum("moved function", &inner)?;
+        Ok(Self::unrotated(inner, minimiser, 0))
+    }
+
+    /// `inner` with its minimiser at `shift`, not rotated.
+    fn unrotated(inner: F, shift: Vec<f64>, seed: u64) -> Self {
         let centre = inner.minimizer();
-        Ok(ShiftedRotated {
+        ShiftedRotated {
             inner,
-            shift: minimiser,
+            shift,
             rotation: Vec::new(),
             centre,
-            seed: 0,
+            seed,
             rotated: false,
-        })
+        }
     }
 
     /// The function shifted and rotated.
@@ -361,11 +347,14 @@ mod tests {
     fn a_minimiser_off_the_box_or_of_another_dimension_is_refused() {
         let sphere = || Sphere::new(3).unwrap();
         let e = ShiftedRotated::moved_to(sphere(), vec![0.0; 2]).unwrap_err();
-        assert!(e.to_string().contains("2 coordinates"), "{e}");
+        assert!(
+            e.to_string().contains("minimiser has length 2, expected 3"),
+            "{e}"
+        );
         let e = ShiftedRotated::moved_to(sphere(), vec![0.0, 6.0, 0.0]).unwrap_err();
-        assert!(e.to_string().contains("coordinate 1 = 6"), "{e}");
+        assert!(e.to_string().contains("minimiser at index 1 is 6"), "{e}");
         let e = ShiftedRotated::moved_to(sphere(), vec![f64::NAN, 0.0, 0.0]).unwrap_err();
-        assert!(e.to_string().contains("coordinate 0 = NaN"), "{e}");
+        assert!(e.to_string().contains("minimiser at index 0 is NaN"), "{e}");
         let e = ShiftedRotated::moved_to(Schwefel::new(2).unwrap(), vec![0.0; 2]).unwrap_err();
         assert!(e.to_string().contains("schwefel"), "{e}");
     }
